@@ -1,0 +1,9 @@
+# core: pure decomposition, relay, rewards, retrieval (Eigen only, no I/O).
+add_subdirectory(core)
+# io: file formats shared by the CLI and the daemon.
+add_subdirectory(io)
+foreach(part encode uvdd)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

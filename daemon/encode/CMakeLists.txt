@@ -1,0 +1,16 @@
+# uvd_encode: image decoding, preprocessing presets and frozen visual encoders (OpenCV).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)
+find_package(OpenSSL REQUIRED)
+find_package(fmt REQUIRED)
+
+add_library(uvd_encode
+  decode.cpp
+  encoder.cpp
+  encoder_factory.cpp
+  hash.cpp
+  pixel_encoder.cpp
+)
+target_include_directories(uvd_encode PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(uvd_encode
+  PUBLIC ${OpenCV_LIBS} Eigen3::Eigen
+  PRIVATE OpenSSL::Crypto fmt::fmt Threads::Threads)

@@ -1,0 +1,70 @@
+#pragma once
+/// @file The frozen visual encoder interface and the factory that builds one from a spec.
+
+#include <memory>
+#include <mutex>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "daemon/core/embeddings.h"
+
+namespace uvd::encode {
+
+/// Options common to every encoder.
+struct EncoderOptions {
+  /// Inference threads; 0 = one per core.
+  int threads = 0;
+  /// Images per forward pass in encode().
+  int batch_size = 16;
+};
+
+/// A frozen visual encoder: decoded RGB images in, one embedding row per image out.
+///
+/// preprocess() is const and safe to call from any thread (so decoding and preprocessing can
+/// overlap inference); embed() and encode() may be called from several threads, calls are
+/// serialised internally.
+class Encoder {
+ public:
+  virtual ~Encoder() = default;
+
+  /// The spec it was made from, e.g. "pixel" or "onnx:/models/vip.onnx".
+  virtual const std::string& name() const = 0;
+  /// Embedding dimension D.
+  virtual int dim() const = 0;
+  /// Identity of weights plus preprocessing (16 hex digits): embeddings are comparable iff
+  /// their fingerprints are equal.
+  virtual const std::string& fingerprint() const = 0;
+
+  /// Turns one RGB uint8 image (CV_8UC3, any size) into this encoder's network input.
+  /// Throws std::invalid_argument for an empty or non-CV_8UC3 image.
+  virtual cv::Mat preprocess(const cv::Mat& rgb) const = 0;
+  /// Embeds inputs made by preprocess(), in one forward pass; returns N x dim().
+  Embeddings embed(const std::vector<cv::Mat>& inputs);
+
+  /// preprocess() + embed() in batches of the configured batch size; returns N x dim().
+  Embeddings encode(const std::vector<cv::Mat>& rgb_images);
+  /// Embedding of a single RGB image.
+  Embedding encode_one(const cv::Mat& rgb);
+
+  /// Images per forward pass used by encode().
+  int batch_size() const { return batch_size_; }
+
+ protected:
+  /// `batch_size` must be >= 1.
+  explicit Encoder(int batch_size);
+  /// The forward pass behind embed(); called with the lock held and a non-empty batch.
+  virtual Embeddings embed_locked(const std::vector<cv::Mat>& inputs) = 0;
+
+ private:
+  int batch_size_;
+  std::mutex mutex_;
+};
+
+/// Builds an encoder from a spec: "pixel" (built-in, no file) or "onnx:PATH" (an ONNX model
+/// with its JSON sidecar next to it: PATH with the extension replaced by ".json"). Throws
+/// std::invalid_argument naming the spec and the reason (unknown kind, missing file, bad sidecar,
+/// model rejected by OpenCV dnn).
+std::unique_ptr<Encoder> make_encoder(const std::string& spec, const EncoderOptions& options = {});
+
+}  // namespace uvd::encode
