@@ -1,1 +1,59 @@
-# Filled in by its own issue.
+# LCM message types: generated at build time into the build tree.
+#   uvd_lcm_types  INTERFACE target with the generated C++ headers (#include "uvd/frame_t.hpp").
+#   uvd_lcm_jar    build/share/java/uvd_lcm_types.jar, the Java classes lcm-spy needs.
+find_program(LCM_GEN lcm-gen REQUIRED)
+find_program(JAVAC javac)
+find_program(JAR jar)
+find_library(LCM_LIBRARY lcm REQUIRED)
+find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
+set(LCM_JAVA_JAR /usr/share/java/lcm.jar CACHE FILEPATH "lcm.jar for compiling the Java types")
+
+file(GLOB UVD_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/uvd/*.lcm)
+file(GLOB BOT_CORE_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bot_core/*.lcm)
+set(LCM_FILES ${UVD_LCM_FILES} ${BOT_CORE_LCM_FILES})
+
+set(LCM_GEN_DIR ${CMAKE_BINARY_DIR}/lcm_gen)
+set(LCM_CPP_DIR ${LCM_GEN_DIR}/cpp)
+set(LCM_JAVA_DIR ${LCM_GEN_DIR}/java)
+
+set(cpp_headers "")
+set(java_sources "")
+foreach(f ${LCM_FILES})
+  get_filename_component(pkg ${f} DIRECTORY)
+  get_filename_component(pkg ${pkg} NAME)
+  get_filename_component(type ${f} NAME_WE)
+  list(APPEND cpp_headers ${LCM_CPP_DIR}/${pkg}/${type}.hpp)
+  list(APPEND java_sources ${LCM_JAVA_DIR}/${pkg}/${type}.java)
+endforeach()
+
+add_custom_command(
+  OUTPUT ${cpp_headers}
+  COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${LCM_CPP_DIR} ${LCM_FILES}
+  DEPENDS ${LCM_FILES}
+  COMMENT "lcm-gen: C++ message types"
+  VERBATIM)
+add_custom_target(uvd_lcm_cpp DEPENDS ${cpp_headers})
+
+add_library(uvd_lcm_types INTERFACE)
+add_dependencies(uvd_lcm_types uvd_lcm_cpp)
+target_include_directories(uvd_lcm_types INTERFACE ${LCM_CPP_DIR} ${LCM_INCLUDE_DIR})
+target_link_libraries(uvd_lcm_types INTERFACE ${LCM_LIBRARY})
+
+if(JAVAC AND JAR AND EXISTS ${LCM_JAVA_JAR})
+  set(UVD_LCM_JAR ${CMAKE_BINARY_DIR}/share/java/uvd_lcm_types.jar
+      CACHE INTERNAL "Jar of the generated Java message types")
+  set(class_dir ${LCM_GEN_DIR}/classes)
+  add_custom_command(
+    OUTPUT ${UVD_LCM_JAR}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${LCM_JAVA_DIR} ${class_dir}
+    COMMAND ${LCM_GEN} --java --jpath ${LCM_JAVA_DIR} ${LCM_FILES}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${class_dir} ${CMAKE_BINARY_DIR}/share/java
+    COMMAND ${JAVAC} -nowarn -cp ${LCM_JAVA_JAR} -d ${class_dir} ${java_sources}
+    COMMAND ${JAR} cf ${UVD_LCM_JAR} -C ${class_dir} .
+    DEPENDS ${LCM_FILES}
+    COMMENT "lcm-gen + javac: uvd_lcm_types.jar for lcm-spy"
+    VERBATIM)
+  add_custom_target(uvd_lcm_jar ALL DEPENDS ${UVD_LCM_JAR})
+else()
+  message(WARNING "javac/jar or ${LCM_JAVA_JAR} missing: the lcm-spy jar is not built")
+endif()

@@ -1,1 +1,19 @@
-# Filled in by its own issue.
+# uvd_sim: the MuJoCo kitchen, its EGL renderer, the scripted expert and dataset writing;
+# uvd-sim: the command-line simulator that also attaches to the bus.
+find_package(mujoco REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+
+# The scene is compiled into the library so the binaries run from anywhere.
+set(KITCHEN_XML_PATH ${CMAKE_CURRENT_SOURCE_DIR}/assets/kitchen.xml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${KITCHEN_XML_PATH})
+file(READ ${KITCHEN_XML_PATH} KITCHEN_XML)
+configure_file(kitchen_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/kitchen_scene.cpp @ONLY)
+
+add_library(uvd_sim
+  ${CMAKE_CURRENT_BINARY_DIR}/kitchen_scene.cpp
+  subtask.cpp
+  kitchen_env.cpp
+  renderer.cpp
+)
+target_include_directories(uvd_sim PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(uvd_sim PUBLIC mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} PRIVATE EGL)

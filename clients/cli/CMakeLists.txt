@@ -1,0 +1,9 @@
+add_library(uvd_cli_commands
+  decompose_command.cpp
+  subgoal_method.cpp
+  synth_command.cpp
+)
+target_link_libraries(uvd_cli_commands PUBLIC uvd_core uvd_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(uvd main.cpp)
+target_link_libraries(uvd PRIVATE uvd_cli_commands)

@@ -1,0 +1,20 @@
+#pragma once
+/// @file The `uvd` CLI's subcommands; each lives in its own `<name>_command.cpp`.
+
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+
+namespace uvd::cli {
+
+/// Bad input from the user: printed on stderr, the process exits with code 2.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// `uvd decompose`: subgoals of one demonstration, offline.
+void add_decompose_command(CLI::App& app);
+/// `uvd synth`: synthetic demonstration embeddings with known subtask ends.
+void add_synth_command(CLI::App& app);
+
+}  // namespace uvd::cli

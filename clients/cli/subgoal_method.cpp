@@ -1,0 +1,71 @@
+/// @file Parsing of `--method` and the shared decomposition JSON.
+
+#include "clients/cli/subgoal_method.h"
+
+#include <stdexcept>
+
+#include "clients/cli/commands.h"
+
+namespace uvd::cli {
+namespace {
+
+// A whole non-negative number, or an InputError naming --method.
+std::uint64_t parse_number(const std::string& text, const std::string& what) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+      text.size() > 18) {
+    throw InputError("--method: " + what + " must be a whole number, got '" + text + "'");
+  }
+  return std::stoull(text);
+}
+
+int parse_count(const std::string& text, const std::string& what) {
+  const std::uint64_t value = parse_number(text, what);
+  if (value < 1 || value > 100000000) {
+    throw InputError("--method: " + what + " must be between 1 and 100000000, got " + text);
+  }
+  return static_cast<int>(value);
+}
+
+}  // namespace
+
+SubgoalMethod parse_subgoal_method(const std::string& text) {
+  SubgoalMethod method;
+  method.text = text;
+  const auto colon = text.find(':');
+  const std::string name = text.substr(0, colon);
+  const std::string rest = colon == std::string::npos ? "" : text.substr(colon + 1);
+  if (name == "uvd" || name == "final") {
+    if (colon != std::string::npos) throw InputError("--method: '" + name + "' takes no argument");
+    method.kind = name == "uvd" ? SubgoalMethod::Kind::kUvd : SubgoalMethod::Kind::kFinal;
+  } else if (name == "equal" || name == "near") {
+    method.kind = name == "equal" ? SubgoalMethod::Kind::kEqual : SubgoalMethod::Kind::kNear;
+    method.count = parse_count(rest, name == "equal" ? "N" : "K");
+  } else if (name == "random") {
+    method.kind = SubgoalMethod::Kind::kRandom;
+    const auto second = rest.find(':');
+    method.count = parse_count(rest.substr(0, second), "N");
+    if (second != std::string::npos) method.seed = parse_number(rest.substr(second + 1), "SEED");
+  } else {
+    throw InputError("--method: unknown method '" + text +
+                     "'; expected uvd, final, equal:N, near:K or random:N[:SEED]");
+  }
+  return method;
+}
+
+nlohmann::json decomposition_json(const std::vector<int>& subgoals, int num_frames, int dim,
+                                  const DecomposeParams& params, const SubgoalMethod& method) {
+  nlohmann::json json;
+  json["subgoals"] = subgoals;
+  json["budgets"] = budgets(subgoals);
+  json["num_frames"] = num_frames;
+  json["dim"] = dim;
+  json["params"] = {{"method", method.text},
+                    {"min_interval", params.min_interval},
+                    {"gamma", params.gamma},
+                    {"window", params.window ? nlohmann::json(*params.window) : nlohmann::json()},
+                    {"normalize", params.normalize}};
+  if (method.kind == SubgoalMethod::Kind::kRandom) json["params"]["seed"] = method.seed;
+  return json;
+}
+
+}  // namespace uvd::cli

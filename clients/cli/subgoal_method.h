@@ -1,0 +1,46 @@
+#pragma once
+/// @file The `--method` choice shared by the CLI commands: UVD or one of the baselines.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "daemon/core/baselines.h"
+#include "daemon/core/decompose.h"
+
+namespace uvd::cli {
+
+/// A parsed `--method` value.
+struct SubgoalMethod {
+  /// Which selection.
+  enum class Kind { kUvd, kFinal, kEqual, kNear, kRandom } kind = Kind::kUvd;
+  int count = 0;           ///< N for equal/random, K for near.
+  std::uint64_t seed = 0;  ///< Seed for random.
+  std::string text;        ///< The original spelling, echoed in JSON.
+};
+
+/// Parses `uvd | final | equal:N | near:K | random:N[:SEED]`; throws InputError naming --method.
+SubgoalMethod parse_subgoal_method(const std::string& text);
+
+/// Applies the method to L x D embeddings.
+template <typename Matrix>
+std::vector<int> select_subgoals(const SubgoalMethod& method, const Matrix& embeddings,
+                                 const DecomposeParams& params) {
+  const int frames = static_cast<int>(embeddings.rows());
+  switch (method.kind) {
+    case SubgoalMethod::Kind::kFinal: return final_goal_subgoals(frames);
+    case SubgoalMethod::Kind::kEqual: return equally_spaced_subgoals(frames, method.count);
+    case SubgoalMethod::Kind::kNear: return near_future_subgoals(frames, method.count);
+    case SubgoalMethod::Kind::kRandom: return random_subgoals(frames, method.count, method.seed);
+    case SubgoalMethod::Kind::kUvd: break;
+  }
+  return decompose(embeddings, params);
+}
+
+/// The JSON keys every decomposition result carries: subgoals, budgets, num_frames, dim, params.
+nlohmann::json decomposition_json(const std::vector<int>& subgoals, int num_frames, int dim,
+                                  const DecomposeParams& params, const SubgoalMethod& method);
+
+}  // namespace uvd::cli

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs every Debian package uvd needs to build, test and run. Idempotent.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake pkg-config git
+  # libraries
+  libeigen3-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libopencv-dev ffmpeg
+  liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
+  libmujoco-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
+  # tests and tools: network namespaces, lcm-spy, headless X
+  iproute2 util-linux default-jdk-headless libjchart2d-java xvfb
+  # encoder export and parity tests (Python only here, never in the serving path)
+  python3 python3-numpy python3-torch python3-torchvision python3-onnx
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""
+  [[ $(id -u) -eq 0 ]] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "deploy: all ${#packages[@]} packages present"
