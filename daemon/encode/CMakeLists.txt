@@ -7,10 +7,15 @@ add_library(uvd_encode
   decode.cpp
   encoder.cpp
   encoder_factory.cpp
+  frame_source.cpp
   hash.cpp
+  onnx_encoder.cpp
   pixel_encoder.cpp
+  preset.cpp
+  resize.cpp
+  sidecar.cpp
 )
 target_include_directories(uvd_encode PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_encode
   PUBLIC ${OpenCV_LIBS} Eigen3::Eigen
-  PRIVATE OpenSSL::Crypto fmt::fmt Threads::Threads)
+  PRIVATE OpenSSL::Crypto fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)

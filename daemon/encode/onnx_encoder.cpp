@@ -1,0 +1,86 @@
+/// @file The OpenCV dnn encoder.
+
+#include "daemon/encode/onnx_encoder.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "daemon/encode/hash.h"
+
+namespace uvd::encode {
+namespace {
+
+// The preprocessing numbers only (not the name or the prose), so equal recipes hash equal.
+std::string preset_identity(const Preset& preset) {
+  nlohmann::json json = preset_to_json(preset);
+  json.erase("name");
+  json.erase("source");
+  return json.dump();
+}
+
+}  // namespace
+
+OnnxEncoder::OnnxEncoder(const std::string& model_path, const EncoderOptions& options)
+    : Encoder(options.batch_size), name_("onnx:" + model_path) {
+  if (!std::filesystem::is_regular_file(model_path))
+    throw std::invalid_argument(fmt::format("encoder {}: model file not found", name_));
+  sidecar_ = read_sidecar(sidecar_path(model_path));
+  fingerprint_ = fingerprint_of(
+      {"onnx", sha256_file_hex(model_path), preset_identity(sidecar_.preset), sidecar_.output});
+  if (options.threads > 0) cv::setNumThreads(options.threads);
+  try {
+    net_ = cv::dnn::readNetFromONNX(model_path);
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(
+        fmt::format("encoder {}: OpenCV dnn cannot import the model: {}", name_, e.err));
+  }
+  if (net_.empty())
+    throw std::invalid_argument(fmt::format("encoder {}: OpenCV dnn loaded an empty net", name_));
+  net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  // Dry run: the output must exist and have the declared dimension.
+  const cv::Mat probe(cv::Size(sidecar_.input_size, sidecar_.input_size), CV_8UC3,
+                      cv::Scalar(127, 127, 127));
+  Embeddings out;
+  try {
+    out = embed_locked({preprocess(probe)});
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(fmt::format("encoder {}: forward pass failed: {}", name_, e.err));
+  }
+  if (!out.allFinite())
+    throw std::invalid_argument(
+        fmt::format("encoder {}: forward pass gave non-finite values", name_));
+}
+
+cv::Mat OnnxEncoder::preprocess(const cv::Mat& rgb) const {
+  return encode::preprocess(rgb, sidecar_.preset);
+}
+
+Embeddings OnnxEncoder::embed_locked(const std::vector<cv::Mat>& inputs) {
+  const int s = sidecar_.input_size;
+  const int n = static_cast<int>(inputs.size());
+  const int dims[] = {n, 3, s, s};
+  cv::Mat blob(4, dims, CV_32F);
+  const std::size_t per_image = 3u * s * s;
+  for (int i = 0; i < n; ++i) {
+    const cv::Mat& in = inputs[static_cast<std::size_t>(i)];
+    if (in.type() != CV_32F || in.total() != per_image || !in.isContinuous())
+      throw std::invalid_argument(
+          fmt::format("encoder {}: input {} was not made by preprocess()", name_, i));
+    std::copy(in.ptr<float>(), in.ptr<float>() + per_image, blob.ptr<float>(i));
+  }
+  net_.setInput(blob, sidecar_.input);
+  const cv::Mat out = net_.forward(sidecar_.output);
+  if (out.total() != static_cast<std::size_t>(n) * sidecar_.dim)
+    throw std::invalid_argument(
+        fmt::format("encoder {}: output '{}' has {} values per image, the sidecar says dim {}",
+                    name_, sidecar_.output, out.total() / std::max(n, 1), sidecar_.dim));
+  Embeddings result(n, sidecar_.dim);
+  std::copy(out.ptr<float>(), out.ptr<float>() + result.size(), result.data());
+  return result;
+}
+
+}  // namespace uvd::encode

@@ -1,0 +1,36 @@
+#pragma once
+/// @file An ONNX image encoder run by OpenCV dnn, configured by its JSON sidecar.
+
+#include <opencv2/dnn.hpp>
+
+#include "daemon/encode/encoder.h"
+#include "daemon/encode/sidecar.h"
+
+namespace uvd::encode {
+
+/// ONNX encoder: preprocessing from the sidecar's preset, inference with OpenCV dnn (CPU).
+class OnnxEncoder : public Encoder {
+ public:
+  /// Loads `model_path` and its sidecar, then runs one forward pass to check that the output
+  /// exists and has the declared dimension. `options.threads` > 0 sets OpenCV's (process-wide)
+  /// thread count. Throws std::invalid_argument naming the file and the reason.
+  OnnxEncoder(const std::string& model_path, const EncoderOptions& options);
+
+  const std::string& name() const override { return name_; }
+  int dim() const override { return sidecar_.dim; }
+  const std::string& fingerprint() const override { return fingerprint_; }
+  cv::Mat preprocess(const cv::Mat& rgb) const override;
+
+  /// The sidecar the encoder was configured with.
+  const Sidecar& sidecar() const { return sidecar_; }
+
+ private:
+  Embeddings embed_locked(const std::vector<cv::Mat>& inputs) override;
+
+  std::string name_;
+  Sidecar sidecar_;
+  std::string fingerprint_;
+  cv::dnn::Net net_;
+};
+
+}  // namespace uvd::encode
