@@ -1,0 +1,105 @@
+#pragma once
+/// @file A small message bus with typed publish/subscribe; hides the transport (LCM).
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace uvd::bus {
+
+/// Where and when a message arrived.
+struct Received {
+  std::string channel;      ///< Channel it arrived on.
+  std::int64_t recv_utime;  ///< Receive time, microseconds since the epoch (system clock).
+  std::int64_t recv_ns;     ///< Receive time on the steady clock, nanoseconds (for latencies).
+};
+
+/// Reports a message that could not be decoded or a handler that threw. Never throws itself.
+using FaultHandler = std::function<void(const Received& where, const std::string& what)>;
+
+/// Typed publish/subscribe over some transport. Handlers run inside handle(), on the caller's
+/// thread; publish() may be called from any thread. An exception thrown by a handler and an
+/// undecodable message are caught and reported to the fault handler, never propagated.
+class Bus {
+ public:
+  virtual ~Bus() = default;
+
+  /// Encodes `message` (an lcm-gen type) and sends it on `channel`.
+  template <typename Message>
+  void publish(const std::string& channel, const Message& message) {
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(message.getEncodedSize()));
+    message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    publish_bytes(channel, bytes.data(), bytes.size());
+  }
+
+  /// Calls `handler` with every `Message` arriving on `channel` (exact name). At most
+  /// `queue_capacity` messages wait for handle(); the transport drops newer ones beyond that.
+  template <typename Message>
+  void subscribe(const std::string& channel,
+                 std::function<void(const Message&, const Received&)> handler,
+                 int queue_capacity = 30) {
+    subscribe_bytes(
+        channel,
+        [this, handler = std::move(handler)](const std::uint8_t* data, std::size_t size,
+                                             const Received& where) {
+          Message message;
+          if (message.decode(data, 0, static_cast<int>(size)) < 0) {
+            report_fault(where, "cannot decode a " + std::string(Message::getTypeName()) +
+                                    " (wrong type or fingerprint, or truncated)");
+            return;
+          }
+          handler(message, where);
+        },
+        queue_capacity);
+  }
+
+  /// Member-function form of subscribe().
+  template <typename Message, typename Object>
+  void subscribe(const std::string& channel,
+                 void (Object::*method)(const Message&, const Received&), Object* object,
+                 int queue_capacity = 30) {
+    subscribe<Message>(
+        channel, [object, method](const Message& m, const Received& r) { (object->*method)(m, r); },
+        queue_capacity);
+  }
+
+  /// Dispatches waiting messages to handlers, waiting up to `timeout_ms` for the first one.
+  /// Returns the number of messages handled (0 on timeout); throws std::runtime_error if the
+  /// transport failed.
+  virtual int handle(int timeout_ms) = 0;
+
+  /// Replaces the fault handler (the default logs through spdlog).
+  void set_fault_handler(FaultHandler handler) { fault_handler_ = std::move(handler); }
+
+ protected:
+  /// Raw handler for one channel; runs inside handle().
+  using BytesHandler =
+      std::function<void(const std::uint8_t* data, std::size_t size, const Received& where)>;
+
+  /// Sends bytes on a channel; thread-safe.
+  virtual void publish_bytes(const std::string& channel, const std::uint8_t* data,
+                             std::size_t size) = 0;
+  /// Registers a raw handler.
+  virtual void subscribe_bytes(const std::string& channel, BytesHandler handler,
+                               int queue_capacity) = 0;
+  /// Runs `handler`, turning any exception into a fault report.
+  void dispatch(const BytesHandler& handler, const std::uint8_t* data, std::size_t size,
+                const Received& where) noexcept;
+  /// Forwards to the fault handler, swallowing anything it throws.
+  void report_fault(const Received& where, const std::string& what) noexcept;
+
+ private:
+  FaultHandler fault_handler_;
+};
+
+/// A bus over LCM. `url` as for lcm_create, e.g. "udpm://239.255.76.67:7667?ttl=0" or
+/// "memq://" (in-process, for tests). Throws std::runtime_error if LCM cannot start.
+std::unique_ptr<Bus> make_lcm_bus(const std::string& url);
+
+/// Current time in microseconds since the epoch (the utime of every message).
+std::int64_t now_utime();
+
+}  // namespace uvd::bus

@@ -1,0 +1,22 @@
+# uvdd: the daemon. uvdd_lib holds everything but main() so tests can run it in-process.
+add_library(uvdd_lib
+  config.cpp
+  daemon.cpp
+  demo_recorder.cpp
+  ids.cpp
+  latency_stats.cpp
+  live_follower.cpp
+  logging.cpp
+  outputs.cpp
+  stop_signal.cpp
+  stream_processor.cpp
+  task_store.cpp
+  work_queue.cpp
+)
+target_include_directories(uvdd_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uvdd_lib
+  PUBLIC uvd_core uvd_encode uvd_bus uvd_image_data uvd_lcm_types CLI11::CLI11 spdlog::spdlog
+         fmt::fmt Threads::Threads)
+
+add_executable(uvdd main.cpp)
+target_link_libraries(uvdd PRIVATE uvdd_lib)

@@ -1,0 +1,92 @@
+#pragma once
+/// @file uvdd's configuration: one table (name, default, bounds, doc) drives the config file,
+/// the command-line flags, --help, validation and --print-config.
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace uvd::uvdd {
+
+/// The effective configuration of the daemon. Defaults, bounds and docs live in option_table().
+struct Config {
+  std::string lcm_url;                ///< LCM provider URL.
+  std::string prefix;                 ///< Prefix of every channel name.
+  std::string data_dir;               ///< Task library root.
+  std::string encoder;                ///< Encoder spec: pixel | onnx:PATH.
+  int encoder_threads = 0;            ///< Inference threads of the encoder (0 = one per core).
+  int workers = 0;                    ///< Decode+encode worker threads.
+  int live_queue = 0;                 ///< Live frames waiting per stream (newest wins beyond).
+  int demo_queue = 0;                 ///< Demo frames waiting per stream (overflow is reported).
+  int max_streams = 0;                ///< Streams tracked at once.
+  std::int64_t max_pixels = 0;        ///< Largest accepted image, width * height.
+  double provisional_interval = 0;    ///< Seconds between provisional subgoal lists (0 = off).
+  int thumbnail_size = 0;             ///< Longer side of subgoal thumbnails, pixels.
+  int min_interval = 0;               ///< Decomposition: minimal frames between subgoals (m).
+  double gamma = 0;                   ///< Decomposition: RBF bandwidth, 1/frame^2.
+  int window = 0;                     ///< Decomposition: look-back window W (0 = none).
+  bool normalize = false;             ///< Decomposition: normalise each distance curve.
+  std::string goal_mode;              ///< Default goal mode: budgeted | distance | nearest.
+  std::string reward_mode;            ///< Default reward: uvd | final-goal.
+  double epsilon = 0;                 ///< Relay/reward: reached-threshold on dn.
+  int delta = 0;                      ///< Relay: budget tolerance, steps.
+  double alpha = 0;                   ///< Reward: progress weight.
+  double beta = 0;                    ///< Reward: subgoal bonus.
+  double gamma_r = 0;                 ///< Reward: final-goal bonus.
+  std::vector<std::string> bot_core;  ///< bot_core.image_t channels, CHANNEL=STREAM each.
+  std::string log_level;              ///< spdlog level.
+};
+
+/// One configuration option: declared once, used everywhere.
+struct OptionSpec {
+  std::string name;    ///< Flag (--name) and config-file key.
+  std::string doc;     ///< One-line description, with default and bounds appended in --help.
+  std::string bounds;  ///< Human-readable bounds, e.g. "[1, 64]" or "budgeted|distance".
+  std::function<void(Config&)> set_default;                ///< Applies the default.
+  std::function<void(CLI::App&, Config&)> add_to;          ///< Declares the flag with checks.
+  std::function<std::string(const Config&)> format_value;  ///< TOML value of the option.
+};
+
+/// Every option of uvdd, in --help order.
+const std::vector<OptionSpec>& option_table();
+
+/// A Config with every option at its default.
+Config default_config();
+
+/// Declares every option of the table on `app` (plus --config FILE), bound to `config`.
+void add_options(CLI::App& app, Config& config);
+
+/// Checks what per-option bounds cannot: throws std::invalid_argument naming the option.
+void validate(const Config& config);
+
+/// The effective configuration as a TOML file that --config reads back, with docs.
+std::string format_config(const Config& config);
+
+/// What parse_command_line() decided.
+struct ParseOutcome {
+  std::optional<Config> config;  ///< Set when the daemon should run.
+  int exit_code = 0;             ///< Exit code otherwise (0 for --help/--print-config, 2 bad).
+};
+
+/// Parses flags and the optional config file (flags win); handles --help and --print-config
+/// (written to `out`) and reports bad options on `err`.
+ParseOutcome parse_command_line(int argc, const char* const* argv, std::ostream& out,
+                                std::ostream& err);
+
+/// A parsed "CHANNEL=STREAM" mapping of --bot-core.
+struct BotCoreMapping {
+  std::string channel;  ///< LCM channel carrying bot_core.image_t.
+  std::string stream;   ///< Stream id its frames get.
+};
+
+/// Parses one --bot-core entry; throws std::invalid_argument naming the reason.
+BotCoreMapping parse_bot_core_mapping(const std::string& text);
+
+}  // namespace uvd::uvdd

@@ -1,0 +1,292 @@
+/// @file Daemon: intake on the bus thread, workers, heartbeat.
+
+#include "daemon/uvdd/daemon.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "daemon/bus/image_data.h"
+#include "daemon/uvdd/ids.h"
+
+namespace uvd::uvdd {
+namespace {
+
+// Messages LCM may hold for the bus thread before it drops newer ones.
+constexpr int kFrameChannelQueue = 10000;
+constexpr int kControlChannelQueue = 1000;
+constexpr int kBotCoreChannelQueue = 100;
+
+std::int8_t goal_mode_of(const std::string& name) {
+  if (name == "budgeted") return uvd::control_t::GOAL_MODE_BUDGETED;
+  if (name == "distance") return uvd::control_t::GOAL_MODE_DISTANCE;
+  if (name == "nearest") return uvd::control_t::GOAL_MODE_NEAREST;
+  throw std::invalid_argument("goal-mode: '" + name + "' is not budgeted|distance|nearest");
+}
+
+std::int8_t reward_mode_of(const std::string& name) {
+  if (name == "uvd") return uvd::control_t::REWARD_MODE_UVD;
+  if (name == "final-goal") return uvd::control_t::REWARD_MODE_FINAL_GOAL;
+  throw std::invalid_argument("reward-mode: '" + name + "' is not uvd|final-goal");
+}
+
+Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tasks,
+                       Outputs& outputs, ActiveDemos& demos) {
+  encode::DecodeLimits limits;
+  limits.max_pixels = c.max_pixels;
+  DecomposeParams decompose;
+  decompose.min_interval = c.min_interval;
+  decompose.gamma = c.gamma;
+  if (c.window > 0) decompose.window = c.window;
+  decompose.normalize = c.normalize;
+  validate(decompose);
+  RelayParams relay;
+  relay.epsilon = c.epsilon;
+  relay.delta = c.delta;
+  RewardParams reward;
+  reward.alpha = c.alpha;
+  reward.beta = c.beta;
+  reward.gamma = c.gamma_r;
+  reward.epsilon = c.epsilon;
+  return Services{encoder,
+                  limits,
+                  tasks,
+                  outputs,
+                  demos,
+                  decompose,
+                  relay,
+                  reward,
+                  goal_mode_of(c.goal_mode),
+                  reward_mode_of(c.reward_mode),
+                  c.provisional_interval,
+                  c.thumbnail_size};
+}
+
+}  // namespace
+
+Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, TaskStore& tasks)
+    : config_(config),
+      bus_(bus),
+      encoder_(encoder),
+      tasks_(tasks),
+      outputs_(bus, Channels(config.prefix)),
+      services_(make_services(config_, encoder, tasks, outputs_, demos_)),
+      queue_(config.live_queue, config.demo_queue),
+      started_(std::chrono::steady_clock::now()),
+      last_status_(started_) {
+  const Channels& ch = outputs_.channels();
+  bus_.set_fault_handler(
+      [this](const bus::Received& w, const std::string& what) { on_fault(w, what); });
+  bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue);
+  bus_.subscribe(ch.control, &Daemon::on_control, this, kControlChannelQueue);
+  for (const auto& entry : config_.bot_core) {
+    const BotCoreMapping mapping = parse_bot_core_mapping(entry);
+    bus_.subscribe<bot_core::image_t>(
+        mapping.channel,
+        [this, stream = mapping.stream](const bot_core::image_t& image, const bus::Received& w) {
+          on_bot_core(stream, image, w);
+        },
+        kBotCoreChannelQueue);
+    spdlog::info("serving bot_core.image_t on {} as stream '{}'", mapping.channel, mapping.stream);
+  }
+  for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
+  spdlog::info("uvdd: encoder {} (fingerprint {}, dim {}), {} workers, {} tasks, channels {}*",
+               encoder_.name(), encoder_.fingerprint(), encoder_.dim(), config_.workers,
+               tasks_.size(), config_.prefix);
+  publish_tasks();
+}
+
+Daemon::~Daemon() { shutdown(); }
+
+void Daemon::worker_loop() {
+  Lane* lane = nullptr;
+  Job job;
+  while (queue_.take(lane, job)) {
+    lane->processor->run(job);
+    queue_.finished(*lane);
+  }
+}
+
+void Daemon::on_fault(const bus::Received& where, const std::string& what) {
+  outputs_.error({"", "", -1, where.channel}, "malformed_message", what);
+}
+
+StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorContext& where) {
+  if (auto problem = stream_id_problem(stream)) {
+    outputs_.error(where, "bad_stream", "stream: " + *problem);
+    return nullptr;
+  }
+  auto it = streams_.find(stream);
+  if (it != streams_.end()) return it->second.get();
+  if (static_cast<int>(streams_.size()) >= config_.max_streams) {
+    outputs_.error(
+        where, "too_many_streams",
+        fmt::format("stream: '{}' would exceed max-streams = {}", stream, config_.max_streams));
+    return nullptr;
+  }
+  auto processor = std::make_unique<StreamProcessor>(stream, services_);
+  StreamProcessor* raw = processor.get();
+  streams_.emplace(stream, std::move(processor));
+  spdlog::info("new stream '{}'", stream);
+  return raw;
+}
+
+void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
+  const ErrorContext context{frame.stream, frame.episode, frame.frame_index, where.channel};
+  StreamProcessor* processor = processor_for(frame.stream, context);
+  if (processor == nullptr) return;
+  processor->count_received();
+  if (frame.role != uvd::frame_t::ROLE_DEMO && frame.role != uvd::frame_t::ROLE_LIVE &&
+      frame.role != uvd::frame_t::ROLE_EMBED_ONLY) {
+    processor->count_rejected();
+    outputs_.error(context, "bad_field",
+                   fmt::format("role: unknown value {}; expected 1 (demo), 2 (live) or 3 "
+                               "(embed-only)",
+                               int{frame.role}));
+    return;
+  }
+  if (frame.frame_index < 0) {
+    processor->count_rejected();
+    outputs_.error(context, "bad_field",
+                   fmt::format("frame_index: {} is negative", frame.frame_index));
+    return;
+  }
+  enqueue_frame(*processor, frame, where);
+}
+
+void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& image,
+                         const bus::Received& where) {
+  StreamProcessor* processor = processor_for(stream, {stream, "", -1, where.channel});
+  if (processor == nullptr) return;
+  processor->count_received();
+  uvd::frame_t frame;
+  frame.utime = image.utime;
+  frame.stream = stream;
+  frame.frame_index = processor->next_auto_index();
+  frame.role = uvd::frame_t::ROLE_LIVE;
+  try {
+    frame.image = bus::from_bot_core(image);
+  } catch (const std::exception& e) {
+    processor->count_rejected();
+    outputs_.error({stream, "", frame.frame_index, where.channel}, "decode_failed", e.what());
+    return;
+  }
+  enqueue_frame(*processor, std::move(frame), where);
+}
+
+void Daemon::enqueue_frame(StreamProcessor& processor, uvd::frame_t frame,
+                           const bus::Received& where) {
+  const std::string episode = frame.episode;
+  const int index = frame.frame_index;
+  const bool demo = frame.role == uvd::frame_t::ROLE_DEMO;
+  switch (queue_.push(processor.lane(), FrameJob{std::move(frame), where.channel, where.recv_ns})) {
+    case PushResult::kQueued:
+      break;
+    case PushResult::kQueuedDroppedOldest:
+      processor.count_dropped_live();
+      break;
+    case PushResult::kRejectedFull:
+      processor.count_dropped_demo(episode, index);
+      outputs_.error({processor.stream(), episode, index, where.channel}, "demo_overflow",
+                     fmt::format("frame dropped: the demo queue of stream '{}' is full ({} frames "
+                                 "waiting); it is reported missing in the subgoal list",
+                                 processor.stream(), config_.demo_queue));
+      break;
+    case PushResult::kRejectedStopping:
+      processor.count_rejected();
+      outputs_.error({processor.stream(), episode, index, where.channel}, "shutting_down",
+                     "frame refused: uvdd is shutting down");
+      if (demo) processor.count_dropped_demo(episode, index);
+      break;
+  }
+}
+
+void Daemon::on_control(const uvd::control_t& control, const bus::Received& where) {
+  const ErrorContext context{control.stream, control.episode, -1, where.channel};
+  switch (control.command) {
+    case uvd::control_t::COMMAND_LIST_TASKS:
+      publish_tasks();
+      return;
+    case uvd::control_t::COMMAND_DELETE_TASK: {
+      if (auto problem = task_id_problem(control.task_id)) {
+        outputs_.error(context, "bad_task_id", "task_id: " + *problem);
+        return;
+      }
+      try {
+        if (!tasks_.remove(control.task_id)) {
+          outputs_.error(context, "unknown_task",
+                         fmt::format("task_id: no task '{}' in the library", control.task_id));
+          return;
+        }
+      } catch (const StorageError& e) {
+        outputs_.error(context, "storage_failed", e.what());
+        return;
+      }
+      spdlog::info("task '{}' deleted", control.task_id);
+      publish_tasks();
+      return;
+    }
+    case uvd::control_t::COMMAND_BEGIN_DEMO:
+    case uvd::control_t::COMMAND_END_DEMO:
+    case uvd::control_t::COMMAND_SET_TASK:
+    case uvd::control_t::COMMAND_RESET:
+      break;
+    default:
+      outputs_.error(context, "bad_command",
+                     fmt::format("command: unknown value {}", int{control.command}));
+      return;
+  }
+  StreamProcessor* processor = processor_for(control.stream, context);
+  if (processor == nullptr) return;
+  if (queue_.push(processor->lane(), ControlJob{control, where.channel}) != PushResult::kQueued)
+    outputs_.error(context, "shutting_down", "command refused: uvdd is shutting down");
+}
+
+void Daemon::publish_tasks() {
+  uvd::task_list_t list;
+  list.utime = bus::now_utime();
+  list.tasks = tasks_.list();
+  list.num_tasks = static_cast<int>(list.tasks.size());
+  outputs_.tasks(list);
+}
+
+void Daemon::publish_status() {
+  const auto now = std::chrono::steady_clock::now();
+  const double period = std::chrono::duration<double>(now - last_status_).count();
+  last_status_ = now;
+  uvd::status_t status;
+  status.utime = bus::now_utime();
+  status.uptime_s = std::chrono::duration<double>(now - started_).count();
+  status.encoder = encoder_.fingerprint();
+  status.dim = encoder_.dim();
+  status.workers = config_.workers;
+  status.num_tasks = tasks_.size();
+  status.errors = outputs_.errors();
+  for (auto& [id, processor] : streams_)
+    status.streams.push_back(processor->status(queue_.depth(processor->lane()), period));
+  status.num_streams = static_cast<int>(status.streams.size());
+  outputs_.status(status);
+}
+
+void Daemon::poll(int timeout_ms) {
+  bus_.handle(timeout_ms);
+  if (std::chrono::steady_clock::now() - last_status_ >= std::chrono::seconds(1)) publish_status();
+}
+
+void Daemon::run(const std::function<bool()>& stop) {
+  while (!stop()) poll(100);
+  spdlog::info("uvdd: stopping, finishing queued work");
+  shutdown();
+}
+
+void Daemon::shutdown() {
+  if (shut_down_) return;
+  shut_down_ = true;
+  queue_.stop();
+  for (auto& worker : workers_) worker.join();
+  workers_.clear();
+  for (auto& [id, processor] : streams_) processor->abandon_demo("uvdd stopped before END_DEMO");
+  publish_status();
+  spdlog::info("uvdd: stopped");
+}
+
+}  // namespace uvd::uvdd

@@ -1,0 +1,72 @@
+#pragma once
+/// @file uvdd: takes frames and commands off the bus, runs streams on a worker pool, publishes
+/// results and a 1 Hz heartbeat.
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bot_core/image_t.hpp"
+#include "daemon/bus/bus.h"
+#include "daemon/encode/encoder.h"
+#include "daemon/uvdd/config.h"
+#include "daemon/uvdd/outputs.h"
+#include "daemon/uvdd/stream_processor.h"
+#include "daemon/uvdd/task_store.h"
+#include "daemon/uvdd/work_queue.h"
+#include "uvd/control_t.hpp"
+#include "uvd/frame_t.hpp"
+
+namespace uvd::uvdd {
+
+/// The daemon. Construct, then run() until the stop predicate is true.
+class Daemon {
+ public:
+  /// Subscribes on `bus` and starts the workers. Throws std::invalid_argument for a bad config.
+  Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, TaskStore& tasks);
+  /// Stops the workers (after draining) if run() did not.
+  ~Daemon();
+
+  /// Dispatches bus messages and publishes the heartbeat until `stop()` returns true; then
+  /// finishes every queued job, publishes a last heartbeat and returns.
+  void run(const std::function<bool()>& stop);
+  /// Dispatches bus messages for up to `timeout_ms` and publishes the heartbeat when due
+  /// (for tests that drive the daemon step by step).
+  void poll(int timeout_ms);
+  /// Finishes queued work and joins the workers (idempotent).
+  void shutdown();
+  /// Publishes the heartbeat now.
+  void publish_status();
+
+ private:
+  void on_frame(const uvd::frame_t& frame, const bus::Received& where);
+  void on_control(const uvd::control_t& control, const bus::Received& where);
+  void on_bot_core(const std::string& stream, const bot_core::image_t& image,
+                   const bus::Received& where);
+  void on_fault(const bus::Received& where, const std::string& what);
+  void enqueue_frame(StreamProcessor& processor, uvd::frame_t frame, const bus::Received& where);
+  StreamProcessor* processor_for(const std::string& stream, const ErrorContext& where);
+  void publish_tasks();
+  void worker_loop();
+
+  Config config_;
+  bus::Bus& bus_;
+  encode::Encoder& encoder_;
+  TaskStore& tasks_;
+  Outputs outputs_;
+  ActiveDemos demos_;
+  Services services_;
+  WorkQueue queue_;
+  std::map<std::string, std::unique_ptr<StreamProcessor>> streams_;  // LCM thread only
+  std::vector<std::thread> workers_;
+  std::chrono::steady_clock::time_point started_;
+  std::chrono::steady_clock::time_point last_status_;
+  bool shut_down_ = false;
+};
+
+}  // namespace uvd::uvdd

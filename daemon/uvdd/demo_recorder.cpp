@@ -1,0 +1,120 @@
+/// @file DemoRecorder.
+
+#include "daemon/uvdd/demo_recorder.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <stdexcept>
+
+#include "daemon/bus/bus.h"
+
+namespace uvd::uvdd {
+
+DemoRecorder::DemoRecorder(std::string episode, std::string encoder, int dim,
+                           DecomposeParams params)
+    : episode_(std::move(episode)), encoder_(std::move(encoder)), dim_(dim), params_(params) {}
+
+std::optional<FrameGap> DemoRecorder::add(int frame_index, const float* embedding,
+                                          uvd::image_data_t thumbnail) {
+  if (!frame_indices_.empty() && frame_index <= frame_indices_.back())
+    throw std::invalid_argument(
+        fmt::format("frame_index: {} is not after the previous frame {} of the demo", frame_index,
+                    frame_indices_.back()));
+  if (missing_.count(frame_index) != 0)
+    throw std::invalid_argument(
+        fmt::format("frame_index: {} was already reported missing", frame_index));
+  std::optional<FrameGap> gap;
+  for (int i = next_index_; i < frame_index; ++i) {
+    if (!missing_.insert(i).second) continue;  // already known (dropped or rejected)
+    if (!gap) gap = FrameGap{i, i};
+    gap->last = i;
+  }
+  next_index_ = frame_index + 1;
+  embeddings_.insert(embeddings_.end(), embedding, embedding + dim_);
+  frame_indices_.push_back(frame_index);
+  thumbnails_.push_back(std::move(thumbnail));
+  return gap;
+}
+
+void DemoRecorder::mark_missing(int frame_index, bool dropped) {
+  if (frame_index < 0) return;
+  if (missing_.insert(frame_index).second && dropped) ++dropped_;
+}
+
+std::optional<FrameGap> DemoRecorder::close(int num_frames) {
+  int last_known = next_index_ - 1;
+  if (!missing_.empty()) last_known = std::max(last_known, *missing_.rbegin());
+  std::optional<FrameGap> gap;
+  for (int i = last_known + 1; i < num_frames; ++i) {
+    missing_.insert(i);
+    if (!gap) gap = FrameGap{i, i};
+    gap->last = i;
+  }
+  return gap;
+}
+
+uvd::subgoals_t DemoRecorder::subgoals(bool final) const {
+  if (frame_indices_.empty()) throw std::invalid_argument("demo: no frame was embedded");
+  const Eigen::Map<const Embeddings> matrix(embeddings_.data(), num_frames(), dim_);
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<int> rows = decompose(matrix, params_);
+  const std::vector<int> row_budgets = budgets(rows);
+  const double elapsed_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  uvd::subgoals_t out;
+  out.utime = bus::now_utime();
+  out.episode = episode_;
+  out.is_final = final;
+  out.stored = false;
+  out.encoder = encoder_;
+  out.num_frames = num_frames();
+  out.dim = dim_;
+  out.min_interval = params_.min_interval;
+  out.gamma = params_.gamma;
+  out.window = params_.window.value_or(0);
+  out.normalize = params_.normalize;
+  out.num_subgoals = static_cast<int>(rows.size());
+  out.subgoals = rows;
+  out.budgets = row_budgets;
+  for (const int row : rows) {
+    out.subgoal_frames.push_back(frame_indices_[row]);
+    out.embeddings.emplace_back(embeddings_.begin() + static_cast<std::ptrdiff_t>(row) * dim_,
+                                embeddings_.begin() + static_cast<std::ptrdiff_t>(row + 1) * dim_);
+    out.thumbnails.push_back(thumbnails_[row]);
+  }
+  out.missing_frames.assign(missing_.begin(), missing_.end());
+  out.num_missing = static_cast<int>(out.missing_frames.size());
+  out.num_dropped = dropped_;
+  out.decompose_ms = elapsed_ms;
+  return out;
+}
+
+uvd::task_t DemoRecorder::task(const uvd::subgoals_t& s, std::int64_t created_utime) const {
+  uvd::task_t t;
+  t.created_utime = created_utime;
+  t.id = episode_;
+  t.encoder = encoder_;
+  t.min_interval = s.min_interval;
+  t.gamma = s.gamma;
+  t.window = s.window;
+  t.normalize = s.normalize;
+  t.num_frames = num_frames();
+  t.dim = dim_;
+  t.embeddings.reserve(frame_indices_.size());
+  for (int r = 0; r < num_frames(); ++r)
+    t.embeddings.emplace_back(embeddings_.begin() + static_cast<std::ptrdiff_t>(r) * dim_,
+                              embeddings_.begin() + static_cast<std::ptrdiff_t>(r + 1) * dim_);
+  t.frame_indices = frame_indices_;
+  t.labels = relabel(s.subgoals, num_frames());
+  t.num_subgoals = s.num_subgoals;
+  t.subgoals = s.subgoals;
+  t.budgets = s.budgets;
+  t.thumbnails = s.thumbnails;
+  t.num_missing = s.num_missing;
+  t.missing_frames = s.missing_frames;
+  return t;
+}
+
+}  // namespace uvd::uvdd

@@ -1,0 +1,63 @@
+#pragma once
+/// @file One demonstration being recorded: embeddings in frame order, what went missing, and
+/// its decomposition (provisional or final).
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "daemon/core/decompose.h"
+#include "uvd/image_data_t.hpp"
+#include "uvd/subgoals_t.hpp"
+#include "uvd/task_t.hpp"
+
+namespace uvd::uvdd {
+
+/// A run of frame indices that never arrived.
+struct FrameGap {
+  int first = 0;  ///< First missing index.
+  int last = 0;   ///< Last missing index.
+};
+
+/// Accumulates one demo episode of one stream. Not thread-safe (one worker at a time).
+class DemoRecorder {
+ public:
+  /// Records `episode` with the encoder of fingerprint `encoder` and dimension `dim`.
+  DemoRecorder(std::string episode, std::string encoder, int dim, DecomposeParams params);
+
+  /// Adds the embedding of frame `frame_index` with its thumbnail. Returns the frames skipped
+  /// since the previous one that were not already known missing (a gap). Throws
+  /// std::invalid_argument if `frame_index` is not after the previous frame.
+  std::optional<FrameGap> add(int frame_index, const float* embedding, uvd::image_data_t thumbnail);
+  /// Marks a frame that will never be added: dropped on a full queue or rejected.
+  void mark_missing(int frame_index, bool dropped);
+  /// Frames expected up to `num_frames` (the sender's count) that never arrived at the end.
+  std::optional<FrameGap> close(int num_frames);
+
+  /// Decomposes what was recorded; `final` marks the list of a finished demo.
+  /// Throws std::invalid_argument if there are no frames or the decomposition rejects them.
+  uvd::subgoals_t subgoals(bool final) const;
+  /// The task record of the finished demo, from a final subgoal list.
+  uvd::task_t task(const uvd::subgoals_t& final_subgoals, std::int64_t created_utime) const;
+
+  /// The episode id.
+  const std::string& episode() const { return episode_; }
+  /// Frames recorded.
+  int num_frames() const { return static_cast<int>(frame_indices_.size()); }
+
+ private:
+  std::string episode_;
+  std::string encoder_;
+  int dim_;
+  DecomposeParams params_;
+  std::vector<float> embeddings_;  // row-major, num_frames x dim
+  std::vector<int> frame_indices_;
+  std::vector<uvd::image_data_t> thumbnails_;
+  std::set<int> missing_;
+  int dropped_ = 0;
+  int next_index_ = 0;  // every index below is recorded or missing
+};
+
+}  // namespace uvd::uvdd

@@ -1,0 +1,43 @@
+/// @file Outputs.
+
+#include "daemon/uvdd/outputs.h"
+
+#include <spdlog/spdlog.h>
+
+#include "uvd/error_t.hpp"
+
+namespace uvd::uvdd {
+
+Outputs::Outputs(bus::Bus& bus, Channels channels) : bus_(bus), channels_(std::move(channels)) {}
+
+template <typename Message>
+void Outputs::send(const std::string& channel, const Message& message) {
+  try {
+    bus_.publish(channel, message);
+  } catch (const std::exception& e) {
+    spdlog::error("publish on {} failed: {}", channel, e.what());
+  }
+}
+
+void Outputs::error(const ErrorContext& where, const std::string& code, const std::string& text) {
+  uvd::error_t message;
+  message.utime = bus::now_utime();
+  message.stream = where.stream;
+  message.episode = where.episode;
+  message.frame_index = where.frame_index;
+  message.channel = where.channel;
+  message.code = code;
+  message.text = text;
+  ++errors_;
+  spdlog::warn("rejected: stream '{}' episode '{}' frame {}: {}: {}", where.stream, where.episode,
+               where.frame_index, code, text);
+  send(channels_.error, message);
+}
+
+void Outputs::embedding(const uvd::embedding_t& message) { send(channels_.embedding, message); }
+void Outputs::subgoals(const uvd::subgoals_t& message) { send(channels_.subgoals, message); }
+void Outputs::goal(const uvd::goal_t& message) { send(channels_.goal, message); }
+void Outputs::status(const uvd::status_t& message) { send(channels_.status, message); }
+void Outputs::tasks(const uvd::task_list_t& message) { send(channels_.tasks, message); }
+
+}  // namespace uvd::uvdd

@@ -1,0 +1,60 @@
+#pragma once
+/// @file Everything uvdd publishes, on the channels of its prefix.
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "clients/lib/channels.h"
+#include "daemon/bus/bus.h"
+#include "uvd/embedding_t.hpp"
+#include "uvd/goal_t.hpp"
+#include "uvd/status_t.hpp"
+#include "uvd/subgoals_t.hpp"
+#include "uvd/task_list_t.hpp"
+
+namespace uvd::uvdd {
+
+/// Where an error belongs.
+struct ErrorContext {
+  std::string stream;    ///< Stream id (may be empty).
+  std::string episode;   ///< Episode id (may be empty).
+  int frame_index = -1;  ///< Frame index, -1 if not a frame.
+  std::string channel;   ///< Channel the input arrived on.
+};
+
+/// Publishes uvdd's output messages. Publishing never throws: a transport failure is logged.
+/// Thread-safe.
+class Outputs {
+ public:
+  /// Publishes on `bus` with the channel names of `channels`.
+  Outputs(bus::Bus& bus, Channels channels);
+
+  /// One rejected input: logs it and publishes an error_t.
+  void error(const ErrorContext& where, const std::string& code, const std::string& text);
+  /// An embedding.
+  void embedding(const uvd::embedding_t& message);
+  /// A provisional or final subgoal list.
+  void subgoals(const uvd::subgoals_t& message);
+  /// The goal and reward of a live frame.
+  void goal(const uvd::goal_t& message);
+  /// The heartbeat.
+  void status(const uvd::status_t& message);
+  /// The task library.
+  void tasks(const uvd::task_list_t& message);
+
+  /// Error messages published so far.
+  std::int64_t errors() const { return errors_.load(); }
+  /// The channel names.
+  const Channels& channels() const { return channels_; }
+
+ private:
+  template <typename Message>
+  void send(const std::string& channel, const Message& message);
+
+  bus::Bus& bus_;
+  Channels channels_;
+  std::atomic<std::int64_t> errors_{0};
+};
+
+}  // namespace uvd::uvdd

@@ -1,0 +1,407 @@
+/// @file StreamProcessor: the per-stream pipeline.
+
+#include "daemon/uvdd/stream_processor.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <exception>
+
+#include "daemon/bus/image_data.h"
+#include "daemon/uvdd/ids.h"
+#include "uvd/control_t.hpp"
+
+namespace uvd::uvdd {
+namespace {
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string gap_text(const FrameGap& gap) {
+  return gap.first == gap.last ? fmt::format("frame {} never arrived", gap.first)
+                               : fmt::format("frames {}..{} never arrived", gap.first, gap.last);
+}
+
+}  // namespace
+
+bool ActiveDemos::claim(const std::string& episode) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return episodes_.insert(episode).second;
+}
+
+void ActiveDemos::release(const std::string& episode) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  episodes_.erase(episode);
+}
+
+StreamProcessor::StreamProcessor(std::string stream, Services& services)
+    : stream_(std::move(stream)), services_(services) {
+  lane_.processor = this;
+}
+
+void StreamProcessor::error(const ErrorContext& where, const std::string& code,
+                            const std::string& text) {
+  services_.outputs.error(where, code, text);
+}
+
+void StreamProcessor::run(Job& job) noexcept {
+  try {
+    if (auto* frame = std::get_if<FrameJob>(&job)) {
+      run_frame(*frame);
+    } else {
+      run_control(std::get<ControlJob>(job));
+    }
+  } catch (const std::exception& e) {
+    // Every expected failure is reported where it happens; this is the last line of defence.
+    ++rejected_;
+    try {
+      error({stream_, "", -1, ""}, "internal_error", e.what());
+    } catch (...) {
+    }
+  } catch (...) {
+    ++rejected_;
+  }
+}
+
+void StreamProcessor::count_dropped_demo(const std::string& episode, int frame_index) {
+  ++dropped_;
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (demo_ && demo_->episode() == episode) {
+    demo_->mark_missing(frame_index, true);
+  } else {
+    early_drops_[episode].push_back(frame_index);
+  }
+}
+
+void StreamProcessor::run_frame(FrameJob& job) {
+  const uvd::frame_t& frame = job.frame;
+  const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
+  cv::Mat rgb;
+  Embedding embedding;
+  try {
+    rgb = bus::decode(frame.image, services_.limits);
+    embedding = services_.encoder.encode_one(rgb);
+  } catch (const std::exception& e) {
+    ++rejected_;
+    if (frame.role == uvd::frame_t::ROLE_DEMO) {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      if (demo_ && demo_->episode() == frame.episode) demo_->mark_missing(frame.frame_index, false);
+    }
+    error(where, "decode_failed", e.what());
+    return;
+  }
+  ++decoded_;
+
+  uvd::embedding_t out;
+  out.utime = bus::now_utime();
+  out.frame_utime = frame.utime;
+  out.stream = stream_;
+  out.episode = frame.episode;
+  out.frame_index = frame.frame_index;
+  out.encoder = services_.encoder.fingerprint();
+  out.dim = static_cast<int>(embedding.size());
+  out.values.assign(embedding.data(), embedding.data() + embedding.size());
+  services_.outputs.embedding(out);
+
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    role_ = frame.role;
+    episode_ = frame.episode;
+  }
+  if (frame.role == uvd::frame_t::ROLE_DEMO) {
+    on_demo_frame(job, rgb, embedding);
+  } else if (frame.role == uvd::frame_t::ROLE_LIVE) {
+    on_live_frame(job, embedding);
+  }
+  latency_.add(steady_ns() - job.recv_ns);
+}
+
+void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
+                                    const Embedding& embedding) {
+  const uvd::frame_t& frame = job.frame;
+  const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!demo_ || demo_->episode() != frame.episode) {
+    ++rejected_;
+    error(where, "no_demo",
+          demo_ ? fmt::format("episode: '{}' is not the demo being recorded on this stream ('{}')",
+                              frame.episode, demo_->episode())
+                : fmt::format("episode: no demo '{}' was begun on this stream (send BEGIN_DEMO "
+                              "first)",
+                              frame.episode));
+    return;
+  }
+  std::optional<FrameGap> gap;
+  try {
+    gap = demo_->add(frame.frame_index, embedding.data(),
+                     bus::thumbnail(rgb, services_.thumbnail_size));
+  } catch (const std::invalid_argument& e) {
+    ++rejected_;
+    error(where, "demo_out_of_order", e.what());
+    return;
+  }
+  if (gap) error(where, "demo_gap", gap_text(*gap) + " before this frame; recorded as missing");
+  const std::int64_t now = steady_ns();
+  if (services_.provisional_interval_s > 0 &&
+      now - last_provisional_ns_ >=
+          static_cast<std::int64_t>(services_.provisional_interval_s * 1e9))
+    publish_provisional(now);
+}
+
+void StreamProcessor::publish_provisional(std::int64_t now_ns) {
+  last_provisional_ns_ = now_ns;
+  try {
+    uvd::subgoals_t list = demo_->subgoals(false);
+    list.stream = stream_;
+    services_.outputs.subgoals(list);
+  } catch (const std::invalid_argument& e) {
+    spdlog::debug("stream {}: no provisional subgoals: {}", stream_, e.what());
+  }
+}
+
+void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedding) {
+  const uvd::frame_t& frame = job.frame;
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!follower_) {
+    ++rejected_;
+    error({stream_, frame.episode, frame.frame_index, job.channel}, "no_task",
+          "stream: follows no task; send SET_TASK first (the embedding was still published)");
+    return;
+  }
+  uvd::goal_t goal = follower_->step(frame.episode, embedding);
+  goal.utime = bus::now_utime();
+  goal.frame_utime = frame.utime;
+  goal.stream = stream_;
+  goal.episode = frame.episode;
+  goal.frame_index = frame.frame_index;
+  goal.latency_us = (steady_ns() - job.recv_ns) / 1000;
+  services_.outputs.goal(goal);
+  goal_index_ = goal.next_goal_index;
+  num_goals_ = goal.num_goals;
+  normalized_distance_ = goal.normalized_distance;
+  reward_ = goal.reward.total;
+}
+
+void StreamProcessor::run_control(const ControlJob& job) {
+  switch (job.control.command) {
+    case uvd::control_t::COMMAND_BEGIN_DEMO:
+      begin_demo(job);
+      break;
+    case uvd::control_t::COMMAND_END_DEMO:
+      end_demo(job);
+      break;
+    case uvd::control_t::COMMAND_SET_TASK:
+      set_task(job);
+      break;
+    case uvd::control_t::COMMAND_RESET: {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      if (follower_) follower_->reset();
+      if (demo_) {
+        error({stream_, demo_->episode(), -1, job.channel}, "demo_abandoned",
+              "RESET: the demo being recorded was discarded, not stored");
+        services_.demos.release(demo_->episode());
+        demo_.reset();
+      }
+      spdlog::info("stream {}: reset", stream_);
+      break;
+    }
+    default:
+      error({stream_, job.control.episode, -1, job.channel}, "bad_command",
+            fmt::format("command: {} is not a per-stream command", int{job.control.command}));
+  }
+}
+
+void StreamProcessor::begin_demo(const ControlJob& job) {
+  const std::string& episode = job.control.episode;
+  const ErrorContext where{stream_, episode, -1, job.channel};
+  if (auto problem = task_id_problem(episode)) {
+    error(where, "bad_task_id", "episode: " + *problem + " (it becomes the task id)");
+    return;
+  }
+  if (services_.tasks.contains(episode)) {
+    error(
+        where, "task_exists",
+        fmt::format("episode: task '{}' already exists; delete it first or use a new id", episode));
+    return;
+  }
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (demo_ && demo_->episode() == episode) {
+    error(where, "demo_active",
+          fmt::format("episode: demo '{}' is already being recorded", episode));
+    return;
+  }
+  if (!services_.demos.claim(episode)) {
+    error(where, "demo_active",
+          fmt::format("episode: demo '{}' is being recorded on another stream", episode));
+    return;
+  }
+  if (demo_) {
+    error({stream_, demo_->episode(), -1, job.channel}, "demo_abandoned",
+          fmt::format("BEGIN_DEMO '{}': the unfinished demo was discarded, not stored", episode));
+    services_.demos.release(demo_->episode());
+  }
+  demo_.emplace(episode, services_.encoder.fingerprint(), services_.encoder.dim(),
+                services_.decompose);
+  if (auto it = early_drops_.find(episode); it != early_drops_.end()) {
+    for (const int index : it->second) demo_->mark_missing(index, true);
+    early_drops_.erase(it);
+  }
+  last_provisional_ns_ = steady_ns();
+  spdlog::info("stream {}: recording demo '{}'", stream_, episode);
+}
+
+void StreamProcessor::end_demo(const ControlJob& job) {
+  const std::string& episode = job.control.episode;
+  const ErrorContext where{stream_, episode, -1, job.channel};
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!demo_ || demo_->episode() != episode) {
+    error(where, "no_demo",
+          fmt::format("episode: no demo '{}' is being recorded on this stream", episode));
+    return;
+  }
+  DemoRecorder demo = std::move(*demo_);
+  demo_.reset();
+  services_.demos.release(episode);
+  if (auto gap = demo.close(job.control.num_frames))
+    error(where, "demo_gap", gap_text(*gap) + " at the end of the demo; recorded as missing");
+
+  uvd::subgoals_t list;
+  try {
+    list = demo.subgoals(true);
+  } catch (const std::invalid_argument& e) {
+    error(where, "empty_demo", e.what());
+    return;
+  }
+  list.stream = stream_;
+  try {
+    services_.tasks.put(demo.task(list, list.utime));
+    list.stored = true;
+  } catch (const std::exception& e) {
+    error(where, "storage_failed", fmt::format("task '{}' not stored: {}", episode, e.what()));
+  }
+  if (list.num_missing > 0)
+    error(where, "demo_incomplete",
+          fmt::format("{} frame(s) missing ({} dropped on a full queue); the subgoals use the "
+                      "{} frames received",
+                      list.num_missing, list.num_dropped, list.num_frames));
+  services_.outputs.subgoals(list);
+  if (list.stored) {
+    uvd::task_list_t tasks;
+    tasks.utime = bus::now_utime();
+    tasks.tasks = services_.tasks.list();
+    tasks.num_tasks = static_cast<int>(tasks.tasks.size());
+    services_.outputs.tasks(tasks);
+  }
+  spdlog::info("stream {}: demo '{}' ended: {} frames, {} subgoals{}", stream_, episode,
+               list.num_frames, list.num_subgoals, list.stored ? ", stored" : "");
+}
+
+void StreamProcessor::set_task(const ControlJob& job) {
+  const uvd::control_t& c = job.control;
+  const ErrorContext where{stream_, c.episode, -1, job.channel};
+  FollowSpec spec;
+  spec.goal_mode =
+      c.goal_mode == uvd::control_t::GOAL_MODE_DEFAULT ? services_.default_goal_mode : c.goal_mode;
+  spec.reward_mode = c.reward_mode == uvd::control_t::REWARD_MODE_DEFAULT
+                         ? services_.default_reward_mode
+                         : c.reward_mode;
+  if (spec.goal_mode < uvd::control_t::GOAL_MODE_BUDGETED ||
+      spec.goal_mode > uvd::control_t::GOAL_MODE_NEAREST) {
+    error(where, "bad_field", fmt::format("goal_mode: unknown value {}", int{c.goal_mode}));
+    return;
+  }
+  if (spec.reward_mode != uvd::control_t::REWARD_MODE_UVD &&
+      spec.reward_mode != uvd::control_t::REWARD_MODE_FINAL_GOAL) {
+    error(where, "bad_field", fmt::format("reward_mode: unknown value {}", int{c.reward_mode}));
+    return;
+  }
+  if (!c.task_id.empty()) {
+    spec.task = services_.tasks.get(c.task_id);
+    if (!spec.task) {
+      error(where, "unknown_task", fmt::format("task_id: no task '{}' in the library", c.task_id));
+      return;
+    }
+    if (spec.task->record.encoder != services_.encoder.fingerprint()) {
+      error(where, "encoder_mismatch",
+            fmt::format("task_id: task '{}' was embedded by encoder {}, this daemon runs {} ({}); "
+                        "embeddings of different encoders are not comparable",
+                        c.task_id, spec.task->record.encoder, services_.encoder.fingerprint(),
+                        services_.encoder.name()));
+      return;
+    }
+    spec.task_id = c.task_id;
+    spec.subgoals = spec.task->subgoals;
+    spec.budgets = spec.task->budgets;
+    for (const int row : spec.task->record.subgoals)
+      spec.goal_frames.push_back(spec.task->record.frame_indices[row]);
+  } else {
+    if (c.num_subgoal_images < 1) {
+      error(where, "bad_field",
+            "task_id/subgoal_images: give a stored task id or at least one subgoal image");
+      return;
+    }
+    if (spec.goal_mode != uvd::control_t::GOAL_MODE_DISTANCE) {
+      error(where, "bad_field",
+            "goal_mode: inline subgoal images have no budgets and no demo frames; use "
+            "GOAL_MODE_DISTANCE");
+      return;
+    }
+    spec.subgoals.resize(c.num_subgoal_images, services_.encoder.dim());
+    for (int k = 0; k < c.num_subgoal_images; ++k) {
+      try {
+        spec.subgoals.row(k) =
+            services_.encoder.encode_one(bus::decode(c.subgoal_images[k], services_.limits))
+                .transpose();
+      } catch (const std::exception& e) {
+        error(where, "decode_failed", fmt::format("subgoal_images[{}]: {}", k, e.what()));
+        return;
+      }
+      spec.goal_frames.push_back(-1);
+    }
+  }
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  follower_.emplace(std::move(spec), services_.relay, services_.reward);
+  goal_index_ = 0;
+  num_goals_ = 0;
+  spdlog::info("stream {}: following {}", stream_,
+               c.task_id.empty() ? fmt::format("{} inline subgoals", c.num_subgoal_images)
+                                 : "task '" + c.task_id + "'");
+}
+
+void StreamProcessor::abandon_demo(const std::string& why) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!demo_) return;
+  spdlog::warn("stream {}: demo '{}' with {} frames not stored: {}", stream_, demo_->episode(),
+               demo_->num_frames(), why);
+  services_.demos.release(demo_->episode());
+  demo_.reset();
+}
+
+uvd::stream_status_t StreamProcessor::status(int queue_depth, double period_s) {
+  uvd::stream_status_t s;
+  s.stream = stream_;
+  s.received = received_.load();
+  s.decoded = decoded_.load();
+  s.rejected = rejected_.load();
+  s.dropped = dropped_.load();
+  s.queue_depth = queue_depth;
+  s.fps = period_s > 0 ? static_cast<double>(s.decoded - decoded_at_last_status_) / period_s : 0;
+  decoded_at_last_status_ = s.decoded;
+  s.latency_p50_ms = latency_.percentile_ms(50);
+  s.latency_p99_ms = latency_.percentile_ms(99);
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  s.role = role_;
+  s.episode = episode_;
+  s.task_id = follower_ ? follower_->task_id() : "";
+  s.goal_index = follower_ ? goal_index_ : -1;
+  s.num_goals = num_goals_;
+  s.normalized_distance = normalized_distance_;
+  s.reward = reward_;
+  return s;
+}
+
+}  // namespace uvd::uvdd

@@ -1,0 +1,124 @@
+#pragma once
+/// @file Everything uvdd does for one stream: decode, embed, record demos, follow tasks.
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "daemon/core/decompose.h"
+#include "daemon/core/goal_relay.h"
+#include "daemon/core/reward.h"
+#include "daemon/encode/decode.h"
+#include "daemon/encode/encoder.h"
+#include "daemon/uvdd/demo_recorder.h"
+#include "daemon/uvdd/latency_stats.h"
+#include "daemon/uvdd/live_follower.h"
+#include "daemon/uvdd/outputs.h"
+#include "daemon/uvdd/task_store.h"
+#include "daemon/uvdd/work_queue.h"
+#include "uvd/stream_status_t.hpp"
+
+namespace uvd::uvdd {
+
+/// Demo episode ids being recorded on any stream (one stream per id at a time). Thread-safe.
+class ActiveDemos {
+ public:
+  /// Claims `episode`; false if another stream records it.
+  bool claim(const std::string& episode);
+  /// Releases `episode`.
+  void release(const std::string& episode);
+
+ private:
+  std::mutex mutex_;
+  std::set<std::string> episodes_;
+};
+
+/// What every stream shares.
+struct Services {
+  encode::Encoder& encoder;         ///< The frozen encoder.
+  encode::DecodeLimits limits;      ///< Decoder caps.
+  TaskStore& tasks;                 ///< The task library.
+  Outputs& outputs;                 ///< Publishing.
+  ActiveDemos& demos;               ///< Demo ids in progress.
+  DecomposeParams decompose;        ///< Decomposition parameters.
+  RelayParams relay;                ///< Relay parameters (mode is per stream).
+  RewardParams reward;              ///< Reward parameters (mode is per stream).
+  std::int8_t default_goal_mode;    ///< control_t::GOAL_MODE_* used for GOAL_MODE_DEFAULT.
+  std::int8_t default_reward_mode;  ///< control_t::REWARD_MODE_* used for REWARD_MODE_DEFAULT.
+  double provisional_interval_s;    ///< Seconds between provisional lists (0 = off).
+  int thumbnail_size;               ///< Longer side of thumbnails.
+};
+
+/// One stream: its queue lane, counters and state. run() is called by one worker at a time;
+/// the counters may be read from any thread.
+class StreamProcessor {
+ public:
+  /// The processor of stream `stream`.
+  StreamProcessor(std::string stream, Services& services);
+
+  /// Runs one job (a frame or a control command). Never throws.
+  void run(Job& job) noexcept;
+
+  /// The frame was received (before queueing).
+  void count_received() { ++received_; }
+  /// A live frame was dropped because a newer one arrived.
+  void count_dropped_live() { ++dropped_; }
+  /// A demo frame was refused because the demo queue is full: counted and recorded missing.
+  void count_dropped_demo(const std::string& episode, int frame_index);
+  /// An input was rejected before queueing (its error is already published).
+  void count_rejected() { ++rejected_; }
+  /// Next frame index for a stream without its own numbering (bot_core images).
+  int next_auto_index() { return auto_index_++; }
+
+  /// The counters for the heartbeat; `period_s` is the time since the previous call.
+  uvd::stream_status_t status(int queue_depth, double period_s);
+  /// The queue lane of this stream.
+  Lane& lane() { return lane_; }
+  /// The stream id.
+  const std::string& stream() const { return stream_; }
+  /// Called on shutdown: reports an unfinished demo (never stored, never announced).
+  void abandon_demo(const std::string& why);
+
+ private:
+  void run_frame(FrameJob& job);
+  void run_control(const ControlJob& job);
+  void begin_demo(const ControlJob& job);
+  void end_demo(const ControlJob& job);
+  void set_task(const ControlJob& job);
+  void on_demo_frame(const FrameJob& job, const cv::Mat& rgb, const Embedding& embedding);
+  void on_live_frame(const FrameJob& job, const Embedding& embedding);
+  void publish_provisional(std::int64_t now_ns);
+  void error(const ErrorContext& where, const std::string& code, const std::string& text);
+
+  std::string stream_;
+  Services& services_;
+  Lane lane_;
+  LatencyStats latency_;
+
+  std::atomic<std::int64_t> received_{0};
+  std::atomic<std::int64_t> decoded_{0};
+  std::atomic<std::int64_t> rejected_{0};
+  std::atomic<std::int64_t> dropped_{0};
+  std::int64_t decoded_at_last_status_ = 0;
+  int auto_index_ = 0;
+
+  std::mutex state_mutex_;  // guards what status() reads and the demo's drop notes
+  std::optional<DemoRecorder> demo_;
+  std::map<std::string, std::vector<int>> early_drops_;  // dropped before BEGIN_DEMO ran
+  std::optional<LiveFollower> follower_;
+  std::int8_t role_ = 0;
+  std::string episode_;
+  int goal_index_ = -1;
+  int num_goals_ = 0;
+  double normalized_distance_ = 0;
+  double reward_ = 0;
+  std::int64_t last_provisional_ns_ = 0;
+};
+
+}  // namespace uvd::uvdd

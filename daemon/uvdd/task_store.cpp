@@ -1,0 +1,223 @@
+/// @file TaskStore: atomic task files and their validation.
+
+#include "daemon/uvdd/task_store.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "daemon/uvdd/ids.h"
+
+namespace uvd::uvdd {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr const char* kExtension = ".task";
+constexpr const char* kTemporaryExtension = ".tmp";
+
+std::string errno_text() { return std::strerror(errno); }
+
+void fsync_path(const fs::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) throw StorageError(fmt::format("{}: cannot open: {}", path.string(), errno_text()));
+  const int status = ::fsync(fd);
+  const std::string reason = errno_text();
+  ::close(fd);
+  if (status != 0) throw StorageError(fmt::format("{}: fsync failed: {}", path.string(), reason));
+}
+
+void write_all(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw StorageError(fmt::format("{}: cannot create: {}", path.string(), errno_text()));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string reason = errno_text();
+      ::close(fd);
+      throw StorageError(fmt::format("{}: write failed: {}", path.string(), reason));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const std::string reason = errno_text();
+    ::close(fd);
+    throw StorageError(fmt::format("{}: fsync failed: {}", path.string(), reason));
+  }
+  if (::close(fd) != 0)
+    throw StorageError(fmt::format("{}: close failed: {}", path.string(), errno_text()));
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+}  // namespace
+
+void validate_task(const uvd::task_t& r) {
+  if (auto problem = task_id_problem(r.id)) throw std::invalid_argument("id: " + *problem);
+  require(!r.encoder.empty(), "encoder: is empty");
+  require(r.num_frames >= 1, fmt::format("num_frames: {} is not >= 1", r.num_frames));
+  require(r.dim >= 1, fmt::format("dim: {} is not >= 1", r.dim));
+  require(static_cast<int>(r.embeddings.size()) == r.num_frames,
+          "embeddings: row count differs from num_frames");
+  for (const auto& row : r.embeddings)
+    require(static_cast<int>(row.size()) == r.dim, "embeddings: a row's length differs from dim");
+  require(static_cast<int>(r.frame_indices.size()) == r.num_frames,
+          "frame_indices: length differs from num_frames");
+  require(static_cast<int>(r.labels.size()) == r.num_frames,
+          "labels: length differs from num_frames");
+  require(r.num_subgoals >= 1, "num_subgoals: must be >= 1");
+  require(static_cast<int>(r.subgoals.size()) == r.num_subgoals &&
+              static_cast<int>(r.budgets.size()) == r.num_subgoals &&
+              static_cast<int>(r.thumbnails.size()) == r.num_subgoals,
+          "subgoals/budgets/thumbnails: lengths differ from num_subgoals");
+  for (int k = 0; k < r.num_subgoals; ++k) {
+    require(r.subgoals[k] >= 0 && r.subgoals[k] < r.num_frames,
+            fmt::format("subgoals[{}]: {} is outside [0, {})", k, r.subgoals[k], r.num_frames));
+    require(k == 0 || r.subgoals[k] > r.subgoals[k - 1],
+            fmt::format("subgoals[{}]: not increasing", k));
+  }
+  for (int t = 0; t < r.num_frames; ++t)
+    require(r.labels[t] >= 0 && r.labels[t] < r.num_subgoals,
+            fmt::format("labels[{}]: {} is outside [0, {})", t, r.labels[t], r.num_subgoals));
+  require(static_cast<int>(r.missing_frames.size()) == r.num_missing,
+          "missing_frames: length differs from num_missing");
+}
+
+std::shared_ptr<const StoredTask> make_stored_task(uvd::task_t record) {
+  auto task = std::make_shared<StoredTask>();
+  task->frames.resize(record.num_frames, record.dim);
+  for (int t = 0; t < record.num_frames; ++t)
+    for (int j = 0; j < record.dim; ++j) task->frames(t, j) = record.embeddings[t][j];
+  task->subgoals.resize(record.num_subgoals, record.dim);
+  for (int k = 0; k < record.num_subgoals; ++k)
+    task->subgoals.row(k) = task->frames.row(record.subgoals[k]);
+  task->budgets.assign(record.budgets.begin(), record.budgets.end());
+  task->labels.assign(record.labels.begin(), record.labels.end());
+  task->record = std::move(record);
+  return task;
+}
+
+uvd::task_info_t task_info(const uvd::task_t& r) {
+  uvd::task_info_t info;
+  info.id = r.id;
+  info.encoder = r.encoder;
+  info.dim = r.dim;
+  info.num_frames = r.num_frames;
+  info.created_utime = r.created_utime;
+  info.num_subgoals = r.num_subgoals;
+  info.subgoals = r.subgoals;
+  info.budgets = r.budgets;
+  return info;
+}
+
+TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / "tasks") {
+  std::error_code ec;
+  fs::create_directories(directory_, ec);
+  if (ec)
+    throw StorageError(fmt::format("{}: cannot create: {}", directory_.string(), ec.message()));
+  for (const auto& entry : fs::directory_iterator(directory_, ec)) {
+    const fs::path& path = entry.path();
+    if (path.extension() == kTemporaryExtension) {
+      // A write that never reached its rename: the task was never announced.
+      spdlog::warn("tasks: removing unfinished write {}", path.string());
+      fs::remove(path, ec);
+      continue;
+    }
+    if (path.extension() != kExtension) continue;
+    try {
+      uvd::task_t record = read_file(path);
+      if (record.id != path.stem().string())
+        throw StorageError(fmt::format("{}: holds task '{}'", path.string(), record.id));
+      tasks_[record.id] = make_stored_task(std::move(record));
+    } catch (const std::exception& e) {
+      spdlog::error("tasks: skipping {}: {}", path.string(), e.what());
+    }
+  }
+  if (ec) throw StorageError(fmt::format("{}: cannot list: {}", directory_.string(), ec.message()));
+  spdlog::info("tasks: {} loaded from {}", tasks_.size(), directory_.string());
+}
+
+uvd::task_t TaskStore::read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw StorageError(fmt::format("{}: cannot open", path.string()));
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+  uvd::task_t record;
+  if (record.decode(bytes.data(), 0, static_cast<int>(bytes.size())) !=
+      static_cast<int>(bytes.size()))
+    throw StorageError(
+        fmt::format("{}: not a uvd.task_t file (corrupt or truncated)", path.string()));
+  try {
+    validate_task(record);
+  } catch (const std::invalid_argument& e) {
+    throw StorageError(fmt::format("{}: {}", path.string(), e.what()));
+  }
+  return record;
+}
+
+fs::path TaskStore::path_of(const std::string& id) const { return directory_ / (id + kExtension); }
+
+std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
+  validate_task(record);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(record.getEncodedSize()));
+  record.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  const fs::path final_path = path_of(record.id);
+  // Task ids never start with '.', so temporary names cannot collide with a task file.
+  const fs::path temporary =
+      directory_ / fmt::format(".{}.{}{}", record.id, ++write_counter_, kTemporaryExtension);
+  write_all(temporary, bytes);
+  if (::rename(temporary.c_str(), final_path.c_str()) != 0) {
+    const std::string reason = errno_text();
+    std::error_code ec;
+    fs::remove(temporary, ec);
+    throw StorageError(fmt::format("{}: rename failed: {}", final_path.string(), reason));
+  }
+  fsync_path(directory_, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  auto task = make_stored_task(std::move(record));
+  std::lock_guard<std::mutex> lock(mutex_);
+  tasks_[task->record.id] = task;
+  return task;
+}
+
+std::shared_ptr<const StoredTask> TaskStore::get(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = tasks_.find(id);
+  return it == tasks_.end() ? nullptr : it->second;
+}
+
+bool TaskStore::contains(const std::string& id) const { return get(id) != nullptr; }
+
+bool TaskStore::remove(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = tasks_.find(id);
+  if (it == tasks_.end()) return false;
+  const fs::path path = path_of(id);
+  if (::unlink(path.c_str()) != 0 && errno != ENOENT)
+    throw StorageError(fmt::format("{}: cannot delete: {}", path.string(), errno_text()));
+  fsync_path(directory_, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  tasks_.erase(it);
+  return true;
+}
+
+std::vector<uvd::task_info_t> TaskStore::list() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<uvd::task_info_t> out;
+  for (const auto& [id, task] : tasks_) out.push_back(task_info(task->record));
+  return out;
+}
+
+int TaskStore::size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(tasks_.size());
+}
+
+}  // namespace uvd::uvdd

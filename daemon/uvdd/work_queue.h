@@ -1,0 +1,80 @@
+#pragma once
+/// @file Bounded per-stream job queues served by a worker pool: each stream's jobs run in
+/// order and on one worker at a time; streams take turns.
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <variant>
+
+#include "uvd/control_t.hpp"
+#include "uvd/frame_t.hpp"
+
+namespace uvd::uvdd {
+
+class StreamProcessor;
+
+/// A frame waiting to be decoded and embedded.
+struct FrameJob {
+  uvd::frame_t frame;    ///< The frame as received (bot_core images converted).
+  std::string channel;   ///< Channel it arrived on (for error messages).
+  std::int64_t recv_ns;  ///< Steady-clock receive time.
+};
+
+/// A control command, ordered with the stream's frames.
+struct ControlJob {
+  uvd::control_t control;  ///< The command.
+  std::string channel;     ///< Channel it arrived on.
+};
+
+/// One unit of work for a stream.
+using Job = std::variant<FrameJob, ControlJob>;
+
+/// Jobs of one stream.
+struct Lane {
+  StreamProcessor* processor = nullptr;  ///< Who runs the jobs.
+  std::deque<Job> jobs;                  ///< Waiting, in arrival order.
+  int live_frames = 0;                   ///< Live / embed-only frames among jobs.
+  int demo_frames = 0;                   ///< Demo frames among jobs.
+  bool scheduled = false;                ///< In the ready list or being run.
+};
+
+/// What push() did with a job.
+enum class PushResult {
+  kQueued,               ///< Queued.
+  kQueuedDroppedOldest,  ///< Queued; the oldest waiting live frame was dropped.
+  kRejectedFull,         ///< Not queued: the stream's demo queue is full.
+  kRejectedStopping,     ///< Not queued: the queue is shutting down.
+};
+
+/// The queues of every stream plus the ready list the workers take from.
+class WorkQueue {
+ public:
+  /// At most `live_capacity` live and `demo_capacity` demo frames wait per stream.
+  WorkQueue(int live_capacity, int demo_capacity);
+
+  /// Adds a job to `lane` (controls are never refused before stop()).
+  PushResult push(Lane& lane, Job job);
+  /// Blocks for the next job; false once stopped and every lane is empty.
+  bool take(Lane*& lane, Job& job);
+  /// Called by the worker after running a job taken from `lane`.
+  void finished(Lane& lane);
+  /// Refuses new jobs; workers drain what is queued, then take() returns false.
+  void stop();
+  /// Jobs waiting in `lane`.
+  int depth(const Lane& lane) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable ready_cv_;
+  std::deque<Lane*> ready_;
+  int live_capacity_;
+  int demo_capacity_;
+  int running_ = 0;  // jobs taken and not yet finished
+  bool stopping_ = false;
+};
+
+}  // namespace uvd::uvdd
