@@ -14,6 +14,8 @@ add_library(uvd_sim
   subtask.cpp
   kitchen_env.cpp
   renderer.cpp
+  expert.cpp
+  episode.cpp
 )
 target_include_directories(uvd_sim PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_sim PUBLIC mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} PRIVATE EGL)

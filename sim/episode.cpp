@@ -1,0 +1,58 @@
+#include "sim/episode.h"
+
+namespace uvd::sim {
+
+bool Episode::success() const {
+  for (const auto& c : completion_steps) {
+    if (!c) return false;
+  }
+  return !completion_steps.empty();
+}
+
+std::vector<int> Episode::completion_frames() const {
+  std::vector<int> frames_done;
+  for (const auto& c : completion_steps) {
+    if (c) frames_done.push_back(*c);
+  }
+  return frames_done;
+}
+
+Episode run_expert_episode(KitchenEnv& env, Renderer& renderer, const EpisodeSpec& spec,
+                           const StepCallback& on_step) {
+  env.reset(spec.seed);
+  ScriptedExpert expert(spec.order, spec.seed ^ 0x9E3779B97F4A7C15ull, spec.expert);
+  Episode episode;
+  episode.order = spec.order;
+  episode.seed = spec.seed;
+  std::vector<std::array<float, Action::kSize>> actions;
+  std::vector<Eigen::VectorXf> proprio, objects;
+  int hold = 0;
+  while (static_cast<int>(episode.frames.size()) < spec.max_steps) {
+    const Action action = expert.done() ? Action::hold(-1.0) : expert.act(env);
+    episode.frames.push_back(renderer.render(env.model(), env.data()));
+    actions.push_back(action.to_array());
+    proprio.push_back(env.proprio());
+    objects.push_back(env.object_state());
+    if (on_step) on_step(episode.size() - 1, episode.frames.back());
+    if (expert.done() && ++hold > spec.final_hold) break;
+    env.step(action);
+  }
+  const int steps = episode.size();
+  episode.actions.resize(steps, Action::kSize);
+  episode.proprio.resize(steps, proprio.front().size());
+  episode.object_state.resize(steps, objects.front().size());
+  for (int t = 0; t < steps; ++t) {
+    for (int k = 0; k < Action::kSize; ++k) episode.actions(t, k) = actions[t][k];
+    episode.proprio.row(t) = proprio[t].transpose();
+    episode.object_state.row(t) = objects[t].transpose();
+  }
+  for (Subtask s : spec.order) {
+    auto c = env.completion_steps()[subtask_index(s)];
+    if (c && *c >= steps) c.reset();
+    episode.completion_steps.push_back(c);
+  }
+  episode.failed = expert.failed();
+  return episode;
+}
+
+}  // namespace uvd::sim

@@ -1,0 +1,56 @@
+#pragma once
+/// @file One scripted demonstration: run the expert, record every step.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
+
+#include "sim/expert.h"
+#include "sim/kitchen_env.h"
+#include "sim/renderer.h"
+
+namespace uvd::sim {
+
+/// What to record.
+struct EpisodeSpec {
+  std::vector<Subtask> order;  ///< Subtasks in the order the expert does them.
+  std::uint64_t seed = 0;      ///< Seeds the initial state and the expert's noise.
+  int max_steps = 600;         ///< Hard cap on control steps.
+  int final_hold = 3;          ///< Still frames appended after the expert is done.
+  ExpertParams expert;         ///< Expert motion parameters.
+};
+
+/// A recorded episode: T observations, each with the action taken after it.
+struct Episode {
+  std::vector<Subtask> order;   ///< Task order.
+  std::uint64_t seed = 0;       ///< Seed.
+  std::vector<cv::Mat> frames;  ///< T RGB frames (CV_8UC3), frame t is the state after t steps.
+  Eigen::Matrix<float, Eigen::Dynamic, Action::kSize, Eigen::RowMajor> actions;        ///< T x 4.
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> proprio;       ///< T x 8.
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> object_state;  ///< T x 13.
+  /// Per entry of `order`: first frame index showing the subtask complete (ground truth).
+  std::vector<std::optional<int>> completion_steps;
+  /// Subtasks the expert gave up on.
+  std::vector<Subtask> failed;
+
+  /// Number of frames T.
+  int size() const { return static_cast<int>(frames.size()); }
+  /// True if every subtask of the order completed.
+  bool success() const;
+  /// The ground-truth completion frames that exist, in order.
+  std::vector<int> completion_frames() const;
+};
+
+/// Called after each recorded step with the frame index and the frame.
+using StepCallback = std::function<void(int index, const cv::Mat& frame)>;
+
+/// Resets `env` with the spec's seed and runs the expert until it is done (or max_steps),
+/// rendering one frame per control step. `on_step` (optional) sees each frame as it is made.
+Episode run_expert_episode(KitchenEnv& env, Renderer& renderer, const EpisodeSpec& spec,
+                           const StepCallback& on_step = {});
+
+}  // namespace uvd::sim

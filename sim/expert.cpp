@@ -1,0 +1,240 @@
+#include "sim/expert.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace uvd::sim {
+namespace {
+
+constexpr double kOpen = -1.0;
+constexpr double kClose = 1.0;
+constexpr double kArrive = 0.012;  // waypoint reached (m)
+constexpr double kReachTolerance = 0.008;
+constexpr double kGain = 0.6;           // fraction of the remaining error commanded per step
+constexpr double kAngularRate = 0.085;  // rad per step along a hinge
+constexpr double kSlideRate = 0.02;     // m per step along a slide
+constexpr double kKettleLift = 0.12;    // m above the counter while carrying
+constexpr int kGraspWait = 8;
+constexpr int kReleaseSteps = 2;
+constexpr int kStallSteps = 10;
+
+bool is_kettle(Subtask s) { return s == Subtask::kKettle; }
+
+// An articulated part is close enough to where the expert wants it.
+bool at_goal(const KitchenEnv& env, Subtask s) {
+  const double tolerance = s == Subtask::kSlideCabinet ? 0.008 : 0.03;
+  return std::abs(KitchenEnv::part_goal_value(s) - env.part_value(s)) < tolerance;
+}
+
+// Direction from which the gripper approaches (and leaves) each handle.
+Eigen::Vector3d approach_offset(Subtask s) {
+  return is_kettle(s) ? Eigen::Vector3d(0, 0, 0.08) : Eigen::Vector3d(0, -0.07, 0);
+}
+
+}  // namespace
+
+const char* phase_name(ExpertPhase phase) {
+  switch (phase) {
+    case ExpertPhase::kApproach:
+      return "approach";
+    case ExpertPhase::kReach:
+      return "reach";
+    case ExpertPhase::kGrasp:
+      return "grasp";
+    case ExpertPhase::kManipulate:
+      return "manipulate";
+    case ExpertPhase::kRelease:
+      return "release";
+    case ExpertPhase::kRetreat:
+      return "retreat";
+    case ExpertPhase::kPause:
+      return "pause";
+    case ExpertPhase::kDone:
+      return "done";
+  }
+  return "?";
+}
+
+ScriptedExpert::ScriptedExpert(std::vector<Subtask> order, std::uint64_t seed, ExpertParams params)
+    : order_(std::move(order)), params_(params), rng_(seed) {
+  if (order_.empty()) throw std::invalid_argument("expert: empty task order");
+  if (params_.speed <= 0 || params_.speed > KitchenEnv::kMaxDisplacement) {
+    throw std::invalid_argument("expert.speed: must be in (0, 0.03] m per step");
+  }
+  if (params_.pause_min < 0 || params_.pause_max < params_.pause_min) {
+    throw std::invalid_argument("expert.pause_max: must be >= pause_min >= 0");
+  }
+  const double scale = 1.0 + std::uniform_real_distribution<double>(-params_.speed_jitter,
+                                                                    params_.speed_jitter)(rng_);
+  speed_ = std::min(params_.speed * scale, KitchenEnv::kMaxDisplacement);
+}
+
+Eigen::Vector3d ScriptedExpert::jitter() {
+  std::uniform_real_distribution<double> u(-params_.waypoint_jitter, params_.waypoint_jitter);
+  return Eigen::Vector3d(u(rng_), u(rng_), u(rng_));
+}
+
+void ScriptedExpert::enter(ExpertPhase phase) {
+  phase_ = phase;
+  phase_steps_ = 0;
+}
+
+void ScriptedExpert::start_subtask(const KitchenEnv& env) {
+  const Subtask s = order_[current_];
+  approach_ = env.handle_position(s) + approach_offset(s) + jitter();
+  kettle_waypoint_ = 0;
+  stalled_steps_ = 0;
+  best_progress_ = 0.0;
+  enter(ExpertPhase::kApproach);
+}
+
+void ScriptedExpert::next_subtask() {
+  ++current_;
+  subtask_steps_ = 0;
+  retries_ = 0;
+  giving_up_ = false;
+  if (current_ >= static_cast<int>(order_.size())) enter(ExpertPhase::kDone);
+  started_ = false;
+}
+
+void ScriptedExpert::give_up() {
+  failed_.push_back(order_[current_]);
+  giving_up_ = true;  // finish the release and retreat, then move on
+  enter(ExpertPhase::kRelease);
+}
+
+Action ScriptedExpert::move_towards(const KitchenEnv& env, const Eigen::Vector3d& aim,
+                                    double gripper) {
+  Eigen::Vector3d d = kGain * (aim - env.ee_position());
+  if (d.norm() > speed_) d *= speed_ / d.norm();
+  std::normal_distribution<double> noise(0.0, params_.action_noise);
+  for (int i = 0; i < 3; ++i) d[i] += noise(rng_);
+  return Action{d, gripper};
+}
+
+Action ScriptedExpert::manipulate(const KitchenEnv& env) {
+  const Subtask s = order_[current_];
+  if (is_kettle(s)) {
+    const Eigen::Vector3d handle = env.handle_position(s);
+    const Eigen::Vector3d target = env.kettle_target();
+    const double rest = target.z() + env.kettle_handle_height() + 0.004;
+    const Eigen::Vector3d waypoints[3] = {
+        Eigen::Vector3d(handle.x(), handle.y(), rest + kKettleLift),
+        Eigen::Vector3d(target.x(), target.y(), rest + kKettleLift),
+        Eigen::Vector3d(target.x(), target.y(), rest)};
+    // The first waypoint is fixed when the lift starts.
+    if (phase_steps_ == 0) approach_ = waypoints[0];
+    const Eigen::Vector3d aim = kettle_waypoint_ == 0 ? approach_ : waypoints[kettle_waypoint_];
+    if ((env.ee_position() - aim).norm() < kArrive) {
+      if (kettle_waypoint_ == 2) {
+        enter(ExpertPhase::kRelease);
+        return Action::hold(kOpen);
+      }
+      ++kettle_waypoint_;
+    }
+    return move_towards(env, aim, kClose);
+  }
+  const double value = env.part_value(s);
+  const double goal = KitchenEnv::part_goal_value(s);
+  const double remaining = goal - value;
+  const bool slide = s == Subtask::kSlideCabinet;
+  if (at_goal(env, s)) {
+    enter(ExpertPhase::kRelease);
+    return Action::hold(kOpen);
+  }
+  // Stall detection: the part stopped following (the grasp slipped).
+  const double progress = std::abs(goal) - std::abs(remaining);
+  if (progress > best_progress_ + 1e-3) {
+    best_progress_ = progress;
+    stalled_steps_ = 0;
+  } else if (++stalled_steps_ > kStallSteps) {
+    enter(ExpertPhase::kRelease);
+    return Action::hold(kOpen);
+  }
+  const double rate = slide ? kSlideRate : kAngularRate;
+  const double step = std::copysign(std::min(rate, std::abs(remaining)), remaining);
+  return move_towards(env, env.handle_position_at(s, value + step), kClose);
+}
+
+Action ScriptedExpert::act(const KitchenEnv& env) {
+  if (phase_ == ExpertPhase::kDone) return Action::hold(kOpen);
+  if (!started_) {
+    start_subtask(env);
+    started_ = true;
+  }
+  const Subtask s = order_[current_];
+  ++phase_steps_;
+  if (++subtask_steps_ > params_.max_steps_per_subtask && !giving_up_) give_up();
+
+  switch (phase_) {
+    case ExpertPhase::kApproach:
+      if ((env.ee_position() - approach_).norm() < kArrive) {
+        enter(ExpertPhase::kReach);
+        return act(env);
+      }
+      return move_towards(env, approach_, kOpen);
+    case ExpertPhase::kReach: {
+      const Eigen::Vector3d handle = env.handle_position(s);
+      if ((env.ee_position() - handle).norm() < kReachTolerance || phase_steps_ > 12) {
+        enter(ExpertPhase::kGrasp);
+        return move_towards(env, handle, kClose);
+      }
+      return move_towards(env, handle, kOpen);
+    }
+    case ExpertPhase::kGrasp:
+      if (env.grasped() == s) {
+        enter(ExpertPhase::kManipulate);
+        return manipulate(env);
+      }
+      if (phase_steps_ > kGraspWait) {
+        if (++retries_ >= params_.max_retries) {
+          give_up();
+          return Action::hold(kOpen);
+        }
+        start_subtask(env);
+        return Action::hold(kOpen);
+      }
+      return move_towards(env, env.handle_position(s), kClose);
+    case ExpertPhase::kManipulate:
+      return manipulate(env);
+    case ExpertPhase::kRelease:
+      if (phase_steps_ == 1) {
+        retreat_ = env.ee_position() + approach_offset(s) + 0.3 * jitter();
+      }
+      if (phase_steps_ > kReleaseSteps) {
+        // A stalled part (not at its goal, not given up) is attempted again.
+        const bool finished = giving_up_ || is_kettle(s) || at_goal(env, s);
+        if (!finished) {
+          if (++retries_ >= params_.max_retries) {
+            give_up();
+            return Action::hold(kOpen);
+          }
+          start_subtask(env);
+          return Action::hold(kOpen);
+        }
+        enter(ExpertPhase::kRetreat);
+        return act(env);
+      }
+      return Action::hold(kOpen);
+    case ExpertPhase::kRetreat:
+      if ((env.ee_position() - retreat_).norm() < kArrive || phase_steps_ > 20) {
+        pause_length_ =
+            std::uniform_int_distribution<int>(params_.pause_min, params_.pause_max)(rng_);
+        enter(ExpertPhase::kPause);
+        return act(env);
+      }
+      return move_towards(env, retreat_, kOpen);
+    case ExpertPhase::kPause:
+      if (phase_steps_ > pause_length_) {
+        next_subtask();
+        return act(env);
+      }
+      return Action::hold(kOpen);
+    case ExpertPhase::kDone:
+      break;
+  }
+  return Action::hold(kOpen);
+}
+
+}  // namespace uvd::sim

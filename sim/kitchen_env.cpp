@@ -1,0 +1,374 @@
+#include "sim/kitchen_env.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <stdexcept>
+
+#include "sim/kitchen_scene.h"
+
+namespace uvd::sim {
+namespace {
+
+/// Static description of one part: its joint, handle, grasp constraint and goal.
+struct PartSpec {
+  const char* joint;
+  const char* handle_site;
+  const char* grasp_eq;
+  double threshold;  // completion: value beyond this (in the direction of goal)
+  double goal;       // where the expert stops
+};
+
+// Indexed by subtask_index. Kettle values are distances to the pad (m).
+constexpr std::array<PartSpec, kNumSubtasks> kParts = {{
+    {"microwave", "microwave_handle", "grasp_microwave", -0.9, -1.15},
+    {"kettle", "kettle_handle", "grasp_kettle", 0.05, 0.0},
+    {"knob_bottom", "knob_bottom_handle", "grasp_knob_bottom", 1.0, 1.3},
+    {"knob_top", "knob_top_handle", "grasp_knob_top", 1.0, 1.3},
+    {"light_switch", "light_switch_handle", "grasp_light_switch", 0.7, 0.95},
+    {"slide_cabinet", "slide_cabinet_handle", "grasp_slide_cabinet", 0.18, 0.23},
+    {"hinge_cabinet", "hinge_cabinet_handle", "grasp_hinge_cabinet", 0.9, 1.15},
+}};
+
+// Bodies whose base position is jittered at reset.
+constexpr std::array<const char*, 4> kJitteredBodies = {"microwave_body", "stove",
+                                                        "slide_cabinet_body", "hinge_cabinet_body"};
+
+// End-effector workspace (world frame).
+const Eigen::Vector3d kWorkspaceLo(-0.7, -0.33, 0.02);
+const Eigen::Vector3d kWorkspaceHi(0.7, 0.52, 0.88);
+// Centre of the initial end-effector box.
+const Eigen::Vector3d kHome(0.0, -0.16, 0.45);
+// The integrated target never leads the end-effector by more than this (m).
+constexpr double kMaxLead = 0.06;
+constexpr double kFingerTravel = 0.022;
+constexpr double kKettleRestHeight = 0.01;
+
+Eigen::Vector3d vec3(const mjtNum* v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+}  // namespace
+
+std::array<float, Action::kSize> Action::to_array() const {
+  return {static_cast<float>(displacement.x()), static_cast<float>(displacement.y()),
+          static_cast<float>(displacement.z()), static_cast<float>(gripper)};
+}
+
+Action Action::from_array(const float* values) {
+  static const char* names[kSize] = {"dx", "dy", "dz", "gripper"};
+  for (int i = 0; i < kSize; ++i) {
+    if (!std::isfinite(values[i])) {
+      throw std::invalid_argument(std::string("action.") + names[i] + ": not a finite number");
+    }
+  }
+  return Action{Eigen::Vector3d(values[0], values[1], values[2]), values[3]};
+}
+
+const std::vector<std::string>& proprio_fields() {
+  static const std::vector<std::string> fields = {"ee_x",  "ee_y",  "ee_z",     "ee_vx",
+                                                  "ee_vy", "ee_vz", "finger_l", "finger_r"};
+  return fields;
+}
+
+const std::vector<std::string>& object_state_fields() {
+  static const std::vector<std::string> fields = {
+      "microwave",     "knob_bottom", "knob_top", "light_switch", "slide_cabinet",
+      "hinge_cabinet", "kettle_x",    "kettle_y", "kettle_z",     "kettle_qw",
+      "kettle_qx",     "kettle_qy",   "kettle_qz"};
+  return fields;
+}
+
+KitchenEnv::KitchenEnv(RandomizationParams randomization) : randomization_(randomization) {
+  const std::string& xml = kitchen_xml();
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* file = "kitchen.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error("kitchen scene: cannot create the virtual file");
+  }
+  const int slot = mj_findFileVFS(vfs.get(), file);
+  std::memcpy(vfs->filedata[slot], xml.data(), xml.size());
+  char error[1000] = "";
+  model_ = mj_loadXML(file, vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  if (!model_) throw std::runtime_error(std::string("kitchen scene: ") + error);
+  data_ = mj_makeData(model_);
+
+  const char* slides[3] = {"robot_x", "robot_y", "robot_z"};
+  const char* acts[3] = {"act_x", "act_y", "act_z"};
+  for (int i = 0; i < 3; ++i) {
+    const int joint = id(mjOBJ_JOINT, slides[i]);
+    robot_qpos_[i] = model_->jnt_qposadr[joint];
+    robot_dof_[i] = model_->jnt_dofadr[joint];
+    robot_act_[i] = id(mjOBJ_ACTUATOR, acts[i]);
+  }
+  finger_qpos_ = {model_->jnt_qposadr[id(mjOBJ_JOINT, "finger_l")],
+                  model_->jnt_qposadr[id(mjOBJ_JOINT, "finger_r")]};
+  finger_act_ = {id(mjOBJ_ACTUATOR, "act_finger_l"), id(mjOBJ_ACTUATOR, "act_finger_r")};
+  for (int i = 0; i < kNumSubtasks; ++i) {
+    part_joint_[i] = id(mjOBJ_JOINT, kParts[i].joint);
+    handle_site_[i] = id(mjOBJ_SITE, kParts[i].handle_site);
+    grasp_eq_[i] = id(mjOBJ_EQUALITY, kParts[i].grasp_eq);
+  }
+  ee_site_ = id(mjOBJ_SITE, "ee");
+  kettle_target_site_ = id(mjOBJ_SITE, "kettle_target");
+  kettle_body_ = id(mjOBJ_BODY, "kettle_body");
+  column_body_ = id(mjOBJ_BODY, "column");
+  lamp_mat_ = id(mjOBJ_MATERIAL, "lamp_bulb");
+  burner_bottom_mat_ = id(mjOBJ_MATERIAL, "burner_bottom");
+  burner_top_mat_ = id(mjOBJ_MATERIAL, "burner_top");
+  lamp_light_ = id(mjOBJ_LIGHT, "lamp_light");
+  substeps_ = static_cast<int>(std::lround(1.0 / (kControlHz * model_->opt.timestep)));
+  body_pos0_.assign(model_->body_pos, model_->body_pos + 3 * model_->nbody);
+
+  // ee position = slide joint values + a constant offset (the gantry is Cartesian).
+  mj_forward(model_, data_);
+  for (int i = 0; i < 3; ++i) {
+    joint_offset_[i] = data_->site_xpos[3 * ee_site_ + i] - data_->qpos[robot_qpos_[i]];
+  }
+  reset(0);
+}
+
+KitchenEnv::~KitchenEnv() {
+  mj_deleteData(data_);
+  mj_deleteModel(model_);
+}
+
+int KitchenEnv::id(mjtObj type, const std::string& name) const {
+  const int i = mj_name2id(model_, type, name.c_str());
+  if (i < 0) throw std::runtime_error("kitchen scene: missing element '" + name + "'");
+  return i;
+}
+
+void KitchenEnv::reset(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto uniform = [&rng](double half) {
+    return std::uniform_real_distribution<double>(-half, half)(rng);
+  };
+  std::copy(body_pos0_.begin(), body_pos0_.end(), model_->body_pos);
+  for (const char* body : kJitteredBodies) {
+    const int b = id(mjOBJ_BODY, body);
+    model_->body_pos[3 * b + 0] += uniform(randomization_.object_range);
+    model_->body_pos[3 * b + 1] += uniform(randomization_.object_range * 0.5);
+  }
+  for (int i = 0; i < model_->neq; ++i) model_->eq_active[i] = 0;
+  grasped_.reset();
+
+  mj_resetData(model_, data_);
+  for (int i = 0; i < kNumSubtasks; ++i) {
+    if (kAllSubtasks[i] == Subtask::kKettle) continue;
+    const double sign = kParts[i].goal > 0 ? 1.0 : -1.0;
+    const double open = std::abs(uniform(randomization_.joint_range));
+    data_->qpos[model_->jnt_qposadr[part_joint_[i]]] = sign * open;
+  }
+  const int kettle_qpos = model_->jnt_qposadr[id(mjOBJ_JOINT, "kettle")];
+  data_->qpos[kettle_qpos + 0] += uniform(randomization_.kettle_range);
+  data_->qpos[kettle_qpos + 1] += uniform(randomization_.kettle_range);
+
+  const Eigen::Vector3d start = kHome + Eigen::Vector3d(uniform(randomization_.ee_range),
+                                                        uniform(randomization_.ee_range * 0.5),
+                                                        uniform(randomization_.ee_range));
+  for (int i = 0; i < 3; ++i) {
+    data_->qpos[robot_qpos_[i]] = start[i] - joint_offset_[i];
+    data_->ctrl[robot_act_[i]] = data_->qpos[robot_qpos_[i]];
+  }
+  target_ = start;
+  gripper_command_ = -1.0;
+  steps_ = 0;
+  completion_steps_.fill(std::nullopt);
+  mj_forward(model_, data_);
+  // Let the kettle settle on the counter before the episode starts.
+  for (int i = 0; i < substeps_; ++i) mj_step(model_, data_);
+  update_completion();
+  update_visual_state();
+}
+
+void KitchenEnv::step(const Action& action) {
+  Eigen::Vector3d d = action.displacement;
+  if (!d.allFinite()) throw std::invalid_argument("action.displacement: not finite");
+  if (d.norm() > kMaxDisplacement) d *= kMaxDisplacement / d.norm();
+  target_ = (target_ + d).cwiseMax(kWorkspaceLo).cwiseMin(kWorkspaceHi);
+  const Eigen::Vector3d ee = ee_position();
+  const Eigen::Vector3d lead = target_ - ee;
+  if (lead.norm() > kMaxLead) target_ = ee + lead * (kMaxLead / lead.norm());
+
+  gripper_command_ = std::clamp(action.gripper, -1.0, 1.0);
+  if (gripper_command_ <= 0.0) release();
+  for (int i = 0; i < 3; ++i) data_->ctrl[robot_act_[i]] = target_[i] - joint_offset_[i];
+  const double finger = gripper_command_ > 0.0 ? kFingerTravel : 0.0;
+  for (int act : finger_act_) data_->ctrl[act] = finger;
+
+  // Gravity compensation of the column (the gantry's only vertical axis).
+  const double weight = model_->body_subtreemass[column_body_] * -model_->opt.gravity[2];
+  for (int i = 0; i < substeps_; ++i) {
+    data_->qfrc_applied[robot_dof_[2]] = weight;
+    mj_step(model_, data_);
+  }
+  if (gripper_command_ > 0.0 && !grasped_ && gripper_closed()) try_grasp();
+  ++steps_;
+  update_completion();
+  update_visual_state();
+}
+
+bool KitchenEnv::gripper_closed() const {
+  return data_->qpos[finger_qpos_[0]] > 0.8 * kFingerTravel &&
+         data_->qpos[finger_qpos_[1]] > 0.8 * kFingerTravel;
+}
+
+void KitchenEnv::try_grasp() {
+  const Eigen::Vector3d ee = ee_position();
+  int best = -1;
+  double best_distance = kGraspRadius;
+  for (int i = 0; i < kNumSubtasks; ++i) {
+    const double distance = (handle_position(kAllSubtasks[i]) - ee).norm();
+    if (distance < best_distance) {
+      best = i;
+      best_distance = distance;
+    }
+  }
+  if (best < 0) return;
+  // Rewrite the constraint so it holds the current relative pose (nothing jumps).
+  const int eq = grasp_eq_[best];
+  const int part_body = model_->eq_obj1id[eq];
+  mjtNum* eq_data = model_->eq_data + mjNEQDATA * eq;
+  const mjtNum* p1 = data_->xpos + 3 * part_body;
+  const mjtNum* q1 = data_->xquat + 4 * part_body;
+  const mjtNum* p2 = data_->xpos + 3 * column_body_;
+  const mjtNum* q2 = data_->xquat + 4 * column_body_;
+  if (model_->eq_type[eq] == mjEQ_CONNECT) {
+    // data[0:3]: anchor on body1 (the handle, fixed); data[3:6]: the same point on body2.
+    mjtNum world[3], local[3];
+    mju_copy3(world, data_->site_xpos + 3 * handle_site_[best]);
+    mju_subFrom3(world, p2);
+    mju_rotVecMatT(local, world, data_->xmat + 9 * column_body_);
+    mju_copy3(eq_data + 3, local);
+  } else {
+    // Weld: data[0:3] anchor on body2, data[3:6] relpos and data[6:10] relquat of body2 in
+    // body1's frame.
+    mjtNum delta[3], q1inv[4];
+    mju_sub3(delta, p2, p1);
+    mju_rotVecMatT(eq_data + 3, delta, data_->xmat + 9 * part_body);
+    mju_negQuat(q1inv, q1);
+    mju_mulQuat(eq_data + 6, q1inv, q2);
+    mju_zero3(eq_data);
+  }
+  model_->eq_active[eq] = 1;
+  grasped_ = kAllSubtasks[best];
+}
+
+void KitchenEnv::release() {
+  if (!grasped_) return;
+  model_->eq_active[grasp_eq_[subtask_index(*grasped_)]] = 0;
+  grasped_.reset();
+}
+
+Eigen::Vector3d KitchenEnv::ee_position() const { return vec3(data_->site_xpos + 3 * ee_site_); }
+
+Eigen::Vector3d KitchenEnv::handle_position(Subtask subtask) const {
+  return vec3(data_->site_xpos + 3 * handle_site_[subtask_index(subtask)]);
+}
+
+Eigen::Vector3d KitchenEnv::handle_position_at(Subtask subtask, double value) const {
+  const int i = subtask_index(subtask);
+  if (subtask == Subtask::kKettle) {
+    throw std::invalid_argument("handle_position_at: the kettle has no joint value");
+  }
+  const int joint = part_joint_[i];
+  const Eigen::Vector3d handle = handle_position(subtask);
+  const Eigen::Vector3d axis = vec3(data_->xaxis + 3 * joint);
+  const double delta = value - part_value(subtask);
+  if (model_->jnt_type[joint] == mjJNT_SLIDE) return handle + axis * delta;
+  const Eigen::Vector3d anchor = vec3(data_->xanchor + 3 * joint);
+  const Eigen::AngleAxisd rotation(delta, axis.normalized());
+  return anchor + rotation * (handle - anchor);
+}
+
+double KitchenEnv::part_value(Subtask subtask) const {
+  if (subtask == Subtask::kKettle) {
+    const Eigen::Vector3d kettle = vec3(data_->xpos + 3 * kettle_body_);
+    return (kettle - kettle_target()).head<2>().norm();
+  }
+  return data_->qpos[model_->jnt_qposadr[part_joint_[subtask_index(subtask)]]];
+}
+
+double KitchenEnv::part_goal_value(Subtask subtask) { return kParts[subtask_index(subtask)].goal; }
+
+Eigen::Vector3d KitchenEnv::kettle_target() const {
+  return vec3(data_->site_xpos + 3 * kettle_target_site_);
+}
+
+double KitchenEnv::kettle_handle_height() const {
+  return model_->site_pos[3 * handle_site_[subtask_index(Subtask::kKettle)] + 2];
+}
+
+std::array<bool, kNumSubtasks> KitchenEnv::completed() const {
+  std::array<bool, kNumSubtasks> done{};
+  for (int i = 0; i < kNumSubtasks; ++i) {
+    const Subtask subtask = kAllSubtasks[i];
+    const double value = part_value(subtask);
+    const PartSpec& part = kParts[i];
+    if (subtask == Subtask::kKettle) {
+      const double height = data_->xpos[3 * kettle_body_ + 2];
+      done[i] = value < part.threshold && height < kKettleRestHeight;
+    } else {
+      done[i] = part.goal > 0 ? value >= part.threshold : value <= part.threshold;
+    }
+  }
+  return done;
+}
+
+void KitchenEnv::update_completion() {
+  const auto done = completed();
+  for (int i = 0; i < kNumSubtasks; ++i) {
+    if (done[i] && !completion_steps_[i]) completion_steps_[i] = steps_;
+  }
+}
+
+void KitchenEnv::update_visual_state() {
+  const auto done = completed();
+  const bool lamp_on = done[subtask_index(Subtask::kLightSwitch)];
+  float* lamp = model_->mat_rgba + 4 * lamp_mat_;
+  const float on[3] = {1.0f, 0.92f, 0.55f}, off[3] = {0.30f, 0.30f, 0.28f};
+  for (int c = 0; c < 3; ++c) lamp[c] = lamp_on ? on[c] : off[c];
+  model_->mat_emission[lamp_mat_] = lamp_on ? 1.0f : 0.0f;
+  model_->light_active[lamp_light_] = lamp_on;
+
+  // Burners glow progressively as their knob turns towards the completion threshold.
+  const std::array<std::pair<Subtask, int>, 2> burners = {
+      {{Subtask::kBottomBurner, burner_bottom_mat_}, {Subtask::kTopBurner, burner_top_mat_}}};
+  for (const auto& [subtask, mat] : burners) {
+    const double threshold = kParts[subtask_index(subtask)].threshold;
+    const double glow = std::clamp((part_value(subtask) - 0.2) / (threshold - 0.2), 0.0, 1.0);
+    const float cold[3] = {0.18f, 0.18f, 0.18f}, hot[3] = {1.0f, 0.30f, 0.05f};
+    float* rgba = model_->mat_rgba + 4 * mat;
+    for (int c = 0; c < 3; ++c) rgba[c] = static_cast<float>(cold[c] + glow * (hot[c] - cold[c]));
+    model_->mat_emission[mat] = static_cast<float>(0.9 * glow);
+  }
+}
+
+Eigen::VectorXf KitchenEnv::proprio() const {
+  Eigen::VectorXf p(8);
+  const Eigen::Vector3d ee = ee_position();
+  for (int i = 0; i < 3; ++i) {
+    p[i] = static_cast<float>(ee[i]);
+    p[3 + i] = static_cast<float>(data_->qvel[robot_dof_[i]]);
+  }
+  p[6] = static_cast<float>(data_->qpos[finger_qpos_[0]]);
+  p[7] = static_cast<float>(data_->qpos[finger_qpos_[1]]);
+  return p;
+}
+
+Eigen::VectorXf KitchenEnv::object_state() const {
+  Eigen::VectorXf s(13);
+  const std::array<Subtask, 6> joints = {Subtask::kMicrowave,    Subtask::kBottomBurner,
+                                         Subtask::kTopBurner,    Subtask::kLightSwitch,
+                                         Subtask::kSlideCabinet, Subtask::kHingeCabinet};
+  for (int i = 0; i < 6; ++i) s[i] = static_cast<float>(part_value(joints[i]));
+  const int q = model_->jnt_qposadr[part_joint_[subtask_index(Subtask::kKettle)]];
+  for (int i = 0; i < 7; ++i) s[6 + i] = static_cast<float>(data_->qpos[q + i]);
+  return s;
+}
+
+}  // namespace uvd::sim
