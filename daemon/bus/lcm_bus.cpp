@@ -1,6 +1,8 @@
 /// @file The LCM implementation of Bus.
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <lcm/lcm-cpp.hpp>
 #include <list>
 #include <mutex>
@@ -32,7 +34,9 @@ class LcmBus final : public Bus {
     // Wait for the first message, then drain whatever else is already queued.
     for (int wait = timeout_ms;; wait = 0) {
       const int status = lcm_.handleTimeout(wait);
-      if (status < 0) throw std::runtime_error("lcm: handle failed");
+      if (status < 0 && errno == EINTR) return handled;  // a signal: let the caller look
+      if (status < 0)
+        throw std::runtime_error(std::string("lcm: handle failed: ") + std::strerror(errno));
       if (status == 0) return handled;
       ++handled;
     }

@@ -1,0 +1,295 @@
+/// @file Client: control messages, frames, and the inbox behind the wait_* helpers.
+
+#include "clients/lib/uvd_client.h"
+
+#include <deque>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "daemon/bus/bus.h"
+#include "daemon/bus/image_data.h"
+
+namespace uvd::client {
+namespace {
+
+// How many unclaimed goals and errors the inbox keeps for the wait_* helpers.
+constexpr std::size_t kInboxLimit = 1024;
+// Daemon error codes that end a demo before its subgoals exist.
+const std::set<std::string> kDemoFatalCodes = {"bad_task_id", "task_exists",     "demo_active",
+                                               "no_demo",     "empty_demo",      "demo_abandoned",
+                                               "bad_stream",  "too_many_streams"};
+
+template <typename T>
+void push_bounded(std::deque<T>& queue, const T& item) {
+  queue.push_back(item);
+  if (queue.size() > kInboxLimit) queue.pop_front();
+}
+
+std::string describe(const uvd::error_t& e) {
+  return "uvdd rejected it: " + e.code + ": " + e.text;
+}
+
+}  // namespace
+
+struct Client::Inbox {
+  std::function<void(const uvd::goal_t&)> goal_cb;
+  std::function<void(const uvd::subgoals_t&)> subgoals_cb;
+  std::function<void(const uvd::error_t&)> error_cb;
+  std::function<void(const uvd::status_t&)> status_cb;
+  std::function<void(const uvd::task_list_t&)> tasks_cb;
+  std::function<void(const uvd::embedding_t&)> embedding_cb;
+
+  std::deque<uvd::goal_t> goals;
+  std::deque<uvd::error_t> errors;
+  std::map<std::pair<std::string, std::string>, uvd::subgoals_t> finals;
+  std::optional<uvd::task_list_t> tasks;
+  std::optional<uvd::status_t> status;
+
+  void goal(const uvd::goal_t& m, const bus::Received&) {
+    push_bounded(goals, m);
+    if (goal_cb) goal_cb(m);
+  }
+  void subgoals(const uvd::subgoals_t& m, const bus::Received&) {
+    if (m.is_final) finals[{m.stream, m.episode}] = m;
+    if (subgoals_cb) subgoals_cb(m);
+  }
+  void error(const uvd::error_t& m, const bus::Received&) {
+    push_bounded(errors, m);
+    if (error_cb) error_cb(m);
+  }
+  void status_msg(const uvd::status_t& m, const bus::Received&) {
+    status = m;
+    if (status_cb) status_cb(m);
+  }
+  void task_list(const uvd::task_list_t& m, const bus::Received&) {
+    tasks = m;
+    if (tasks_cb) tasks_cb(m);
+  }
+  void embedding(const uvd::embedding_t& m, const bus::Received&) {
+    if (embedding_cb) embedding_cb(m);
+  }
+
+  // Removes and returns the first error matching `match`.
+  template <typename Match>
+  std::optional<uvd::error_t> take_error(Match match) {
+    for (auto it = errors.begin(); it != errors.end(); ++it) {
+      if (match(*it)) {
+        uvd::error_t e = *it;
+        errors.erase(it);
+        return e;
+      }
+    }
+    return std::nullopt;
+  }
+};
+
+Client::Client(const ClientOptions& options)
+    : owned_bus_(bus::make_lcm_bus(options.lcm_url)),
+      bus_(*owned_bus_),
+      channels_(options.prefix),
+      inbox_(std::make_unique<Inbox>()) {
+  subscribe_outputs();
+}
+
+Client::Client(bus::Bus& bus, const std::string& prefix)
+    : bus_(bus), channels_(prefix), inbox_(std::make_unique<Inbox>()) {
+  subscribe_outputs();
+}
+
+Client::~Client() = default;
+
+void Client::subscribe_outputs() {
+  Inbox* in = inbox_.get();
+  bus_.subscribe(channels_.goal, &Inbox::goal, in, 1000);
+  bus_.subscribe(channels_.subgoals, &Inbox::subgoals, in, 100);
+  bus_.subscribe(channels_.error, &Inbox::error, in, 1000);
+  bus_.subscribe(channels_.status, &Inbox::status_msg, in, 10);
+  bus_.subscribe(channels_.tasks, &Inbox::task_list, in, 10);
+}
+
+void Client::send_control(uvd::control_t control) {
+  control.utime = bus::now_utime();
+  control.num_subgoal_images = static_cast<int>(control.subgoal_images.size());
+  bus_.publish(channels_.control, control);
+}
+
+void Client::begin_demo(const std::string& stream, const std::string& episode) {
+  uvd::control_t c{};
+  c.stream = stream;
+  c.command = uvd::control_t::COMMAND_BEGIN_DEMO;
+  c.episode = episode;
+  c.num_frames = -1;
+  send_control(std::move(c));
+}
+
+void Client::end_demo(const std::string& stream, const std::string& episode, int num_frames) {
+  uvd::control_t c{};
+  c.stream = stream;
+  c.command = uvd::control_t::COMMAND_END_DEMO;
+  c.episode = episode;
+  c.num_frames = num_frames;
+  send_control(std::move(c));
+}
+
+std::int64_t Client::send_frame(const std::string& stream, const std::string& episode,
+                                int frame_index, Role role, const cv::Mat& rgb, Encoding encoding,
+                                std::int64_t utime) {
+  uvd::frame_t frame;
+  frame.utime = utime != 0 ? utime : bus::now_utime();
+  frame.stream = stream;
+  frame.episode = episode;
+  frame.frame_index = frame_index;
+  frame.role = static_cast<std::int8_t>(role);
+  frame.image = bus::encode(rgb, static_cast<std::int8_t>(encoding));
+  send_frame(frame);
+  return frame.utime;
+}
+
+void Client::send_frame(const uvd::frame_t& frame) { bus_.publish(channels_.frame, frame); }
+
+void Client::follow_task(const std::string& stream, const std::string& task_id, GoalMode goal_mode,
+                         RewardMode reward_mode) {
+  uvd::control_t c{};
+  c.stream = stream;
+  c.command = uvd::control_t::COMMAND_SET_TASK;
+  c.num_frames = -1;
+  c.task_id = task_id;
+  c.goal_mode = static_cast<std::int8_t>(goal_mode);
+  c.reward_mode = static_cast<std::int8_t>(reward_mode);
+  send_control(std::move(c));
+}
+
+void Client::follow_images(const std::string& stream, const std::vector<cv::Mat>& rgb_subgoals,
+                           RewardMode reward_mode) {
+  uvd::control_t c{};
+  c.stream = stream;
+  c.command = uvd::control_t::COMMAND_SET_TASK;
+  c.num_frames = -1;
+  c.goal_mode = uvd::control_t::GOAL_MODE_DISTANCE;
+  c.reward_mode = static_cast<std::int8_t>(reward_mode);
+  for (const cv::Mat& rgb : rgb_subgoals)
+    c.subgoal_images.push_back(bus::encode(rgb, uvd::image_data_t::ENCODING_PNG));
+  send_control(std::move(c));
+}
+
+void Client::reset(const std::string& stream) {
+  uvd::control_t c{};
+  c.stream = stream;
+  c.command = uvd::control_t::COMMAND_RESET;
+  c.num_frames = -1;
+  send_control(std::move(c));
+}
+
+void Client::delete_task(const std::string& task_id) {
+  uvd::control_t c{};
+  c.command = uvd::control_t::COMMAND_DELETE_TASK;
+  c.num_frames = -1;
+  c.task_id = task_id;
+  send_control(std::move(c));
+}
+
+void Client::request_tasks() {
+  uvd::control_t c{};
+  c.command = uvd::control_t::COMMAND_LIST_TASKS;
+  c.num_frames = -1;
+  send_control(std::move(c));
+}
+
+void Client::on_goal(std::function<void(const uvd::goal_t&)> cb) {
+  inbox_->goal_cb = std::move(cb);
+}
+void Client::on_subgoals(std::function<void(const uvd::subgoals_t&)> cb) {
+  inbox_->subgoals_cb = std::move(cb);
+}
+void Client::on_error(std::function<void(const uvd::error_t&)> cb) {
+  inbox_->error_cb = std::move(cb);
+}
+void Client::on_status(std::function<void(const uvd::status_t&)> cb) {
+  inbox_->status_cb = std::move(cb);
+}
+void Client::on_tasks(std::function<void(const uvd::task_list_t&)> cb) {
+  inbox_->tasks_cb = std::move(cb);
+}
+void Client::on_embedding(std::function<void(const uvd::embedding_t&)> cb) {
+  inbox_->embedding_cb = std::move(cb);
+  if (!embedding_subscribed_) {
+    bus_.subscribe(channels_.embedding, &Inbox::embedding, inbox_.get(), 1000);
+    embedding_subscribed_ = true;
+  }
+}
+
+int Client::handle(int timeout_ms) { return bus_.handle(timeout_ms); }
+
+template <typename Predicate>
+void Client::pump_until(Predicate done, std::chrono::milliseconds timeout,
+                        const std::string& what) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0)
+      throw ClientError("timed out after " + std::to_string(timeout.count()) + " ms waiting for " +
+                            what + " (is uvdd running on this bus?)",
+                        std::nullopt);
+    bus_.handle(static_cast<int>(std::min<std::int64_t>(left.count(), 100)));
+  }
+}
+
+uvd::goal_t Client::wait_goal(const std::string& stream, const std::string& episode,
+                              int frame_index, std::chrono::milliseconds timeout) {
+  std::optional<uvd::goal_t> found;
+  std::optional<uvd::error_t> failure;
+  pump_until(
+      [&] {
+        auto& goals = inbox_->goals;
+        for (auto it = goals.begin(); it != goals.end(); ++it) {
+          if (it->stream == stream && it->episode == episode && it->frame_index == frame_index) {
+            found = *it;
+            goals.erase(it);
+            return true;
+          }
+        }
+        failure = inbox_->take_error([&](const uvd::error_t& e) {
+          return e.stream == stream && e.episode == episode && e.frame_index == frame_index;
+        });
+        return failure.has_value();
+      },
+      timeout, "the goal of frame " + std::to_string(frame_index) + " of stream " + stream);
+  if (failure) throw ClientError(describe(*failure), failure);
+  return *found;
+}
+
+uvd::subgoals_t Client::wait_final_subgoals(const std::string& stream, const std::string& episode,
+                                            std::chrono::milliseconds timeout) {
+  std::optional<uvd::error_t> failure;
+  const std::pair<std::string, std::string> key{stream, episode};
+  pump_until(
+      [&] {
+        if (inbox_->finals.count(key) != 0) return true;
+        failure = inbox_->take_error([&](const uvd::error_t& e) {
+          return e.stream == stream && e.episode == episode && e.frame_index < 0 &&
+                 kDemoFatalCodes.count(e.code) != 0;
+        });
+        return failure.has_value();
+      },
+      timeout, "the subgoals of demo " + episode);
+  if (failure) throw ClientError(describe(*failure), failure);
+  uvd::subgoals_t out = inbox_->finals[key];
+  inbox_->finals.erase(key);
+  return out;
+}
+
+uvd::task_list_t Client::wait_tasks(std::chrono::milliseconds timeout) {
+  inbox_->tasks.reset();
+  pump_until([&] { return inbox_->tasks.has_value(); }, timeout, "the task list");
+  return *inbox_->tasks;
+}
+
+uvd::status_t Client::wait_status(std::chrono::milliseconds timeout) {
+  inbox_->status.reset();
+  pump_until([&] { return inbox_->status.has_value(); }, timeout, "a status heartbeat");
+  return *inbox_->status;
+}
+
+}  // namespace uvd::client

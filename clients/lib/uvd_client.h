@@ -1,0 +1,173 @@
+#pragma once
+/// @file The uvd client library: what a robot stack, simulator or policy links to send frames
+/// to uvdd and receive embeddings, subgoals, goals and rewards over LCM.
+///
+/// Typical live loop:
+///   uvd::client::Client client;                       // default LCM URL and prefix
+///   client.follow_task("cam0", "pick-place-1");       // a task recorded earlier
+///   for (int t = 0;; ++t) {
+///     client.send_frame("cam0", "rollout-7", t, uvd::client::Role::kLive, rgb);
+///     uvd::goal_t goal = client.wait_goal("cam0", "rollout-7", t);
+///     // goal.next_goal_index, goal.reward.total, goal.done ...
+///   }
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "clients/lib/channels.h"
+#include "uvd/control_t.hpp"
+#include "uvd/embedding_t.hpp"
+#include "uvd/error_t.hpp"
+#include "uvd/frame_t.hpp"
+#include "uvd/goal_t.hpp"
+#include "uvd/image_data_t.hpp"
+#include "uvd/status_t.hpp"
+#include "uvd/subgoals_t.hpp"
+#include "uvd/task_list_t.hpp"
+
+namespace uvd::bus {
+class Bus;
+}
+
+namespace uvd::client {
+
+/// What a frame is for.
+enum class Role : std::int8_t {
+  kDemo = uvd::frame_t::ROLE_DEMO,             ///< Part of a demo (between begin/end_demo).
+  kLive = uvd::frame_t::ROLE_LIVE,             ///< Run-time observation: goal + reward back.
+  kEmbedOnly = uvd::frame_t::ROLE_EMBED_ONLY,  ///< Only embedded.
+};
+
+/// How frames are encoded on the wire.
+enum class Encoding : std::int8_t {
+  kJpeg = uvd::image_data_t::ENCODING_JPEG,  ///< JPEG (quality 90); the usual choice.
+  kPng = uvd::image_data_t::ENCODING_PNG,    ///< PNG, lossless.
+  kRgb8 = uvd::image_data_t::ENCODING_RGB8,  ///< Raw RGB rows.
+};
+
+/// How a live stream picks its goal.
+enum class GoalMode : std::int8_t {
+  kDefault = uvd::control_t::GOAL_MODE_DEFAULT,    ///< The daemon's --goal-mode.
+  kBudgeted = uvd::control_t::GOAL_MODE_BUDGETED,  ///< Relay with subgoal budgets.
+  kDistance = uvd::control_t::GOAL_MODE_DISTANCE,  ///< Relay on distance alone.
+  kNearest = uvd::control_t::GOAL_MODE_NEAREST,    ///< Subgoal of the nearest demo frame.
+};
+
+/// Which reward a live stream gets.
+enum class RewardMode : std::int8_t {
+  kDefault = uvd::control_t::REWARD_MODE_DEFAULT,       ///< The daemon's --reward-mode.
+  kUvd = uvd::control_t::REWARD_MODE_UVD,               ///< UVD reward (Eq. 8).
+  kFinalGoal = uvd::control_t::REWARD_MODE_FINAL_GOAL,  ///< Final-goal baseline.
+};
+
+/// Where to find the daemon.
+struct ClientOptions {
+  std::string lcm_url = kDefaultLcmUrl;  ///< LCM URL (keep ttl=0 on one host).
+  std::string prefix = kDefaultPrefix;   ///< uvdd's --prefix.
+};
+
+/// uvdd rejected something this client sent (the error_t is attached), or a wait timed out.
+struct ClientError : std::runtime_error {
+  /// `error` is empty for timeouts.
+  ClientError(const std::string& what, std::optional<uvd::error_t> error)
+      : std::runtime_error(what), error(std::move(error)) {}
+  std::optional<uvd::error_t> error;  ///< The daemon's error message, if that was the cause.
+};
+
+/// A connection to uvdd. Not thread-safe: use it from one thread (callbacks run inside
+/// handle() and the wait_* calls, on that thread).
+class Client {
+ public:
+  /// Opens its own LCM connection. Throws std::runtime_error if LCM cannot start.
+  explicit Client(const ClientOptions& options = {});
+  /// Uses an existing bus (e.g. one "memq://" bus shared with an in-process daemon).
+  explicit Client(bus::Bus& bus, const std::string& prefix = kDefaultPrefix);
+  ~Client();
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+
+  // Sending.
+
+  /// Starts recording demo `episode` on `stream`; the episode id becomes the task id.
+  void begin_demo(const std::string& stream, const std::string& episode);
+  /// Ends the demo; `num_frames` is how many frames were sent (-1 if unknown).
+  void end_demo(const std::string& stream, const std::string& episode, int num_frames);
+  /// Sends one RGB (CV_8UC3) frame; `utime` 0 means now. Returns the utime sent.
+  std::int64_t send_frame(const std::string& stream, const std::string& episode, int frame_index,
+                          Role role, const cv::Mat& rgb, Encoding encoding = Encoding::kJpeg,
+                          std::int64_t utime = 0);
+  /// Sends an already-encoded frame as is.
+  void send_frame(const uvd::frame_t& frame);
+  /// Makes `stream` follow stored task `task_id`.
+  void follow_task(const std::string& stream, const std::string& task_id,
+                   GoalMode goal_mode = GoalMode::kDefault,
+                   RewardMode reward_mode = RewardMode::kDefault);
+  /// Makes `stream` follow the given subgoal images (distance relay; no budgets).
+  void follow_images(const std::string& stream, const std::vector<cv::Mat>& rgb_subgoals,
+                     RewardMode reward_mode = RewardMode::kDefault);
+  /// Restarts the relay and rewards of `stream` and discards a demo being recorded on it.
+  void reset(const std::string& stream);
+  /// Deletes a stored task.
+  void delete_task(const std::string& task_id);
+  /// Asks the daemon to publish its task list.
+  void request_tasks();
+
+  // Receiving: callbacks (replace any earlier one of the same kind).
+
+  /// Every goal_t (one per live frame of any stream).
+  void on_goal(std::function<void(const uvd::goal_t&)> callback);
+  /// Every subgoals_t (provisional and final).
+  void on_subgoals(std::function<void(const uvd::subgoals_t&)> callback);
+  /// Every error_t.
+  void on_error(std::function<void(const uvd::error_t&)> callback);
+  /// Every status_t heartbeat.
+  void on_status(std::function<void(const uvd::status_t&)> callback);
+  /// Every task_list_t.
+  void on_tasks(std::function<void(const uvd::task_list_t&)> callback);
+  /// Every embedding_t (subscribes to the embedding channel on first use).
+  void on_embedding(std::function<void(const uvd::embedding_t&)> callback);
+
+  /// Dispatches incoming messages for up to `timeout_ms`; returns how many were handled.
+  int handle(int timeout_ms);
+
+  // Blocking helpers: they pump handle() until the answer arrives.
+
+  /// The goal of one live frame. Throws ClientError if the daemon rejected that frame or
+  /// nothing arrived within `timeout`.
+  uvd::goal_t wait_goal(const std::string& stream, const std::string& episode, int frame_index,
+                        std::chrono::milliseconds timeout = std::chrono::seconds(5));
+  /// The final subgoal list of a demo (after end_demo); check `stored` before following it.
+  /// Throws ClientError if the daemon refused the demo (bad or existing id, empty demo,
+  /// discarded) or nothing arrived within `timeout`.
+  uvd::subgoals_t wait_final_subgoals(const std::string& stream, const std::string& episode,
+                                      std::chrono::milliseconds timeout = std::chrono::seconds(30));
+  /// The next task list (call request_tasks() first). Throws ClientError on timeout.
+  uvd::task_list_t wait_tasks(std::chrono::milliseconds timeout = std::chrono::seconds(5));
+  /// The next status heartbeat. Throws ClientError on timeout.
+  uvd::status_t wait_status(std::chrono::milliseconds timeout = std::chrono::seconds(3));
+
+  /// The channel names in use.
+  const Channels& channels() const { return channels_; }
+
+ private:
+  struct Inbox;
+  void subscribe_outputs();
+  void send_control(uvd::control_t control);
+  template <typename Predicate>
+  void pump_until(Predicate done, std::chrono::milliseconds timeout, const std::string& what);
+
+  std::unique_ptr<bus::Bus> owned_bus_;
+  bus::Bus& bus_;
+  Channels channels_;
+  std::unique_ptr<Inbox> inbox_;
+  bool embedding_subscribed_ = false;
+};
+
+}  // namespace uvd::client
