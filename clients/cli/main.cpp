@@ -8,7 +8,12 @@ int main(int argc, char** argv) {
   CLI::App app{"uvd: Universal Visual Decomposer - subgoals and rewards from robot videos"};
   app.require_subcommand(1);
   uvd::cli::add_decompose_command(app);
+  uvd::cli::add_embed_command(app);
+  uvd::cli::add_preprocess_command(app);
   uvd::cli::add_synth_command(app);
+  uvd::cli::add_stream_command(app);
+  uvd::cli::add_monitor_command(app);
+  uvd::cli::add_tasks_command(app);
 
   try {
     app.parse(argc, argv);

@@ -10,6 +10,7 @@ add_library(uvd_encode
   frame_source.cpp
   hash.cpp
   onnx_encoder.cpp
+  pipeline.cpp
   pixel_encoder.cpp
   preset.cpp
   resize.cpp

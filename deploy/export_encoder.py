@@ -1,0 +1,573 @@
+#!/usr/bin/python3
+"""Exports a frozen visual encoder to ONNX for uvd, writes its JSON sidecar and checks parity.
+
+Presets (the preprocessing numbers live in one place, uvd's C++ preset table, printed by
+`uvd preprocess --list-presets`; this script only knows the architectures):
+
+  vip        ResNet-50, fc = Linear(2048, 1024)           (package `vip`, load_vip())
+  r3m        ResNet-50, fc = Identity, 2048-d             (package `r3m`, load_r3m("resnet50"))
+  liv        CLIP ModifiedResNet-50 image tower, 1024-d   (package `liv`, load_liv())
+  clip-rn50  CLIP ModifiedResNet-50 image tower, 1024-d   (package `clip`, clip.load("RN50"))
+  resnet50   torchvision ResNet-50, pooled 2048-d         (torchvision ImageNet weights)
+
+Weights come from the model's own package when it is installed (and its weights are cached;
+nothing is downloaded here), from --checkpoint FILE, or, with --random-weights, from a seeded
+random initialisation of the same architecture (for tests). ViT presets are refused: OpenCV
+4.6 dnn cannot import torchvision ViT exports.
+
+Examples:
+  export_encoder.py --preset vip --random-weights --out /tmp/vip.onnx
+  export_encoder.py --preset vip --random-weights --out /tmp/vip.onnx \\
+      --parity-images DIR --uvd build/bin/uvd --max-rel-err 1e-4
+  export_encoder.py --preset vip --random-weights --bench-torch 1,16
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from collections import OrderedDict
+from pathlib import Path
+
+VIT_PRESETS = {
+    "clip-vit-b32": "CLIP ViT-B/32",
+    "clip-vit-b16": "CLIP ViT-B/16",
+    "dinov2-vitb14": "DINOv2 ViT-B/14",
+    "vit-b16": "torchvision ViT-B/16",
+    "vc1-vitb": "VC-1 ViT-B",
+}
+RESNET_PRESETS = ("vip", "r3m", "liv", "clip-rn50", "resnet50")
+
+
+class ExportError(Exception):
+    """A user-facing failure: printed without a stack trace, exit code 2."""
+
+
+# ----------------------------------------------------------------------------- architectures
+
+
+def _torch():
+    import torch  # noqa: PLC0415  (imported lazily so --help works without torch)
+
+    return torch
+
+
+def clip_modified_resnet(layers=(3, 4, 6, 3), output_dim=1024, heads=32, input_resolution=224,
+                         width=64):
+    """CLIP's ModifiedResNet (state-dict compatible with clip's model.visual for RN50)."""
+    torch = _torch()
+    nn = torch.nn
+
+    class Bottleneck(nn.Module):
+        expansion = 4
+
+        def __init__(self, inplanes, planes, stride=1):
+            super().__init__()
+            self.conv1 = nn.Conv2d(inplanes, planes, 1, bias=False)
+            self.bn1 = nn.BatchNorm2d(planes)
+            self.relu1 = nn.ReLU(inplace=True)
+            self.conv2 = nn.Conv2d(planes, planes, 3, padding=1, bias=False)
+            self.bn2 = nn.BatchNorm2d(planes)
+            self.relu2 = nn.ReLU(inplace=True)
+            self.avgpool = nn.AvgPool2d(stride) if stride > 1 else nn.Identity()
+            self.conv3 = nn.Conv2d(planes, planes * 4, 1, bias=False)
+            self.bn3 = nn.BatchNorm2d(planes * 4)
+            self.relu3 = nn.ReLU(inplace=True)
+            self.downsample = None
+            if stride > 1 or inplanes != planes * 4:
+                self.downsample = nn.Sequential(OrderedDict([
+                    ("-1", nn.AvgPool2d(stride)),
+                    ("0", nn.Conv2d(inplanes, planes * 4, 1, stride=1, bias=False)),
+                    ("1", nn.BatchNorm2d(planes * 4)),
+                ]))
+
+        def forward(self, x):
+            identity = x
+            out = self.relu1(self.bn1(self.conv1(x)))
+            out = self.relu2(self.bn2(self.conv2(out)))
+            out = self.avgpool(out)
+            out = self.bn3(self.conv3(out))
+            if self.downsample is not None:
+                identity = self.downsample(x)
+            return self.relu3(out + identity)
+
+    class AttentionPool2d(nn.Module):
+        # Same parameters as CLIP's; attention written out so the ONNX graph stays plain.
+        def __init__(self, spacial_dim, embed_dim, num_heads, out_dim):
+            super().__init__()
+            self.positional_embedding = nn.Parameter(
+                torch.randn(spacial_dim ** 2 + 1, embed_dim) / embed_dim ** 0.5)
+            self.k_proj = nn.Linear(embed_dim, embed_dim)
+            self.q_proj = nn.Linear(embed_dim, embed_dim)
+            self.v_proj = nn.Linear(embed_dim, embed_dim)
+            self.c_proj = nn.Linear(embed_dim, out_dim)
+            self.num_heads = num_heads
+
+        def forward(self, x):
+            n, c, h, w = x.shape
+            x = x.flatten(start_dim=2).permute(0, 2, 1)  # N, HW, C
+            x = torch.cat([x.mean(dim=1, keepdim=True), x], dim=1)  # N, HW+1, C
+            x = x + self.positional_embedding[None, :, :]
+            head = c // self.num_heads
+            q = self.q_proj(x[:, :1]).reshape(n, 1, self.num_heads, head).permute(0, 2, 1, 3)
+            k = self.k_proj(x).reshape(n, -1, self.num_heads, head).permute(0, 2, 3, 1)
+            v = self.v_proj(x).reshape(n, -1, self.num_heads, head).permute(0, 2, 1, 3)
+            attn = torch.softmax(torch.matmul(q, k) / math.sqrt(head), dim=-1)
+            out = torch.matmul(attn, v).permute(0, 2, 1, 3).reshape(n, c)
+            return self.c_proj(out)
+
+    class ModifiedResNet(nn.Module):
+        def __init__(self):
+            super().__init__()
+            self.conv1 = nn.Conv2d(3, width // 2, 3, stride=2, padding=1, bias=False)
+            self.bn1 = nn.BatchNorm2d(width // 2)
+            self.relu1 = nn.ReLU(inplace=True)
+            self.conv2 = nn.Conv2d(width // 2, width // 2, 3, padding=1, bias=False)
+            self.bn2 = nn.BatchNorm2d(width // 2)
+            self.relu2 = nn.ReLU(inplace=True)
+            self.conv3 = nn.Conv2d(width // 2, width, 3, padding=1, bias=False)
+            self.bn3 = nn.BatchNorm2d(width)
+            self.relu3 = nn.ReLU(inplace=True)
+            self.avgpool = nn.AvgPool2d(2)
+            self._inplanes = width
+            self.layer1 = self._make_layer(width, layers[0])
+            self.layer2 = self._make_layer(width * 2, layers[1], stride=2)
+            self.layer3 = self._make_layer(width * 4, layers[2], stride=2)
+            self.layer4 = self._make_layer(width * 8, layers[3], stride=2)
+            self.attnpool = AttentionPool2d(input_resolution // 32, width * 32, heads, output_dim)
+
+        def _make_layer(self, planes, blocks, stride=1):
+            modules = [Bottleneck(self._inplanes, planes, stride)]
+            self._inplanes = planes * Bottleneck.expansion
+            modules += [Bottleneck(self._inplanes, planes) for _ in range(1, blocks)]
+            return nn.Sequential(*modules)
+
+        def forward(self, x):
+            x = self.relu1(self.bn1(self.conv1(x)))
+            x = self.relu2(self.bn2(self.conv2(x)))
+            x = self.relu3(self.bn3(self.conv3(x)))
+            x = self.avgpool(x)
+            x = self.layer4(self.layer3(self.layer2(self.layer1(x))))
+            return self.attnpool(x)
+
+    return ModifiedResNet()
+
+
+def torchvision_resnet50(head_dim):
+    """torchvision ResNet-50; fc = Identity (head_dim 0) or Linear(2048, head_dim)."""
+    torch = _torch()
+    import torchvision  # noqa: PLC0415
+
+    model = torchvision.models.resnet50(weights=None)
+    model.fc = torch.nn.Linear(2048, head_dim) if head_dim else torch.nn.Identity()
+    return model
+
+
+ARCHITECTURES = {
+    # preset: (description, builder, embedding dim)
+    "vip": ("resnet50+fc1024", lambda: torchvision_resnet50(1024), 1024),
+    "r3m": ("resnet50", lambda: torchvision_resnet50(0), 2048),
+    "liv": ("clip-modified-resnet50", clip_modified_resnet, 1024),
+    "clip-rn50": ("clip-modified-resnet50", clip_modified_resnet, 1024),
+    "resnet50": ("resnet50", lambda: torchvision_resnet50(0), 2048),
+}
+
+
+def randomize(model, seed):
+    """Seeded random weights, BatchNorm statistics included (so no layer is an identity)."""
+    torch = _torch()
+    generator = torch.Generator().manual_seed(seed)
+    with torch.no_grad():
+        for module in model.modules():
+            if isinstance(module, (torch.nn.Conv2d, torch.nn.Linear)):
+                fan_in = module.weight[0].numel()
+                module.weight.copy_(torch.randn(module.weight.shape, generator=generator)
+                                    * math.sqrt(2.0 / fan_in))
+                if module.bias is not None:
+                    module.bias.copy_(torch.randn(module.bias.shape, generator=generator) * 0.01)
+            elif isinstance(module, torch.nn.BatchNorm2d):
+                c = module.num_features
+                module.weight.copy_(0.5 + 0.5 * torch.rand(c, generator=generator))
+                module.bias.copy_(0.1 * torch.randn(c, generator=generator))
+                module.running_mean.copy_(0.1 * torch.randn(c, generator=generator))
+                module.running_var.copy_(0.5 + torch.rand(c, generator=generator))
+        for name, param in model.named_parameters():
+            if name.endswith("positional_embedding"):
+                param.copy_(torch.randn(param.shape, generator=generator) / param.shape[1] ** 0.5)
+    return model
+
+
+def load_from_checkpoint(model, path):
+    """Loads a state dict whose keys may carry a wrapper prefix (module.convnet., visual., ...)."""
+    torch = _torch()
+    state = torch.load(path, map_location="cpu")
+    for key in ("vip", "r3m", "liv", "state_dict", "model"):
+        if isinstance(state, dict) and key in state and isinstance(state[key], dict):
+            state = state[key]
+    wanted = set(model.state_dict().keys())
+    best = None
+    for prefix in ("", "module.convnet.", "convnet.", "module.model.visual.", "model.visual.",
+                   "visual.", "module."):
+        stripped = {k[len(prefix):]: v for k, v in state.items() if k.startswith(prefix)}
+        if wanted <= set(stripped):
+            best = {k: stripped[k] for k in wanted}
+            break
+    if best is None:
+        raise ExportError(f"--checkpoint {path}: no key prefix maps it onto the architecture")
+    model.load_state_dict(best)
+    return model
+
+
+def load_from_package(preset):
+    """The model through its own package; raises ExportError if the package is missing."""
+    try:
+        if preset == "vip":
+            from vip import load_vip  # noqa: PLC0415
+
+            return load_vip().module.convnet
+        if preset == "r3m":
+            from r3m import load_r3m  # noqa: PLC0415
+
+            return load_r3m("resnet50").module.convnet
+        if preset == "liv":
+            from liv import load_liv  # noqa: PLC0415
+
+            return load_liv().module.model.visual.float()
+        if preset == "clip-rn50":
+            import clip  # noqa: PLC0415
+
+            return clip.load("RN50", device="cpu", jit=False)[0].visual.float()
+        if preset == "resnet50":
+            import torchvision  # noqa: PLC0415
+
+            model = torchvision.models.resnet50(
+                weights=torchvision.models.ResNet50_Weights.IMAGENET1K_V2)
+            model.fc = _torch().nn.Identity()
+            return model
+    except ImportError as e:
+        raise ExportError(f"preset {preset}: its package is not installed ({e}); pass "
+                          "--checkpoint FILE or --random-weights") from None
+    except Exception as e:  # network or cache failures of the package's own loader
+        raise ExportError(f"preset {preset}: the package could not load its weights ({e}); "
+                          "pass --checkpoint FILE or --random-weights") from None
+    raise ExportError(f"preset {preset}: unknown")
+
+
+def build_model(args):
+    description, builder, dim = ARCHITECTURES[args.preset]
+    if args.random_weights:
+        model = randomize(builder(), args.seed)
+        weights = f"random(seed={args.seed})"
+    elif args.checkpoint:
+        model = load_from_checkpoint(builder(), args.checkpoint)
+        weights = f"checkpoint:{os.path.basename(args.checkpoint)}"
+    else:
+        model = load_from_package(args.preset)
+        weights = "package"
+    return model.eval(), description, dim, weights
+
+
+# ----------------------------------------------------------------------------- ONNX
+
+
+def remove_identity_nodes(model):
+    """Rewrites away Identity nodes (OpenCV 4.6 dnn rejects those torch emits over shared
+    initializers): an Identity of an initializer becomes a copy of that initializer, any other
+    Identity is bypassed. Returns the number of nodes removed."""
+    from onnx import numpy_helper  # noqa: PLC0415
+
+    graph = model.graph
+    initializers = {t.name: t for t in graph.initializer}
+    graph_outputs = {o.name for o in graph.output}
+    rename = {}
+    removed = 0
+    for node in list(graph.node):
+        if node.op_type != "Identity":
+            continue
+        source, target = node.input[0], node.output[0]
+        source = rename.get(source, source)
+        if source in initializers:
+            copy = numpy_helper.from_array(numpy_helper.to_array(initializers[source]), target)
+            graph.initializer.append(copy)
+            initializers[target] = copy
+        elif target in graph_outputs:
+            # Keep the graph output's name: make the producer write it directly.
+            for producer in graph.node:
+                for i, name in enumerate(producer.output):
+                    if name == source:
+                        producer.output[i] = target
+            rename[source] = target
+        else:
+            rename[target] = source
+        graph.node.remove(node)
+        removed += 1
+    for node in graph.node:
+        for i, name in enumerate(node.input):
+            while name in rename and rename[name] != name:
+                name = rename[name]
+            node.input[i] = name
+    return removed
+
+
+def export_onnx(model, path, input_size, opset):
+    torch = _torch()
+    import onnx  # noqa: PLC0415
+
+    dummy = torch.zeros(1, 3, input_size, input_size)
+    with torch.no_grad():
+        torch.onnx.export(model, dummy, str(path), input_names=["input"],
+                          output_names=["embedding"], opset_version=opset,
+                          dynamic_axes={"input": {0: "batch"}, "embedding": {0: "batch"}},
+                          do_constant_folding=True)
+    graph = onnx.load(str(path))
+    removed = remove_identity_nodes(graph)
+    onnx.checker.check_model(graph)
+    onnx.save(graph, str(path))
+    return removed
+
+
+# ----------------------------------------------------------------------------- parity
+
+
+def natural_key(name):
+    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", name)]
+
+
+def image_files(folder):
+    files = [p for p in Path(folder).iterdir()
+             if p.is_file() and p.suffix.lower() in (".png", ".jpg", ".jpeg")]
+    if not files:
+        raise ExportError(f"--parity-images {folder}: no .png/.jpg/.jpeg files")
+    return sorted(files, key=lambda p: natural_key(p.name))
+
+
+def decode_rgb(path):
+    """uint8 HWC RGB, decoded by PIL (same libjpeg-turbo/libpng as OpenCV on Debian)."""
+    import numpy as np  # noqa: PLC0415
+    from PIL import Image  # noqa: PLC0415
+
+    with Image.open(path) as image:
+        return np.asarray(image.convert("RGB")).copy()
+
+
+def torch_preprocess(rgb, preset):
+    """The preset applied with torchvision, the reference pipeline (float, antialiased)."""
+    torch = _torch()
+    from torchvision.transforms import InterpolationMode  # noqa: PLC0415
+    from torchvision.transforms import functional as F  # noqa: PLC0415
+
+    x = torch.from_numpy(rgb).permute(2, 0, 1).float()
+    scale = preset["scale"]
+    x = x / 255.0 if abs(scale * 255.0 - 1.0) < 1e-6 else x * scale
+    mode = (InterpolationMode.BICUBIC if preset["interpolation"] == "bicubic"
+            else InterpolationMode.BILINEAR)
+    size = preset["input_size"]
+    if preset["resize"] == "squash":
+        x = F.resize(x, [size, size], interpolation=mode, antialias=True)
+    else:
+        x = F.resize(x, preset["resize_size"], interpolation=mode, antialias=True)
+        x = F.center_crop(x, [size, size])
+    if preset["bgr"]:
+        x = x.flip(0)
+    mean = torch.tensor(preset["mean"]).view(3, 1, 1)
+    std = torch.tensor(preset["std"]).view(3, 1, 1)
+    if preset["bgr"]:
+        mean, std = mean.flip(0), std.flip(0)
+    return (x - mean) / std
+
+
+def run_uvd(uvd, *args):
+    result = subprocess.run([uvd, *args], capture_output=True, text=True, check=False)
+    if result.returncode != 0:
+        raise ExportError(f"{uvd} {' '.join(args)} failed ({result.returncode}): "
+                          f"{result.stderr.strip()}")
+    return result.stdout
+
+
+def uvd_preset(uvd, name):
+    for preset in json.loads(run_uvd(uvd, "preprocess", "--list-presets")):
+        if preset["name"] == name:
+            return preset
+    raise ExportError(f"{uvd}: has no preset '{name}'")
+
+
+def parity(args, model, onnx_path, preset_name):
+    """Embeds the same decoded images with torch and with `uvd embed`; returns the report."""
+    torch = _torch()
+    import numpy as np  # noqa: PLC0415
+
+    files = image_files(args.parity_images)
+    preset = uvd_preset(args.uvd, preset_name)
+    with tempfile.TemporaryDirectory() as tmp:
+        ours_path = os.path.join(tmp, "ours.npy")
+        run_uvd(args.uvd, "embed", "--encoder", f"onnx:{onnx_path}", "--frames",
+                str(args.parity_images), "--out", ours_path, "--quiet")
+        ours = np.load(ours_path)
+        # The resize alone, in 0..255 units: the preset without scale and normalisation.
+        raw = dict(preset, scale=1.0, mean=[0.0, 0.0, 0.0], std=[1.0, 1.0, 1.0], bgr=False)
+        raw_ours_path = os.path.join(tmp, "raw.npy")
+        run_uvd(args.uvd, "preprocess", "--preset", json.dumps({k: raw[k] for k in raw
+                                                                  if k != "name"}),
+                "--frames", str(args.parity_images), "--out", raw_ours_path)
+        raw_ours = np.load(raw_ours_path)
+    rows = []
+    resize_max = 0.0
+    with torch.no_grad():
+        for i, path in enumerate(files):
+            rgb = decode_rgb(path)
+            theirs = model(torch_preprocess(rgb, preset)[None]).numpy()[0]
+            rel = float(np.linalg.norm(ours[i] - theirs) / max(np.linalg.norm(theirs), 1e-30))
+            raw_theirs = torch_preprocess(rgb, raw).numpy()
+            diff = float(np.abs(raw_ours[i] - raw_theirs).max())
+            resize_max = max(resize_max, diff)
+            rows.append({"file": path.name, "size": f"{rgb.shape[1]}x{rgb.shape[0]}",
+                         "rel_l2": rel, "resize_max_abs_diff": diff,
+                         "norm": float(np.linalg.norm(theirs))})
+    return {"preset": preset_name, "images": len(files), "rows": rows,
+            "max_rel_l2": max(r["rel_l2"] for r in rows), "resize_max_abs_diff": resize_max}
+
+
+# ----------------------------------------------------------------------------- benchmark
+
+
+def bench_torch(model, input_size, batch_sizes, threads, seconds):
+    """Frames per second of the torch model on random inputs (what uvd's benchmark compares)."""
+    torch = _torch()
+    torch.set_num_threads(threads)
+    results = {}
+    with torch.no_grad():
+        for batch in batch_sizes:
+            x = torch.rand(batch, 3, input_size, input_size)
+            model(x)  # warm-up
+            frames, start = 0, time.perf_counter()
+            while True:
+                model(x)
+                frames += batch
+                elapsed = time.perf_counter() - start
+                if elapsed >= seconds:
+                    break
+            results[str(batch)] = frames / elapsed
+    return results
+
+
+# ----------------------------------------------------------------------------- main
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--preset", required=True,
+                        help="vip | r3m | liv | clip-rn50 | resnet50 (ViT presets are refused)")
+    parser.add_argument("--squash", action="store_true",
+                        help="use the '-squash' variant (frames squashed to 224x224)")
+    parser.add_argument("--out", help="ONNX path to write (the sidecar goes next to it, .json)")
+    weights = parser.add_mutually_exclusive_group()
+    weights.add_argument("--random-weights", action="store_true",
+                         help="seeded random weights of the same architecture (tests)")
+    weights.add_argument("--checkpoint", help="state dict file with the real weights")
+    parser.add_argument("--seed", type=int, default=0, help="seed for --random-weights")
+    parser.add_argument("--opset", type=int, default=13, help="ONNX opset")
+    parser.add_argument("--parity-images", help="folder of PNG/JPEG images for the parity report")
+    parser.add_argument("--uvd", help="the uvd binary (needed for the parity report)")
+    parser.add_argument("--max-rel-err", type=float,
+                        help="fail (exit 1) if a parity embedding's relative L2 error exceeds it")
+    parser.add_argument("--max-resize-diff", type=float,
+                        help="fail (exit 1) if the resize differs from torchvision by more "
+                             "(0..255 units)")
+    parser.add_argument("--report", help="write the parity report as JSON here")
+    parser.add_argument("--bench-torch", metavar="BATCHES",
+                        help="print torch frames/s as JSON for these batch sizes, e.g. 1,16")
+    parser.add_argument("--bench-threads", type=int, default=os.cpu_count() or 1,
+                        help="torch threads for --bench-torch")
+    parser.add_argument("--bench-seconds", type=float, default=3.0,
+                        help="time per batch size for --bench-torch")
+    args = parser.parse_args(argv)
+    if args.preset in VIT_PRESETS:
+        raise ExportError(
+            f"preset {args.preset} ({VIT_PRESETS[args.preset]}) is a Vision Transformer: OpenCV "
+            "4.6 dnn cannot import torchvision/timm ViT ONNX exports (its Expand layer rejects "
+            "the broadcast of the class token). Use a ResNet preset: "
+            + ", ".join(RESNET_PRESETS))
+    if args.preset not in ARCHITECTURES:
+        raise ExportError(f"--preset {args.preset}: unknown; choose from "
+                          + ", ".join(RESNET_PRESETS) + " (ViT presets are refused)")
+    if not args.out and not args.bench_torch:
+        raise ExportError("--out is required unless --bench-torch is given")
+    if args.parity_images and not args.uvd:
+        raise ExportError("--parity-images needs --uvd (the uvd binary)")
+    return args
+
+
+def main(argv):
+    args = parse_args(argv)
+    model, description, dim, weights = build_model(args)
+    preset_name = args.preset + ("-squash" if args.squash else "")
+    input_size = 224
+
+    if args.bench_torch:
+        batches = [int(b) for b in args.bench_torch.split(",")]
+        print(json.dumps({"preset": args.preset, "threads": args.bench_threads,
+                          "frames_per_second": bench_torch(model, input_size, batches,
+                                                           args.bench_threads,
+                                                           args.bench_seconds)}))
+        if not args.out:
+            return 0
+
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    removed = export_onnx(model, out, input_size, args.opset)
+    sidecar = {
+        "preset": preset_name,
+        "input_size": input_size,
+        "input": "input",
+        "output": "embedding",
+        "dim": dim,
+        "architecture": description,
+        "weights": weights,
+        "exported_by": "deploy/export_encoder.py",
+        "torch": _torch().__version__,
+        "opset": args.opset,
+    }
+    sidecar_path = out.with_suffix(".json")
+    sidecar_path.write_text(json.dumps(sidecar, indent=2) + "\n")
+    print(f"exported {out} ({out.stat().st_size / 1e6:.1f} MB, {removed} Identity nodes "
+          f"rewritten, onnx.checker ok) and {sidecar_path}", file=sys.stderr)
+
+    if not args.parity_images:
+        return 0
+    report = parity(args, model, out, preset_name)
+    if args.report:
+        Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
+    print(f"parity on {report['images']} images, preset {preset_name}:", file=sys.stderr)
+    print(f"  {'file':<24} {'size':>10} {'rel L2':>10} {'resize max':>11} {'|e|':>10}",
+          file=sys.stderr)
+    for row in report["rows"]:
+        print(f"  {row['file']:<24} {row['size']:>10} {row['rel_l2']:>10.2e} "
+              f"{row['resize_max_abs_diff']:>11.2e} {row['norm']:>10.3g}", file=sys.stderr)
+    print(f"  max relative L2 error {report['max_rel_l2']:.3e}; resize max |diff| vs "
+          f"torchvision {report['resize_max_abs_diff']:.3e} (0..255 units)", file=sys.stderr)
+    failed = False
+    if args.max_rel_err is not None and report["max_rel_l2"] > args.max_rel_err:
+        print(f"FAIL: relative L2 error {report['max_rel_l2']:.3e} > {args.max_rel_err}",
+              file=sys.stderr)
+        failed = True
+    if args.max_resize_diff is not None and report["resize_max_abs_diff"] > args.max_resize_diff:
+        print(f"FAIL: resize difference {report['resize_max_abs_diff']:.3e} > "
+              f"{args.max_resize_diff}", file=sys.stderr)
+        failed = True
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except ExportError as error:
+        print(f"export_encoder: error: {error}", file=sys.stderr)
+        sys.exit(2)

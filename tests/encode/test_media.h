@@ -1,0 +1,27 @@
+#pragma once
+/// @file Test media made with OpenCV: textured photo-like images and a multi-stage scene video.
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace uvd::encode::testing {
+
+/// A photo-like RGB image: smooth illumination, textured surfaces, sharp edges, fine
+/// detail and sensor noise (exercises resampling the way a camera frame does).
+cv::Mat textured_image(int width, int height, unsigned seed);
+
+/// Frame `t` of a fixed-camera scene with three stages of `frames_per_stage` frames each:
+/// a block slides right, a drawer opens, a ball is lifted. RGB.
+cv::Mat scene_frame(int t, int frames_per_stage, int width, int height);
+
+/// Writes the scene as a video (codec by extension: .avi = MJPG, .mp4 = mp4v). Returns false
+/// if OpenCV cannot open a writer for it.
+bool write_scene_video(const std::string& path, int frames_per_stage, int width, int height,
+                       double fps);
+
+/// Writes the parity image set into `dir`: PNG and JPEG files of several sizes and aspect
+/// ratios (landscape, portrait, smaller than the crop). Returns the paths.
+std::vector<std::string> write_parity_images(const std::string& dir);
+
+}  // namespace uvd::encode::testing
