@@ -6,8 +6,13 @@ add_library(uvd_cli_commands
   progress_bar.cpp
   subgoal_method.cpp
   synth_command.cpp
+  bus_options.cpp
+  monitor_command.cpp
+  stream_command.cpp
+  tasks_command.cpp
 )
 target_link_libraries(uvd_cli_commands PUBLIC uvd_core uvd_io uvd_encode CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(uvd_cli_commands PUBLIC uvd_client)
 
 add_executable(uvd main.cpp)
 target_link_libraries(uvd PRIVATE uvd_cli_commands)

@@ -20,5 +20,11 @@ void add_embed_command(CLI::App& app);
 void add_preprocess_command(CLI::App& app);
 /// `uvd synth`: synthetic demonstration embeddings with known subtask ends.
 void add_synth_command(CLI::App& app);
+/// `uvd stream`: publish a video or frames folder to uvdd as a demo or a live stream.
+void add_stream_command(CLI::App& app);
+/// `uvd monitor`: live view of every stream of uvdd.
+void add_monitor_command(CLI::App& app);
+/// `uvd tasks list|show|delete`: the task library of uvdd.
+void add_tasks_command(CLI::App& app);
 
 }  // namespace uvd::cli

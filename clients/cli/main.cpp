@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   uvd::cli::add_embed_command(app);
   uvd::cli::add_preprocess_command(app);
   uvd::cli::add_synth_command(app);
+  uvd::cli::add_stream_command(app);
+  uvd::cli::add_monitor_command(app);
+  uvd::cli::add_tasks_command(app);
 
   try {
     app.parse(argc, argv);

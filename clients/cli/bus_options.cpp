@@ -1,0 +1,31 @@
+/// @file Bus options of the CLI.
+
+#include "clients/cli/bus_options.h"
+
+#include "clients/cli/commands.h"
+
+namespace uvd::cli {
+
+void add_bus_options(CLI::App* command, BusOptions& options) {
+  command->add_option("--lcm-url", options.client.lcm_url, "LCM URL of uvdd's bus")
+      ->capture_default_str();
+  command->add_option("--prefix", options.client.prefix, "uvdd's channel prefix")
+      ->capture_default_str();
+  command->add_option("--timeout", options.timeout_s, "Seconds to wait for each answer of uvdd")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+}
+
+std::unique_ptr<client::Client> connect(const BusOptions& options) {
+  try {
+    return std::make_unique<client::Client>(options.client);
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("--lcm-url: ") + e.what());
+  }
+}
+
+std::chrono::milliseconds timeout_of(const BusOptions& options) {
+  return std::chrono::milliseconds(static_cast<std::int64_t>(options.timeout_s * 1000));
+}
+
+}  // namespace uvd::cli

@@ -1,0 +1,27 @@
+#pragma once
+/// @file Options shared by the commands that talk to uvdd over the bus.
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+
+#include "clients/lib/uvd_client.h"
+
+namespace uvd::cli {
+
+/// Where uvdd is and how long to wait for it.
+struct BusOptions {
+  client::ClientOptions client;  ///< --lcm-url, --prefix
+  double timeout_s = 10;         ///< --timeout
+};
+
+/// Registers --lcm-url, --prefix and --timeout on `command`.
+void add_bus_options(CLI::App* command, BusOptions& options);
+
+/// Connects; throws InputError naming --lcm-url if LCM cannot start.
+std::unique_ptr<client::Client> connect(const BusOptions& options);
+
+/// --timeout as a duration.
+std::chrono::milliseconds timeout_of(const BusOptions& options);
+
+}  // namespace uvd::cli

@@ -1,0 +1,235 @@
+/// @file `uvd stream`: publishes a video or a frames folder to uvdd as a demo or a live stream.
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "clients/cli/bus_options.h"
+#include "clients/cli/commands.h"
+#include "clients/cli/frame_input.h"
+#include "clients/cli/subgoal_method.h"
+#include "clients/lib/uvd_client.h"
+#include "daemon/bus/bus.h"
+#include "daemon/bus/image_data.h"
+
+namespace uvd::cli {
+namespace {
+
+struct StreamOptions {
+  std::string video;
+  std::string frames;
+  std::string stream;
+  std::string demo;
+  std::string live;
+  std::string episode = "live";
+  double fps = 0;
+  std::string encoding = "jpeg";
+  std::string goal_mode = "default";
+  std::string reward_mode = "default";
+  bool wait = false;
+  std::string json_path;
+  BusOptions bus;
+};
+
+// Error codes after which a live run cannot produce anything.
+const std::set<std::string> kLiveFatalCodes = {"unknown_task", "encoder_mismatch", "bad_field",
+                                               "bad_stream", "too_many_streams"};
+
+class JsonOut {
+ public:
+  explicit JsonOut(const std::string& path) {
+    if (path.empty() || path == "-") return;
+    file_.open(path);
+    if (!file_) throw InputError("--json: cannot open '" + path + "' for writing");
+  }
+  std::ostream& stream() { return file_.is_open() ? file_ : std::cout; }
+
+ private:
+  std::ofstream file_;
+};
+
+nlohmann::json goal_json(const uvd::goal_t& g) {
+  return {{"stream", g.stream},
+          {"episode", g.episode},
+          {"frame", g.frame_index},
+          {"task_id", g.task_id},
+          {"goal_index", g.goal_index},
+          {"next_goal_index", g.next_goal_index},
+          {"num_goals", g.num_goals},
+          {"goal_frame", g.goal_frame},
+          {"steps_on_goal", g.steps_on_goal},
+          {"distance", g.distance},
+          {"normalized_distance", g.normalized_distance},
+          {"switched", g.switched != 0},
+          {"forced", g.forced != 0},
+          {"done", g.done != 0},
+          {"nearest_frame", g.nearest_frame},
+          {"reward",
+           {{"progress", g.reward.progress},
+            {"subgoal_bonus", g.reward.subgoal_bonus},
+            {"final_bonus", g.reward.final_bonus},
+            {"total", g.reward.total},
+            {"normalized_distance", g.reward.normalized_distance},
+            {"final_normalized_distance", g.reward.final_normalized_distance}}},
+          {"latency_ms", static_cast<double>(bus::now_utime() - g.frame_utime) / 1000.0}};
+}
+
+nlohmann::json subgoals_json(const uvd::subgoals_t& s, double fps, double stream_ms) {
+  DecomposeParams params;
+  params.min_interval = s.min_interval;
+  params.gamma = s.gamma;
+  if (s.window > 0) params.window = s.window;
+  params.normalize = s.normalize;
+  nlohmann::json json =
+      decomposition_json(s.subgoals, s.num_frames, s.dim, params, parse_subgoal_method("uvd"));
+  json["task_id"] = s.episode;
+  json["stream"] = s.stream;
+  json["stored"] = s.stored != 0;
+  json["encoder"] = {{"fingerprint", s.encoder}, {"dim", s.dim}};
+  json["fps"] = fps;
+  json["subgoal_frames"] = s.subgoal_frames;
+  json["missing_frames"] = s.missing_frames;
+  json["num_dropped"] = s.num_dropped;
+  json["timing_ms"] = {{"decompose", s.decompose_ms}, {"stream", stream_ms}};
+  return json;
+}
+
+client::GoalMode goal_mode_of(const std::string& name) {
+  if (name == "budgeted") return client::GoalMode::kBudgeted;
+  if (name == "distance") return client::GoalMode::kDistance;
+  if (name == "nearest") return client::GoalMode::kNearest;
+  return client::GoalMode::kDefault;
+}
+
+client::RewardMode reward_mode_of(const std::string& name) {
+  if (name == "uvd") return client::RewardMode::kUvd;
+  if (name == "final-goal") return client::RewardMode::kFinalGoal;
+  return client::RewardMode::kDefault;
+}
+
+void run(const StreamOptions& o) {
+  if (o.video.empty() == o.frames.empty())
+    throw InputError("give exactly one of --video FILE or --frames DIR");
+  FrameInputOptions input;
+  input.video = o.video;
+  input.frames = o.frames;
+  auto source = open_frame_input(input);
+  const double fps = o.fps > 0 ? o.fps : source->fps().value_or(30.0);
+  const auto encoding = static_cast<client::Encoding>(bus::encoding_from_name(o.encoding));
+  const bool demo = !o.demo.empty();
+  const std::string episode = demo ? o.demo : o.episode;
+  auto client = connect(o.bus);
+  JsonOut out(o.json_path);
+
+  // Live: print each goal as it arrives; stop on an error that makes the run pointless.
+  int answered = 0;
+  std::optional<uvd::error_t> fatal;
+  client->on_error([&](const uvd::error_t& e) {
+    if (e.stream != o.stream) return;
+    if (!demo && e.episode == episode && e.frame_index >= 0) ++answered;
+    if (e.frame_index >= 0 && !(demo && e.code == "demo_gap"))
+      std::cerr << "uvd: uvdd rejected frame " << e.frame_index << ": " << e.code << ": " << e.text
+                << "\n";
+    if (!demo && e.frame_index < 0 && kLiveFatalCodes.count(e.code) != 0) fatal = e;
+  });
+  if (!demo) {
+    client->on_goal([&](const uvd::goal_t& g) {
+      if (g.stream != o.stream || g.episode != episode) return;
+      ++answered;
+      out.stream() << goal_json(g).dump() << "\n" << std::flush;
+    });
+    client->follow_task(o.stream, o.live, goal_mode_of(o.goal_mode), reward_mode_of(o.reward_mode));
+  } else {
+    client->begin_demo(o.stream, episode);
+  }
+
+  const auto period = std::chrono::duration<double>(1.0 / fps);
+  const auto start = std::chrono::steady_clock::now();
+  int sent = 0;
+  try {
+    while (auto frame = source->next()) {
+      const auto due =
+          start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * sent);
+      for (auto now = std::chrono::steady_clock::now(); now < due;
+           now = std::chrono::steady_clock::now()) {
+        client->handle(static_cast<int>(
+            std::chrono::duration_cast<std::chrono::milliseconds>(due - now).count()));
+      }
+      if (fatal) throw InputError("uvdd refused the stream: " + fatal->code + ": " + fatal->text);
+      client->send_frame(o.stream, episode, sent, demo ? client::Role::kDemo : client::Role::kLive,
+                         frame->rgb, encoding);
+      ++sent;
+      client->handle(0);
+    }
+  } catch (const encode::DecodeError& e) {
+    throw InputError(std::string(o.video.empty() ? "--frames: " : "--video: ") + e.what());
+  }
+  const double stream_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  try {
+    if (demo) {
+      client->end_demo(o.stream, episode, sent);
+      if (!o.wait) return;
+      const uvd::subgoals_t s = client->wait_final_subgoals(o.stream, episode, timeout_of(o.bus));
+      out.stream() << subgoals_json(s, fps, stream_ms).dump(2) << "\n";
+      if (!s.stored) throw InputError("uvdd decomposed the demo but could not store the task");
+      return;
+    }
+    // Live: wait for the answers still in flight.
+    const auto deadline = std::chrono::steady_clock::now() + timeout_of(o.bus);
+    while (answered < sent && !fatal && std::chrono::steady_clock::now() < deadline)
+      client->handle(50);
+    if (fatal) throw InputError("uvdd refused the stream: " + fatal->code + ": " + fatal->text);
+    if (answered < sent)
+      std::cerr << "uvd: " << sent - answered << " of " << sent
+                << " frames got no answer (dropped as stale by uvdd, or lost)\n";
+  } catch (const client::ClientError& e) {
+    throw InputError(e.what());
+  }
+}
+
+}  // namespace
+
+void add_stream_command(CLI::App& app) {
+  auto o = std::make_shared<StreamOptions>();
+  CLI::App* command =
+      app.add_subcommand("stream", "Publish a video or frames folder to uvdd (demo or live)");
+  auto* video = command->add_option("--video", o->video, "Video file")->check(CLI::ExistingFile);
+  auto* frames = command->add_option("--frames", o->frames, "Folder of .png/.jpg frames")
+                     ->check(CLI::ExistingDirectory);
+  video->excludes(frames);
+  command->add_option("--stream", o->stream, "Stream id")->required();
+  auto* demo = command->add_option("--demo", o->demo,
+                                   "Record a demo with this episode id (it becomes the task id)");
+  auto* live = command->add_option("--live", o->live, "Follow this stored task as a live stream");
+  demo->excludes(live);
+  command->add_option("--episode", o->episode, "Live: the rollout's episode id")
+      ->capture_default_str()
+      ->needs(live);
+  command->add_option("--fps", o->fps, "Publish rate (default: the video's rate, else 30)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--encoding", o->encoding, "Frame encoding on the wire")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"jpeg", "png", "raw"}));
+  command->add_option("--goal-mode", o->goal_mode, "Live: goal mode")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"default", "budgeted", "distance", "nearest"}));
+  command->add_option("--reward-mode", o->reward_mode, "Live: reward")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"default", "uvd", "final-goal"}));
+  command->add_flag("--wait", o->wait, "Demo: wait for the final subgoals and print them as JSON");
+  command->add_option("--json", o->json_path, "Where JSON goes ('-' or unset: stdout)");
+  add_bus_options(command, o->bus);
+  command->callback([o] {
+    if (o->demo.empty() && o->live.empty()) throw InputError("give --demo EPISODE or --live TASK");
+    run(*o);
+  });
+}
+
+}  // namespace uvd::cli
