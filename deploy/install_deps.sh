@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev ffmpeg
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
-  libmujoco-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
+  libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   # tests and tools: network namespaces, lcm-spy, headless X
   iproute2 util-linux default-jdk-headless libjchart2d-java xvfb
   # encoder export and parity tests (Python only here, never in the serving path)

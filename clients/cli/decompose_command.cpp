@@ -5,12 +5,11 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <variant>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "clients/cli/commands.h"
 #include "clients/cli/subgoal_method.h"
@@ -64,8 +63,8 @@ void run(const DecomposeOptions& options) {
       [](const auto& m) { return std::pair<int, int>(int(m.rows()), int(m.cols())); }, embeddings);
 
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<int> subgoals = std::visit(
-      [&](const auto& m) { return select_subgoals(method, m, params); }, embeddings);
+  const std::vector<int> subgoals =
+      std::visit([&](const auto& m) { return select_subgoals(method, m, params); }, embeddings);
   const double decompose_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
@@ -88,25 +87,27 @@ void add_decompose_command(CLI::App& app) {
   auto options = std::make_shared<DecomposeOptions>();
   CLI::App* command =
       app.add_subcommand("decompose", "Find the subgoals of one demonstration (offline)");
-  command->add_option("--embeddings", options->embeddings_path,
-                      "Embeddings .npy: float32 or float64, shape (frames, dims), C order")
+  command
+      ->add_option("--embeddings", options->embeddings_path,
+                   "Embeddings .npy: float32 or float64, shape (frames, dims), C order")
       ->required()
       ->check(CLI::ExistingFile);
-  command->add_option("--min-interval", options->params.min_interval,
-                      "Minimal frames between subgoals (m)")
+  command
+      ->add_option("--min-interval", options->params.min_interval,
+                   "Minimal frames between subgoals (m)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  command->add_option("--gamma", options->params.gamma,
-                      "RBF bandwidth of the smoother, 1/frame^2")
+  command->add_option("--gamma", options->params.gamma, "RBF bandwidth of the smoother, 1/frame^2")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  command->add_option("--window", options->window,
-                      "Look back at most this many frames per iteration (unset: whole prefix)")
+  command
+      ->add_option("--window", options->window,
+                   "Look back at most this many frames per iteration (unset: whole prefix)")
       ->check(CLI::PositiveNumber);
   command->add_flag("--normalize", options->params.normalize,
                     "Divide each distance curve by its value at the segment start");
-  command->add_option("--method", options->method,
-                      "uvd | final | equal:N | near:K | random:N[:SEED]")
+  command
+      ->add_option("--method", options->method, "uvd | final | equal:N | near:K | random:N[:SEED]")
       ->capture_default_str();
   command->add_option("--json", options->json_path, "Write the result as JSON here ('-': stdout)");
   command->add_option("--labels", options->labels_path,

@@ -2,10 +2,9 @@
 /// @file The `--method` choice shared by the CLI commands: UVD or one of the baselines.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "daemon/core/baselines.h"
 #include "daemon/core/decompose.h"
@@ -30,11 +29,16 @@ std::vector<int> select_subgoals(const SubgoalMethod& method, const Matrix& embe
                                  const DecomposeParams& params) {
   const int frames = static_cast<int>(embeddings.rows());
   switch (method.kind) {
-    case SubgoalMethod::Kind::kFinal: return final_goal_subgoals(frames);
-    case SubgoalMethod::Kind::kEqual: return equally_spaced_subgoals(frames, method.count);
-    case SubgoalMethod::Kind::kNear: return near_future_subgoals(frames, method.count);
-    case SubgoalMethod::Kind::kRandom: return random_subgoals(frames, method.count, method.seed);
-    case SubgoalMethod::Kind::kUvd: break;
+    case SubgoalMethod::Kind::kFinal:
+      return final_goal_subgoals(frames);
+    case SubgoalMethod::Kind::kEqual:
+      return equally_spaced_subgoals(frames, method.count);
+    case SubgoalMethod::Kind::kNear:
+      return near_future_subgoals(frames, method.count);
+    case SubgoalMethod::Kind::kRandom:
+      return random_subgoals(frames, method.count, method.seed);
+    case SubgoalMethod::Kind::kUvd:
+      break;
   }
   return decompose(embeddings, params);
 }

@@ -3,9 +3,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "clients/cli/commands.h"
 #include "daemon/core/synthetic.h"
@@ -58,8 +57,8 @@ void add_synth_command(CLI::App& app) {
   command->add_option("--subtasks", options->params.num_subtasks, "Number of subtasks")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  command->add_option("--frames-per-subtask", options->params.frames_per_subtask,
-                      "Frames per subtask")
+  command
+      ->add_option("--frames-per-subtask", options->params.frames_per_subtask, "Frames per subtask")
       ->capture_default_str()
       ->check(CLI::Range(2, 10000000));
   command->add_option("--pause", options->params.pause_frames, "Resting frames after each move")

@@ -1,6 +1,7 @@
 add_library(uvd_core
   baselines.cpp
   decompose.cpp
+  distance.cpp
   goal_relay.cpp
   retrieval.cpp
   reward.cpp
@@ -8,4 +9,7 @@ add_library(uvd_core
 )
 target_include_directories(uvd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uvd_core PUBLIC Eigen3::Eigen)
-target_compile_options(uvd_core PRIVATE -O3)
+# No FMA contraction: distances must not depend on the instruction set picked at run time.
+target_compile_options(uvd_core PRIVATE -O3 -ffp-contract=off)
+# The wide vector types are internal to distance.cpp; their ABI note does not apply.
+set_source_files_properties(distance.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)

@@ -25,9 +25,9 @@ void require_positive(const char* field, int value) {
 // Sorted, unique, within [0, L-1], ending with the final frame.
 std::vector<int> finish(std::vector<int> frames, int num_frames) {
   frames.push_back(num_frames - 1);
-  frames.erase(std::remove_if(frames.begin(), frames.end(),
-                              [&](int f) { return f < 0 || f >= num_frames; }),
-               frames.end());
+  frames.erase(
+      std::remove_if(frames.begin(), frames.end(), [&](int f) { return f < 0 || f >= num_frames; }),
+      frames.end());
   std::sort(frames.begin(), frames.end());
   frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
   return frames;

@@ -40,7 +40,9 @@ class KernelTable {
     }
   }
   // Weight at offset r (0 past the table).
-  double operator()(int r) const { return r < static_cast<int>(weights_.size()) ? weights_[r] : 0.0; }
+  double operator()(int r) const {
+    return r < static_cast<int>(weights_.size()) ? weights_[r] : 0.0;
+  }
 
  private:
   std::vector<double> weights_;
@@ -49,32 +51,53 @@ class KernelTable {
 template <typename Scalar>
 using Matrix = EmbeddingMatrix<Scalar>;
 
+// Names the first non-finite value of row i, or says the values are too large.
 template <typename Scalar>
-void check_finite(const Eigen::Ref<const Matrix<Scalar>>& embeddings) {
-  for (Eigen::Index i = 0; i < embeddings.rows(); ++i) {
-    if (!embeddings.row(i).allFinite()) {
-      Eigen::Index k = 0;
-      while (std::isfinite(static_cast<double>(embeddings(i, k)))) ++k;
-      throw std::invalid_argument("embeddings: frame " + std::to_string(i) + " has a non-finite " +
-                                  "value (" + std::to_string(static_cast<double>(embeddings(i, k))) +
+[[noreturn]] void reject_row(const Eigen::Ref<const Matrix<Scalar>>& embeddings, Eigen::Index i) {
+  for (Eigen::Index k = 0; k < embeddings.cols(); ++k) {
+    const double value = static_cast<double>(embeddings(i, k));
+    if (!std::isfinite(value)) {
+      throw std::invalid_argument("embeddings: frame " + std::to_string(i) +
+                                  " has a non-finite value (" + std::to_string(value) +
                                   ") at dimension " + std::to_string(k));
     }
   }
+  throw std::invalid_argument("embeddings: frame " + std::to_string(i) +
+                              " has values too large for distances to be finite");
 }
 
-// The distance curve of one iteration, computed lazily frame by frame.
+// One pass over the data: rejects non-finite frames and returns an upper bound on every row's
+// norm (with a margin for the rounding of the lane sums).
+template <typename Scalar>
+double checked_max_norm(const Eigen::Ref<const Matrix<Scalar>>& embeddings) {
+  const int dim = static_cast<int>(embeddings.cols());
+  double best = 0.0;
+  for (Eigen::Index i = 0; i < embeddings.rows(); ++i) {
+    const double squared = squared_norm(embeddings.row(i).data(), dim);
+    if (!std::isfinite(squared)) reject_row<Scalar>(embeddings, i);
+    best = std::max(best, squared);
+  }
+  const double unit = std::numeric_limits<Scalar>::epsilon();
+  return std::sqrt(best) * (1.0 + 2.0 * (dim + 16) * unit);
+}
+
+// The distance curve of one iteration, computed lazily from the goal backwards.
 template <typename Scalar>
 class SegmentCurve {
  public:
+  // `buffer` holds at least cur + 1 doubles; this curve owns it while it lives.
   SegmentCurve(const Eigen::Ref<const Matrix<Scalar>>& embeddings, const KernelTable& kernel,
-               int radius, double max_norm, int lo, int cur, bool normalize)
+               int radius, double max_norm, int lo, int cur, bool normalize,
+               std::vector<double>& buffer)
       : embeddings_(embeddings),
         kernel_(kernel),
         radius_(radius),
         lo_(lo),
-        cur_(cur) {
-    const double goal_norm = embeddings_.row(cur).template cast<double>().norm();
-    bound_ = (max_norm + goal_norm) * (1.0 + 1e-12);
+        cur_(cur),
+        computed_from_(cur + 1),
+        distances_(buffer) {
+    // d_i <= |E_i| + |E_cur| <= 2 max_norm, with room for the rounding of d itself.
+    bound_ = 2.0 * max_norm * (1.0 + 1e-6);
     if (normalize) {
       const double first = raw_distance(lo);
       if (first > 0.0) {
@@ -82,44 +105,67 @@ class SegmentCurve {
         bound_ /= first;
       }
     }
-  }
-
-  // d_i, divided by d_lo when normalising. Cached by offset from cur, grown on demand, so an
-  // iteration only pays for the frames it looks at.
-  double distance(int i) {
-    const std::size_t offset = static_cast<std::size_t>(cur_ - i);
-    if (offset >= distances_.size()) {
-      distances_.resize(offset + 1, std::numeric_limits<double>::quiet_NaN());
+    // Away from the segment's ends the truncated denominator is the same for every frame.
+    interior_denominator_ = 1.0;
+    for (int r = 1; r <= radius_; ++r) {
+      interior_denominator_ += kernel_(r);
+      interior_denominator_ += kernel_(r);
     }
-    double& d = distances_[offset];
-    if (std::isnan(d)) d = raw_distance(i) / scale_;
-    return d;
   }
 
   // s_j, equal bit for bit to the full centre-out Nadaraya-Watson sums over the segment.
   double smoothed(int j) {
-    double numerator = distance(j);
+    const int left = j - lo_;
+    const int right = cur_ - j;
+    const int widest = std::max(left, right);
+    const int reach = std::min(radius_, widest);
+    compute_down_to(std::max(lo_, j - reach));
+    const double* d = distances_.data();
+
+    double numerator = d[j];
     double denominator = 1.0;
-    const int widest = std::max(j - lo_, cur_ - j);
-    for (int r = 1; r <= widest; ++r) {
-      if (r > radius_) {
-        const double tail = kernel_(r) * bound_;
-        if (tail == 0.0 || tail < kAbsorbed * numerator) break;
+    if (left >= radius_ && right >= radius_) {
+      for (int r = 1; r <= radius_; ++r) {
+        const double w = kernel_(r);
+        numerator += w * d[j - r];
+        numerator += w * d[j + r];
       }
-      const double w = kernel_(r);
-      if (j - r >= lo_) {
-        numerator += w * distance(j - r);
-        denominator += w;
-      }
-      if (j + r <= cur_) {
-        numerator += w * distance(j + r);
-        denominator += w;
-      }
+      denominator = interior_denominator_;
+    } else {
+      for (int r = 1; r <= reach; ++r) accumulate(j, r, numerator, denominator);
+    }
+    // Beyond the radius: add terms only while they could still change the sums.
+    for (int r = reach + 1; r <= widest; ++r) {
+      const double tail = kernel_(r) * bound_;
+      if (tail == 0.0 || tail < kAbsorbed * numerator) break;
+      accumulate(j, r, numerator, denominator);
     }
     return numerator / denominator;
   }
 
  private:
+  // Adds the two terms at offset r (those inside the segment), left first.
+  void accumulate(int j, int r, double& numerator, double& denominator) {
+    const double w = kernel_(r);
+    if (j - r >= lo_) {
+      compute_down_to(j - r);
+      numerator += w * distances_[j - r];
+      denominator += w;
+    }
+    if (j + r <= cur_) {
+      numerator += w * distances_[j + r];
+      denominator += w;
+    }
+  }
+
+  // Ensures d is known for frames i..cur (divided by d_lo when normalising).
+  void compute_down_to(int i) {
+    while (computed_from_ > i) {
+      --computed_from_;
+      distances_[computed_from_] = raw_distance(computed_from_) / scale_;
+    }
+  }
+
   double raw_distance(int i) const {
     return uvd::distance(embeddings_.row(i).data(), embeddings_.row(cur_).data(),
                          static_cast<int>(embeddings_.cols()));
@@ -130,9 +176,11 @@ class SegmentCurve {
   int radius_;
   int lo_;
   int cur_;
+  int computed_from_;  // d is known for frames computed_from_..cur
   double scale_ = 1.0;
   double bound_ = 0.0;
-  std::vector<double> distances_;  // by offset cur - i; NaN = not computed yet
+  double interior_denominator_ = 1.0;
+  std::vector<double>& distances_;  // by frame index
 };
 
 struct Segment {
@@ -150,36 +198,25 @@ bool keep_going(const DecomposeParams& params, int cur) {
 }
 
 template <typename Scalar>
-double max_row_norm(const Eigen::Ref<const Matrix<Scalar>>& embeddings) {
-  double best = 0.0;
-  for (Eigen::Index i = 0; i < embeddings.rows(); ++i) {
-    best = std::max(best, embeddings.row(i).template cast<double>().norm());
-  }
-  return best;
-}
-
-template <typename Scalar>
 std::vector<int> decompose_impl(const Eigen::Ref<const Matrix<Scalar>>& embeddings,
                                 const DecomposeParams& params) {
   validate(params);
   const int num_frames = static_cast<int>(embeddings.rows());
   if (num_frames == 0) throw std::invalid_argument("embeddings: no frames (L = 0)");
   if (embeddings.cols() == 0) throw std::invalid_argument("embeddings: zero dimensions (D = 0)");
-  check_finite<Scalar>(embeddings);
 
   const KernelTable kernel(params.gamma, num_frames);
   const int radius = kernel_radius(params.gamma);
-  const double max_norm = max_row_norm<Scalar>(embeddings);
-  if (!std::isfinite(max_norm)) {
-    throw std::invalid_argument("embeddings: values too large, distances would overflow");
-  }
+  const double max_norm = checked_max_norm<Scalar>(embeddings);
   const int m = params.min_interval;
+  std::vector<double> buffer(num_frames);
 
   std::vector<int> reversed{num_frames - 1};
   int cur = num_frames - 1;
   while (keep_going(params, cur)) {
     const int lo = segment_start(params, cur);
-    SegmentCurve<Scalar> curve(embeddings, kernel, radius, max_norm, lo, cur, params.normalize);
+    SegmentCurve<Scalar> curve(embeddings, kernel, radius, max_norm, lo, cur, params.normalize,
+                               buffer);
     // Latest admissible candidate first: e <= cur - m - 1, e >= m + 1, lo < e < cur.
     const int first = std::min(cur - m - 1, cur - 1);
     const int last = std::max(m + 1, lo + 1);
@@ -247,7 +284,8 @@ std::vector<DecompositionCurve> decomposition_curves(const EmbeddingsRef& embedd
   const int num_frames = static_cast<int>(embeddings.rows());
   const KernelTable kernel(params.gamma, num_frames);
   const int radius = kernel_radius(params.gamma);
-  const double max_norm = max_row_norm<float>(embeddings);
+  const double max_norm = checked_max_norm<float>(embeddings);
+  std::vector<double> buffer(num_frames);
   // Iterations run from the last subgoal back; the one after the earliest subgoal found nothing.
   for (int k = static_cast<int>(subgoals.size()) - 1; k >= 0; --k) {
     const int cur = subgoals[k];
@@ -257,7 +295,7 @@ std::vector<DecompositionCurve> decomposition_curves(const EmbeddingsRef& embedd
     curve.goal = cur;
     curve.lo = segment_start(params, cur);
     SegmentCurve<float> segment(embeddings, kernel, radius, max_norm, curve.lo, cur,
-                                params.normalize);
+                                params.normalize, buffer);
     for (int j = curve.lo; j <= cur; ++j) curve.smoothed.push_back(segment.smoothed(j));
     if (k > 0) curve.chosen = subgoals[k - 1];
     curves.push_back(std::move(curve));

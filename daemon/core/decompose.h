@@ -35,10 +35,10 @@ int kernel_radius(double gamma);
 
 /// One iteration's smoothed distance curve, for plots (Fig. 3 of the paper).
 struct DecompositionCurve {
-  int lo = 0;                   ///< First frame of the segment.
-  int goal = 0;                 ///< The subgoal the distances are measured to.
-  std::vector<double> smoothed; ///< Smoothed distance for frames lo..goal.
-  std::optional<int> chosen;    ///< The maximum accepted as the next subgoal, if any.
+  int lo = 0;                    ///< First frame of the segment.
+  int goal = 0;                  ///< The subgoal the distances are measured to.
+  std::vector<double> smoothed;  ///< Smoothed distance for frames lo..goal.
+  std::optional<int> chosen;     ///< The maximum accepted as the next subgoal, if any.
 };
 
 /// The full smoothed curve of every iteration that produced `subgoals` (O(L*radius) each).

@@ -1,30 +1,24 @@
 #pragma once
 /// @file The one embedding distance used everywhere (decomposition, relay, rewards, retrieval).
+///
+/// Sums run over 64 independent lanes (4 x 16) in a fixed order (no FMA contraction), so results
+/// are bit-identical whichever instruction set the machine picks, and identical across every part
+/// of uvd and its tests for the same embeddings.
 
 #include <cmath>
 
 namespace uvd {
 
-/// Squared L2 distance of two D-vectors, accumulated in double in a fixed order, so that every
-/// part of uvd (and its tests) gets bit-identical distances for the same embeddings.
-template <typename Scalar>
-double squared_distance(const Scalar* a, const Scalar* b, int dim) {
-  double acc[4] = {0.0, 0.0, 0.0, 0.0};
-  int k = 0;
-  for (; k + 4 <= dim; k += 4) {
-    for (int lane = 0; lane < 4; ++lane) {
-      const double diff = static_cast<double>(a[k + lane]) - static_cast<double>(b[k + lane]);
-      acc[lane] += diff * diff;
-    }
-  }
-  for (; k < dim; ++k) {
-    const double diff = static_cast<double>(a[k]) - static_cast<double>(b[k]);
-    acc[0] += diff * diff;
-  }
-  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
-}
+/// Squared L2 distance of two float vectors of `dim` values (float lanes, combined in double).
+double squared_distance(const float* a, const float* b, int dim);
+/// Squared L2 distance of two double vectors of `dim` values.
+double squared_distance(const double* a, const double* b, int dim);
+/// Squared L2 norm of a float vector, summed like squared_distance.
+double squared_norm(const float* a, int dim);
+/// Squared L2 norm of a double vector, summed like squared_distance.
+double squared_norm(const double* a, int dim);
 
-/// L2 distance of two D-vectors; see squared_distance.
+/// L2 distance of two vectors; see squared_distance.
 template <typename Scalar>
 double distance(const Scalar* a, const Scalar* b, int dim) {
   return std::sqrt(squared_distance(a, b, dim));

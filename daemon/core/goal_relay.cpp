@@ -35,8 +35,8 @@ RelayStep GoalRelay::observe(const Eigen::Ref<const Embedding>& observation) {
     step.done = true;
     step.distance = distance(observation.data(), subgoals_.row(step.goal_index).data(),
                              static_cast<int>(subgoals_.cols()));
-    step.normalized_distance = reference_distance_ > 0 ? step.distance / reference_distance_
-                                                       : step.distance;
+    step.normalized_distance =
+        reference_distance_ > 0 ? step.distance / reference_distance_ : step.distance;
     return step;
   }
 

@@ -45,8 +45,8 @@ RewardTerms RewardShaper::step(const Eigen::Ref<const Embedding>& observation, i
   const int last = static_cast<int>(subgoals_.rows()) - 1;
   const int goal = params_.final_goal_only ? 0 : std::min(goal_index, last);
   if (!previous_) {
-    divisors_[0] = distance(observation.data(), subgoals_.row(0).data(),
-                            static_cast<int>(subgoals_.cols()));
+    divisors_[0] =
+        distance(observation.data(), subgoals_.row(0).data(), static_cast<int>(subgoals_.cols()));
   }
 
   RewardTerms terms;

@@ -9,20 +9,20 @@ namespace uvd {
 
 /// Weights of the reward terms.
 struct RewardParams {
-  double alpha = 5.0;    ///< Weight of the clipped progress term.
-  double beta = 3.0;     ///< Bonus for reaching the current subgoal.
-  double gamma = 6.0;    ///< Bonus for reaching the final subgoal.
-  double epsilon = 0.2;  ///< Normalised distance under which a goal counts as reached.
+  double alpha = 5.0;            ///< Weight of the clipped progress term.
+  double beta = 3.0;             ///< Bonus for reaching the current subgoal.
+  double gamma = 6.0;            ///< Bonus for reaching the final subgoal.
+  double epsilon = 0.2;          ///< Normalised distance under which a goal counts as reached.
   bool final_goal_only = false;  ///< Baseline: condition on g_m alone, beta = 0.
 };
 
 /// One step's reward, term by term.
 struct RewardTerms {
-  double progress = 0.0;       ///< alpha * clip(dn(o_{t-1}; g_i) - dn(o_t; g_i), -1, 1).
-  double subgoal_bonus = 0.0;  ///< beta * [dn(o_t; g_i) < eps].
-  double final_bonus = 0.0;    ///< gamma * [dn(o_t; g_m) < eps].
-  double total = 0.0;          ///< Sum of the three.
-  double normalized_distance = 0.0;        ///< dn(o_t; g_i).
+  double progress = 0.0;             ///< alpha * clip(dn(o_{t-1}; g_i) - dn(o_t; g_i), -1, 1).
+  double subgoal_bonus = 0.0;        ///< beta * [dn(o_t; g_i) < eps].
+  double final_bonus = 0.0;          ///< gamma * [dn(o_t; g_m) < eps].
+  double total = 0.0;                ///< Sum of the three.
+  double normalized_distance = 0.0;  ///< dn(o_t; g_i).
   double final_normalized_distance = 0.0;  ///< dn(o_t; g_m).
 };
 

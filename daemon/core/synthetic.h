@@ -12,12 +12,12 @@ namespace uvd {
 
 /// Shape of a synthetic demonstration.
 struct SyntheticDemoParams {
-  int num_subtasks = 4;           ///< Number of anchor-to-anchor moves.
-  int frames_per_subtask = 60;    ///< Frames of each move, pause included.
-  int pause_frames = 8;           ///< Frames resting at each anchor after the move.
-  int dim = 64;                   ///< Embedding dimension.
-  double noise = 0.01;            ///< Standard deviation of per-value Gaussian noise.
-  std::uint64_t seed = 0;         ///< Seed of the anchors and noise.
+  int num_subtasks = 4;         ///< Number of anchor-to-anchor moves.
+  int frames_per_subtask = 60;  ///< Frames of each move, pause included.
+  int pause_frames = 8;         ///< Frames resting at each anchor after the move.
+  int dim = 64;                 ///< Embedding dimension.
+  double noise = 0.01;          ///< Standard deviation of per-value Gaussian noise.
+  std::uint64_t seed = 0;       ///< Seed of the anchors and noise.
 };
 
 /// A synthetic demonstration and the frames at which each subtask ends.

@@ -1,0 +1,147 @@
+/// @file End-to-end tests of `uvd decompose` and `uvd synth`: the real binary on real files.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "daemon/core/decompose.h"
+#include "daemon/io/npy.h"
+
+namespace uvd {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+class DecomposeCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("uvd_cli_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // Runs `uvd ARGS`, capturing stdout, stderr and the exit code.
+  Result uvd(const std::string& args) const {
+    const std::string err_file = path("stderr.txt");
+    const std::string command = std::string(UVD_CLI) + " " + args + " 2>" + err_file;
+    Result result;
+    FILE* pipe = popen(command.c_str(), "r");
+    char buffer[4096];
+    std::size_t n;
+    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, n);
+    const int status = pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream err(err_file);
+    result.err.assign(std::istreambuf_iterator<char>(err), {});
+    return result;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(DecomposeCommandTest, JsonMatchesTheCoreAndLabelsRelabelEveryFrame) {
+  ASSERT_EQ(uvd("synth --out " + path("e.npy") + " --subtasks 5 --seed 3").exit_code, 0);
+  const Result r =
+      uvd("decompose --embeddings " + path("e.npy") + " --json - --labels " + path("labels.npy"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto json = nlohmann::json::parse(r.out);
+  const auto embeddings = std::get<Embeddings>(io::read_embeddings_npy(path("e.npy")));
+  const std::vector<int> expected = decompose(embeddings, DecomposeParams{});
+  EXPECT_EQ(json.at("subgoals").get<std::vector<int>>(), expected);
+  EXPECT_EQ(json.at("budgets").get<std::vector<int>>(), budgets(expected));
+  EXPECT_EQ(json.at("num_frames"), embeddings.rows());
+  EXPECT_EQ(json.at("dim"), embeddings.cols());
+  EXPECT_EQ(json.at("params").at("min_interval"), 18);
+  EXPECT_EQ(json.at("params").at("method"), "uvd");
+  EXPECT_GE(json.at("timing_ms").at("decompose").get<double>(), 0.0);
+  std::vector<int> labels;
+  for (auto v : io::read_int_vector_npy(path("labels.npy"))) labels.push_back(int(v));
+  EXPECT_EQ(labels, relabel(expected, int(embeddings.rows())));
+}
+
+TEST_F(DecomposeCommandTest, ParametersReachTheCore) {
+  ASSERT_EQ(uvd("synth --out " + path("e.npy") + " --subtasks 6 --seed 9").exit_code, 0);
+  const auto embeddings = std::get<Embeddings>(io::read_embeddings_npy(path("e.npy")));
+  DecomposeParams params;
+  params.min_interval = 5;
+  params.gamma = 0.3;
+  params.window = 70;
+  params.normalize = true;
+  const Result r =
+      uvd("decompose --embeddings " + path("e.npy") +
+          " --min-interval 5 --gamma 0.3 --window 70 --normalize --json " + path("out.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(path("out.json"));
+  const auto json = nlohmann::json::parse(in);
+  EXPECT_EQ(json.at("subgoals").get<std::vector<int>>(), decompose(embeddings, params));
+  EXPECT_EQ(json.at("params").at("window"), 70);
+  EXPECT_EQ(json.at("params").at("normalize"), true);
+}
+
+TEST_F(DecomposeCommandTest, AcceptsFloat64) {
+  Eigen::MatrixXd values = Eigen::MatrixXd::Random(120, 3);
+  EmbeddingsD e = values;
+  io::write_npy(path("d.npy"), e.data(), {120, 3});
+  const Result r = uvd("decompose --embeddings " + path("d.npy") + " --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("subgoals").get<std::vector<int>>(),
+            decompose(e, DecomposeParams{}));
+}
+
+TEST_F(DecomposeCommandTest, BaselineMethods) {
+  ASSERT_EQ(uvd("synth --out " + path("e.npy")).exit_code, 0);
+  auto subgoals = [&](const std::string& method) {
+    const Result r =
+        uvd("decompose --embeddings " + path("e.npy") + " --json - --method " + method);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out).at("subgoals").get<std::vector<int>>();
+  };
+  EXPECT_EQ(subgoals("final"), std::vector<int>{239});
+  EXPECT_EQ(subgoals("equal:4"), (std::vector<int>{59, 119, 179, 239}));
+  EXPECT_EQ(subgoals("near:100"), (std::vector<int>{99, 199, 239}));
+  EXPECT_EQ(subgoals("random:5:1"), subgoals("random:5:1"));
+  EXPECT_EQ(subgoals("random:5:1").size(), 5u);
+}
+
+TEST_F(DecomposeCommandTest, BadInputExitsTwoWithAClearMessage) {
+  ASSERT_EQ(uvd("synth --out " + path("e.npy")).exit_code, 0);
+  auto expect_rejected = [&](const std::string& args, const std::string& fragment) {
+    const Result r = uvd(args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << args << " -> " << r.err;
+  };
+  expect_rejected("decompose", "--embeddings");
+  expect_rejected("decompose --embeddings " + path("nope.npy"), "nope.npy");
+  expect_rejected("decompose --embeddings " + path("e.npy") + " --method equal:0", "--method");
+  expect_rejected("decompose --embeddings " + path("e.npy") + " --method magic", "--method");
+  expect_rejected("decompose --embeddings " + path("e.npy") + " --gamma -1", "--gamma");
+  const auto size = fs::file_size(path("e.npy"));
+  fs::copy_file(path("e.npy"), path("cut.npy"));
+  fs::resize_file(path("cut.npy"), size / 2);
+  expect_rejected("decompose --embeddings " + path("cut.npy"), "truncated");
+  Embeddings bad = Embeddings::Ones(50, 4);
+  bad(31, 1) = std::nanf("");
+  io::write_embeddings_npy(path("nan.npy"), bad);
+  expect_rejected("decompose --embeddings " + path("nan.npy"), "frame 31");
+  io::write_embeddings_npy(path("empty.npy"), Embeddings(0, 4));
+  expect_rejected("decompose --embeddings " + path("empty.npy"), "L = 0");
+}
+
+}  // namespace
+}  // namespace uvd
