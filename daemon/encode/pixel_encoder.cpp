@@ -12,7 +12,7 @@ namespace uvd::encode {
 PixelEncoder::PixelEncoder(int batch_size)
     : Encoder(batch_size),
       fingerprint_(fingerprint_of(
-          {"uvd-pixel-v1", "area 32x32", "gauss 5x5 sigma 1", "rgb/255 minus mean, l2"})) {}
+          {"uvd-pixel-v1", "area 32x32", "gauss sigma 2", "rgb/255 minus mean, l2"})) {}
 
 cv::Mat PixelEncoder::preprocess(const cv::Mat& rgb) const {
   if (rgb.empty() || rgb.type() != CV_8UC3)
@@ -21,7 +21,7 @@ cv::Mat PixelEncoder::preprocess(const cv::Mat& rgb) const {
   cv::resize(rgb, small, {kSide, kSide}, 0, 0, cv::INTER_AREA);
   cv::Mat value;
   small.convertTo(value, CV_32FC3, 1.0 / 255.0);
-  cv::GaussianBlur(value, value, {5, 5}, 1.0, 1.0, cv::BORDER_REFLECT_101);
+  cv::GaussianBlur(value, value, {0, 0}, kBlurSigma, kBlurSigma, cv::BORDER_REFLECT_101);
   cv::Mat flat = value.reshape(1, 1).clone();
   flat -= cv::mean(flat)[0];
   const double norm = cv::norm(flat);

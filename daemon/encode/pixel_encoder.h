@@ -6,13 +6,16 @@
 namespace uvd::encode {
 
 /// Pixel encoder: area-downsample to 32 x 32 (an antialiasing box filter), Gaussian blur
-/// (sigma 1 thumbnail pixel) against sensor noise and jitter, flatten RGB in [0,1] (D = 3072),
-/// subtract the mean and L2-normalise (invariant to global brightness offset and contrast).
-/// Good for a fixed camera; not invariant to viewpoint or lighting changes.
+/// (sigma 2 thumbnail pixels) against sensor noise and jitter, which also keeps the distance
+/// to a goal frame decreasing while an object moves towards its goal position, flatten RGB in [0,1]
+/// (D = 3072), subtract the mean and L2-normalise (invariant to global brightness offset and
+/// contrast). Good for a fixed camera; not invariant to viewpoint or lighting changes.
 class PixelEncoder : public Encoder {
  public:
   /// Thumbnail side length.
   static constexpr int kSide = 32;
+  /// Gaussian blur sigma in thumbnail pixels.
+  static constexpr double kBlurSigma = 2.0;
 
   /// `batch_size` as in EncoderOptions.
   explicit PixelEncoder(int batch_size = 16);

@@ -4,3 +4,32 @@ target_link_libraries(uvd_test_media PUBLIC uvd_encode)
 
 add_executable(make_test_media make_test_media.cpp)
 target_link_libraries(make_test_media PRIVATE uvd_test_media)
+
+foreach(name decode preset encoder frame_source)
+  add_executable(${name}_test ${name}_test.cpp)
+  target_link_libraries(${name}_test PRIVATE uvd_test_media GTest::gtest_main)
+  target_compile_options(${name}_test PRIVATE -Werror)
+  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 30)
+endforeach()
+
+# The Python side (Debian python3-torch/torchvision/onnx): images made with OpenCV, a random
+# ResNet-50 exported with the VIP preset, torch vs `uvd embed` on the same decoded images.
+set(UVD_ENCODE_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/media)
+add_test(NAME encode_make_media
+         COMMAND make_test_media ${UVD_ENCODE_TEST_DIR}/images ${UVD_ENCODE_TEST_DIR}/scene.mp4)
+set_tests_properties(encode_make_media PROPERTIES FIXTURES_SETUP encode_media)
+add_test(NAME encode_export_parity
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/deploy/export_encoder.py
+                 --preset vip --random-weights --seed 3 --out ${UVD_ENCODE_TEST_DIR}/vip.onnx
+                 --parity-images ${UVD_ENCODE_TEST_DIR}/images --uvd $<TARGET_FILE:uvd>
+                 --max-rel-err 1e-4 --max-resize-diff 0.01
+                 --report ${UVD_ENCODE_TEST_DIR}/parity.json)
+set_tests_properties(encode_export_parity PROPERTIES
+  FIXTURES_REQUIRED encode_media FIXTURES_SETUP encode_vip_model TIMEOUT 900)
+
+add_executable(onnx_encoder_test onnx_encoder_test.cpp)
+target_link_libraries(onnx_encoder_test PRIVATE uvd_test_media GTest::gtest_main)
+target_compile_options(onnx_encoder_test PRIVATE -Werror)
+gtest_discover_tests(onnx_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES
+  FIXTURES_REQUIRED encode_vip_model
+  ENVIRONMENT UVD_TEST_ONNX_MODEL=${UVD_ENCODE_TEST_DIR}/vip.onnx)

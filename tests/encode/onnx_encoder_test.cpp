@@ -1,0 +1,153 @@
+/// @file The ONNX encoder on a real exported ResNet-50 (random weights, VIP preset) made by the
+/// encode_export_parity ctest fixture; the path comes in UVD_TEST_ONNX_MODEL.
+
+#include "daemon/encode/onnx_encoder.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "daemon/encode/pixel_encoder.h"
+#include "tests/encode/test_media.h"
+
+namespace uvd::encode {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string model_path() {
+  const char* path = std::getenv("UVD_TEST_ONNX_MODEL");
+  if (path == nullptr) ADD_FAILURE() << "UVD_TEST_ONNX_MODEL is not set (run through ctest)";
+  return path ? path : "";
+}
+
+nlohmann::json sidecar_json() {
+  std::ifstream in(sidecar_path(model_path()));
+  return nlohmann::json::parse(in);
+}
+
+// A copy of the model in its own folder with the given sidecar (a symlink: no 100 MB copy).
+std::string model_with_sidecar(const std::string& name, const std::string& sidecar_text) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("uvd_onnx_" + name);
+  fs::create_directories(dir);
+  const fs::path model = dir / "model.onnx";
+  if (!fs::exists(model)) fs::create_symlink(model_path(), model);
+  std::ofstream(dir / "model.json") << sidecar_text;
+  return model.string();
+}
+
+std::string load_error(const std::string& path) {
+  try {
+    OnnxEncoder encoder(path, {});
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+class OnnxEncoderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { encoder_ = new OnnxEncoder(model_path(), {2, 16}); }
+  static void TearDownTestSuite() { delete encoder_; }
+  static OnnxEncoder* encoder_;
+};
+OnnxEncoder* OnnxEncoderTest::encoder_ = nullptr;
+
+TEST_F(OnnxEncoderTest, LoadsWithTheSidecar) {
+  EXPECT_EQ(encoder_->dim(), 1024);
+  EXPECT_EQ(encoder_->sidecar().preset.name, "vip");
+  EXPECT_EQ(encoder_->name(), "onnx:" + model_path());
+  EXPECT_EQ(encoder_->fingerprint().size(), 16u);
+  EXPECT_NE(encoder_->fingerprint(), PixelEncoder().fingerprint());
+}
+
+TEST_F(OnnxEncoderTest, BatchSizeDoesNotChangeEmbeddings) {
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 5; ++i) frames.push_back(testing::textured_image(200 + 40 * i, 180, i));
+  const Embeddings batched = encoder_->encode(frames);
+  for (int i = 0; i < 5; ++i) {
+    const Embedding single = encoder_->encode_one(frames[static_cast<std::size_t>(i)]);
+    const double rel = (batched.row(i).transpose() - single).norm() / single.norm();
+    EXPECT_LT(rel, 1e-5) << i;
+  }
+  // Different images, different embeddings.
+  EXPECT_GT((batched.row(0) - batched.row(1)).norm(), 1e-3 * batched.row(0).norm());
+}
+
+TEST_F(OnnxEncoderTest, ConcurrentCallersGetTheSameResults) {
+  const cv::Mat a = testing::textured_image(320, 240, 11);
+  const cv::Mat b = testing::textured_image(240, 320, 12);
+  const Embedding ea = encoder_->encode_one(a);
+  const Embedding eb = encoder_->encode_one(b);
+  Embedding ra, rb;
+  std::thread t1([&] { ra = encoder_->encode_one(a); });
+  std::thread t2([&] { rb = encoder_->encode_one(b); });
+  t1.join();
+  t2.join();
+  EXPECT_LT((ra - ea).norm(), 1e-5 * ea.norm());
+  EXPECT_LT((rb - eb).norm(), 1e-5 * eb.norm());
+}
+
+TEST(OnnxEncoderFingerprint, DependsOnModelBytesAndPreprocessingOnly) {
+  const std::string base = sidecar_json().dump();
+  nlohmann::json squash = sidecar_json();
+  squash["preset"] = "vip-squash";
+  nlohmann::json renamed = sidecar_json();
+  renamed["preset"] = {{"base", "vip"}, {"name", "my-vip"}, {"source", "same numbers"}};
+  const OnnxEncoder same(model_with_sidecar("same", base), {});
+  const OnnxEncoder other(model_with_sidecar("squash", squash.dump()), {});
+  const OnnxEncoder alias(model_with_sidecar("alias", renamed.dump()), {});
+  const OnnxEncoder original(model_path(), {});
+  EXPECT_EQ(same.fingerprint(), original.fingerprint());
+  EXPECT_EQ(alias.fingerprint(), original.fingerprint());
+  EXPECT_NE(other.fingerprint(), original.fingerprint());
+}
+
+TEST(OnnxEncoderErrors, SidecarProblemsAreNamed) {
+  nlohmann::json wrong_dim = sidecar_json();
+  wrong_dim["dim"] = 512;
+  nlohmann::json wrong_output = sidecar_json();
+  wrong_output["output"] = "logits";
+  nlohmann::json wrong_size = sidecar_json();
+  wrong_size["input_size"] = 256;
+  nlohmann::json no_dim = sidecar_json();
+  no_dim.erase("dim");
+  nlohmann::json bad_preset = sidecar_json();
+  bad_preset["preset"] = "dinov2";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {model_with_sidecar("dim", wrong_dim.dump()), "the sidecar says dim 512"},
+      {model_with_sidecar("output", wrong_output.dump()), "forward pass failed"},
+      {model_with_sidecar("size", wrong_size.dump()), "input_size: 256 but preset 'vip'"},
+      {model_with_sidecar("nodim", no_dim.dump()), "dim: missing"},
+      {model_with_sidecar("preset", bad_preset.dump()), "unknown name 'dinov2'"},
+      {model_with_sidecar("json", "{ not json"), "not valid JSON"},
+  };
+  for (const auto& [path, reason] : cases)
+    EXPECT_NE(load_error(path).find(reason), std::string::npos) << load_error(path);
+
+  const fs::path lonely = fs::path(::testing::TempDir()) / "uvd_onnx_lonely";
+  fs::create_directories(lonely);
+  if (!fs::exists(lonely / "m.onnx")) fs::create_symlink(model_path(), lonely / "m.onnx");
+  EXPECT_NE(load_error((lonely / "m.onnx").string()).find("cannot open file"), std::string::npos);
+}
+
+TEST(OnnxEncoderErrors, TruncatedModelIsRejected) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "uvd_onnx_truncated";
+  fs::create_directories(dir);
+  {
+    std::ifstream in(model_path(), std::ios::binary);
+    std::vector<char> head(200000);
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    std::ofstream(dir / "model.onnx", std::ios::binary).write(head.data(), in.gcount());
+  }
+  std::ofstream(dir / "model.json") << sidecar_json().dump();
+  EXPECT_NE(load_error((dir / "model.onnx").string()).find("cannot import"), std::string::npos)
+      << load_error((dir / "model.onnx").string());
+}
+
+}  // namespace
+}  // namespace uvd::encode
