@@ -16,6 +16,20 @@ add_library(uvd_sim
   renderer.cpp
   expert.cpp
   episode.cpp
+  dataset_writer.cpp
+  quality.cpp
 )
 target_include_directories(uvd_sim PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(uvd_sim PUBLIC mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} PRIVATE EGL)
+target_link_libraries(uvd_sim
+  PUBLIC mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+  PRIVATE uvd_io EGL)
+target_link_libraries(uvd_sim PUBLIC uvd_core uvd_encode)
+
+add_executable(uvd-sim
+  app/main.cpp
+  app/sim_options.cpp
+  app/render_command.cpp
+  app/generate_command.cpp
+  app/quality_command.cpp
+)
+target_link_libraries(uvd-sim PRIVATE uvd_sim uvd_cli_commands CLI11::CLI11)

@@ -20,7 +20,7 @@ struct EpisodeSpec {
   std::vector<Subtask> order;  ///< Subtasks in the order the expert does them.
   std::uint64_t seed = 0;      ///< Seeds the initial state and the expert's noise.
   int max_steps = 600;         ///< Hard cap on control steps.
-  int final_hold = 3;          ///< Still frames appended after the expert is done.
+  int final_hold = 1;          ///< Still frames appended after the expert is done.
   ExpertParams expert;         ///< Expert motion parameters.
 };
 

@@ -213,6 +213,11 @@ Action ScriptedExpert::act(const KitchenEnv& env) {
           start_subtask(env);
           return Action::hold(kOpen);
         }
+        // The demonstration ends when the last subtask is done (no retreat).
+        if (current_ + 1 == static_cast<int>(order_.size())) {
+          next_subtask();
+          return Action::hold(kOpen);
+        }
         enter(ExpertPhase::kRetreat);
         return act(env);
       }

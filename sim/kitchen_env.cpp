@@ -24,13 +24,13 @@ struct PartSpec {
 
 // Indexed by subtask_index. Kettle values are distances to the pad (m).
 constexpr std::array<PartSpec, kNumSubtasks> kParts = {{
-    {"microwave", "microwave_handle", "grasp_microwave", -0.9, -1.15},
+    {"microwave", "microwave_handle", "grasp_microwave", -1.0, -1.15},
     {"kettle", "kettle_handle", "grasp_kettle", 0.05, 0.0},
-    {"knob_bottom", "knob_bottom_handle", "grasp_knob_bottom", 1.0, 1.3},
-    {"knob_top", "knob_top_handle", "grasp_knob_top", 1.0, 1.3},
-    {"light_switch", "light_switch_handle", "grasp_light_switch", 0.7, 0.95},
-    {"slide_cabinet", "slide_cabinet_handle", "grasp_slide_cabinet", 0.18, 0.23},
-    {"hinge_cabinet", "hinge_cabinet_handle", "grasp_hinge_cabinet", 0.9, 1.15},
+    {"knob_bottom", "knob_bottom_handle", "grasp_knob_bottom", 1.1, 1.3},
+    {"knob_top", "knob_top_handle", "grasp_knob_top", 1.1, 1.3},
+    {"light_switch", "light_switch_handle", "grasp_light_switch", 0.8, 0.95},
+    {"slide_cabinet", "slide_cabinet_handle", "grasp_slide_cabinet", 0.2, 0.23},
+    {"hinge_cabinet", "hinge_cabinet_handle", "grasp_hinge_cabinet", 1.0, 1.15},
 }};
 
 // Bodies whose base position is jittered at reset.
@@ -119,7 +119,6 @@ KitchenEnv::KitchenEnv(RandomizationParams randomization) : randomization_(rando
   lamp_mat_ = id(mjOBJ_MATERIAL, "lamp_bulb");
   burner_bottom_mat_ = id(mjOBJ_MATERIAL, "burner_bottom");
   burner_top_mat_ = id(mjOBJ_MATERIAL, "burner_top");
-  lamp_light_ = id(mjOBJ_LIGHT, "lamp_light");
   substeps_ = static_cast<int>(std::lround(1.0 / (kControlHz * model_->opt.timestep)));
   body_pos0_.assign(model_->body_pos, model_->body_pos + 3 * model_->nbody);
 
@@ -333,7 +332,6 @@ void KitchenEnv::update_visual_state() {
   const float on[3] = {1.0f, 0.92f, 0.55f}, off[3] = {0.30f, 0.30f, 0.28f};
   for (int c = 0; c < 3; ++c) lamp[c] = lamp_on ? on[c] : off[c];
   model_->mat_emission[lamp_mat_] = lamp_on ? 1.0f : 0.0f;
-  model_->light_active[lamp_light_] = lamp_on;
 
   // Burners glow progressively as their knob turns towards the completion threshold.
   const std::array<std::pair<Subtask, int>, 2> burners = {

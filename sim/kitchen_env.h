@@ -126,7 +126,7 @@ class KitchenEnv {
   std::array<int, 2> finger_qpos_{}, finger_act_{};
   std::array<int, kNumSubtasks> part_joint_{}, handle_site_{}, grasp_eq_{};
   int ee_site_ = -1, kettle_target_site_ = -1, kettle_body_ = -1, column_body_ = -1;
-  int lamp_mat_ = -1, burner_bottom_mat_ = -1, burner_top_mat_ = -1, lamp_light_ = -1;
+  int lamp_mat_ = -1, burner_bottom_mat_ = -1, burner_top_mat_ = -1;
 };
 
 }  // namespace uvd::sim

@@ -4,7 +4,7 @@
      Names used by the C++ side (sim/kitchen_model.cpp): joints robot_x/y/z, finger_l/r,
      microwave, hinge_cabinet, slide_cabinet, light_switch, knob_bottom, knob_top, kettle;
      sites ee, *_handle, kettle_target; materials lamp_bulb, burner_bottom, burner_top;
-     light lamp_light; camera front; equalities grasp_* (inactive until the gripper closes). -->
+     camera front; equalities grasp_* (inactive until the gripper closes). -->
 <mujoco model="uvd_kitchen">
   <compiler angle="radian" autolimits="true"/>
   <!-- 40 physics steps of 1/600 s per 15 Hz control step. -->
@@ -60,9 +60,6 @@
   <worldbody>
     <light name="sun" pos="0.3 -0.8 2.2" dir="-0.1 0.4 -1" directional="true" castshadow="false"
            diffuse="0.55 0.55 0.55" specular="0.1 0.1 0.1"/>
-    <!-- Switched by the light switch (light_active, set from code). -->
-    <light name="lamp_light" pos="0 0.38 0.62" dir="0 -0.3 -1" cutoff="70" exponent="2"
-           diffuse="1.0 0.85 0.5" specular="0.2 0.2 0.1" castshadow="false" active="false"/>
     <camera name="front" pos="0 -1.32 1.02" xyaxes="1 0 0 0 0.387 0.922" fovy="52"/>
 
     <geom name="floor" type="plane" pos="0 0 -0.9" size="3 3 0.1" material="floor"/>
@@ -92,9 +89,8 @@
           <joint name="robot_z" type="slide" axis="0 0 1" range="-0.95 -0.05" damping="250"
                  armature="1"/>
           <inertial pos="0 0 0" mass="1" diaginertia="0.01 0.01 0.01"/>
-          <geom class="robot" type="box" pos="0 0 0.62" size="0.018 0.018 0.6"/>
-          <geom class="robot" type="box" pos="0 0 0.02" size="0.04 0.03 0.02"
-                material="robot_dark"/>
+          <geom class="robot" type="box" pos="0 0 0.62" size="0.01 0.01 0.6" material="robot_dark"/>
+          <geom class="robot" type="box" pos="0 0 0.02" size="0.035 0.025 0.018"/>
           <site name="ee" pos="0 0 -0.05" size="0.008" rgba="0 1 0 0"/>
           <body name="finger_l_body" pos="-0.03 0 -0.04">
             <joint name="finger_l" type="slide" axis="1 0 0" range="0 0.022" damping="5"/>
@@ -139,9 +135,9 @@
     <body name="stove" pos="0 0.28 0">
       <geom type="box" pos="0 0 0.06" size="0.2 0.17 0.06" material="steel"/>
       <geom name="burner_bottom_geom" class="fixture" type="cylinder" pos="-0.1 0 0.121"
-            size="0.07 0.002" material="burner_bottom"/>
+            size="0.08 0.002" material="burner_bottom"/>
       <geom name="burner_top_geom" class="fixture" type="cylinder" pos="0.1 0 0.121"
-            size="0.07 0.002" material="burner_top"/>
+            size="0.08 0.002" material="burner_top"/>
       <geom class="fixture" type="cylinder" pos="-0.1 0 0.124" size="0.03 0.002" material="dark"/>
       <geom class="fixture" type="cylinder" pos="0.1 0 0.124" size="0.03 0.002" material="dark"/>
       <body name="knob_bottom_body" pos="-0.1 -0.17 0.06">
@@ -191,8 +187,8 @@
       <site name="light_switch_handle" pos="0 -0.028 0.055" size="0.01" rgba="1 0 0 0"/>
     </body>
     <geom class="fixture" type="box" pos="0 0.5 0.72" size="0.12 0.07 0.02" material="dark"/>
-    <geom name="lamp_bulb_geom" class="fixture" type="ellipsoid" pos="0 0.47 0.68"
-          size="0.09 0.04 0.025" material="lamp_bulb"/>
+    <geom name="lamp_bulb_geom" class="fixture" type="box" pos="0 0.46 0.695"
+          size="0.11 0.04 0.012" material="lamp_bulb"/>
 
     <!-- Upper cabinets on the wall: sliding door on the left, hinged door on the right. -->
     <body name="slide_cabinet_body" pos="-0.45 0.45 0.7">

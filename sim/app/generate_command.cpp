@@ -1,0 +1,70 @@
+/// @file `uvd-sim generate`: scripted demonstrations on disk, every order of a task set x seeds.
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "clients/cli/progress_bar.h"
+#include "sim/app/commands.h"
+#include "sim/app/sim_options.h"
+#include "sim/dataset_writer.h"
+#include "sim/episode.h"
+
+namespace uvd::sim {
+namespace {
+
+const std::vector<std::string> kOptions = {"tasks", "seeds",  "seed",      "width", "height",
+                                           "out",   "format", "max-steps", "quiet"};
+
+void run(const SimConfig& config) {
+  if (config.out.empty()) throw std::invalid_argument("--out: required (dataset folder)");
+  const VideoFormat format = parse_video_format(config.format, "--format");
+  const auto orders = all_orders(parse_task_order(config.tasks));
+  const int total = static_cast<int>(orders.size()) * config.seeds;
+  KitchenEnv env;
+  Renderer renderer(env.model(), config.width, config.height);
+  cli::ProgressBar progress("generate", !config.quiet && cli::stderr_is_terminal());
+  nlohmann::json index = nlohmann::json::array();
+  int failures = 0;
+  for (int i = 0; i < total; ++i) {
+    EpisodeSpec spec;
+    spec.order = orders[i % orders.size()];
+    spec.seed = config.seed + static_cast<std::uint64_t>(i);
+    spec.max_steps = config.max_steps;
+    const Episode episode = run_expert_episode(env, renderer, spec);
+    char name[32];
+    std::snprintf(name, sizeof(name), "episode_%05d", i);
+    write_episode(episode, (std::filesystem::path(config.out) / name).string(), format);
+    failures += episode.success() ? 0 : 1;
+    index.push_back({{"folder", name},
+                     {"task_order", format_task_order(spec.order)},
+                     {"seed", spec.seed},
+                     {"num_steps", episode.size()},
+                     {"success", episode.success()}});
+    progress.update(i + 1, total);
+  }
+  progress.finish();
+  std::ofstream out(std::filesystem::path(config.out) / "index.json");
+  out << index.dump(2) << "\n";
+  if (!out) throw std::runtime_error("cannot write " + config.out + "/index.json");
+  std::cout << "wrote " << total << " episodes (" << orders.size() << " orders x " << config.seeds
+            << " seeds) to " << config.out << "; " << failures << " incomplete\n";
+}
+
+}  // namespace
+
+void add_generate_command(CLI::App& app) {
+  auto config = std::make_shared<SimConfig>(default_sim_config());
+  CLI::App* command = app.add_subcommand(
+      "generate", "Write scripted demonstrations: every order of --tasks x --seeds episodes");
+  add_sim_options(*command, *config, kOptions);
+  command->callback([command, config] {
+    if (!print_config_requested(*command, *config, kOptions)) run(*config);
+  });
+}
+
+}  // namespace uvd::sim

@@ -1,0 +1,29 @@
+/// @file Entry point of `uvd-sim`, the MuJoCo kitchen simulator.
+
+#include <iostream>
+#include <stdexcept>
+
+#include "sim/app/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"uvd-sim: the MuJoCo kitchen - scripted demos, datasets, quality, bus rollouts"};
+  app.require_subcommand(1);
+  uvd::sim::add_render_command(app);
+  uvd::sim::add_generate_command(app);
+  uvd::sim::add_quality_command(app);
+  // BUS uvd::sim::add_record_command(app);
+  // BUS uvd::sim::add_rollout_command(app);
+  // BUS uvd::sim::add_policy_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "uvd-sim: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "uvd-sim: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

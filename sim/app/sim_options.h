@@ -1,0 +1,65 @@
+#pragma once
+/// @file uvd-sim's configuration: one table (name, default, bounds, doc) drives the flags of
+/// every subcommand, --help, validation and --print-config.
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace uvd::sim {
+
+/// Every option of every uvd-sim subcommand (each subcommand declares the ones it uses).
+struct SimConfig {
+  std::string order;          ///< Task order, comma-separated subtask names.
+  std::string tasks;          ///< Task set whose permutations `generate`/`quality` cycle through.
+  std::uint64_t seed = 0;     ///< Seed of the (first) episode.
+  int seeds = 0;              ///< Episodes per order (`generate`).
+  int episodes = 0;           ///< Demonstrations to score (`quality`).
+  int width = 0;              ///< Camera image width.
+  int height = 0;             ///< Camera image height.
+  int max_steps = 0;          ///< Hard cap on control steps per episode.
+  std::string out;            ///< Output folder or file.
+  std::string format;         ///< Video format on disk: png | mp4.
+  std::string encoder;        ///< Encoder spec for `quality`: pixel | onnx:PATH.
+  int tolerance = 0;          ///< +- control steps for a subgoal to hit a completion.
+  int min_interval = 0;       ///< Decomposition: minimal frames between subgoals.
+  double gamma = 0;           ///< Decomposition: RBF bandwidth.
+  std::string json;           ///< Also write the result as JSON to this file ('-' = stdout).
+  std::string lcm_url;        ///< LCM URL.
+  std::string prefix;         ///< uvdd channel prefix.
+  std::string stream;         ///< Stream id towards uvdd.
+  std::string episode;        ///< Episode id (= task id of a recorded demo); empty = derived.
+  std::string task;           ///< Task id a rollout follows.
+  int action_timeout_ms = 0;  ///< Rollout: wait this long for an action, then hold still.
+  int goal_timeout_ms = 0;    ///< Rollout: wait this long for the daemon's goal.
+  std::string report;         ///< Rollout: write a report folder here (empty = none).
+  bool quiet = false;         ///< No progress bar, fewer lines.
+};
+
+/// One option: declared once, used by every subcommand that lists it.
+struct SimOption {
+  std::string name;                                   ///< Flag name without dashes.
+  std::string doc;                                    ///< One-line description.
+  std::string bounds;                                 ///< Human-readable bounds, e.g. "[16, 1024]".
+  std::function<void(SimConfig&)> set_default;        ///< Applies the default.
+  std::function<void(CLI::App&, SimConfig&)> add_to;  ///< Declares the flag.
+  std::function<std::string(const SimConfig&)> format_value;  ///< Value for --print-config.
+};
+
+/// Every option, in --help order.
+const std::vector<SimOption>& sim_option_table();
+
+/// A config with every option at its default.
+SimConfig default_sim_config();
+
+/// Declares the named options (and --print-config) on `command`, bound to `config`. Throws
+/// std::logic_error for a name not in the table.
+void add_sim_options(CLI::App& command, SimConfig& config, const std::vector<std::string>& names);
+
+/// True if --print-config was given on `command`: prints the named options' effective values.
+bool print_config_requested(const CLI::App& command, const SimConfig& config,
+                            const std::vector<std::string>& names);
+
+}  // namespace uvd::sim
