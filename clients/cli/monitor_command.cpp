@@ -60,7 +60,7 @@ void run(const MonitorOptions& o) {
   auto client = connect(o.bus);
   const bool tty = ::isatty(STDOUT_FILENO) != 0;
   for (int shown = 0; o.count == 0 || shown < o.count; ++shown) {
-    uvd::status_t status;
+    uvd::status_t status{};
     try {
       status = client->wait_status(timeout_of(o.bus));
     } catch (const client::ClientError& e) {

@@ -135,7 +135,7 @@ void Client::end_demo(const std::string& stream, const std::string& episode, int
 std::int64_t Client::send_frame(const std::string& stream, const std::string& episode,
                                 int frame_index, Role role, const cv::Mat& rgb, Encoding encoding,
                                 std::int64_t utime) {
-  uvd::frame_t frame;
+  uvd::frame_t frame{};
   frame.utime = utime != 0 ? utime : bus::now_utime();
   frame.stream = stream;
   frame.episode = episode;

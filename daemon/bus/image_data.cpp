@@ -51,7 +51,7 @@ cv::Mat decode(const uvd::image_data_t& image, const encode::DecodeLimits& limit
 uvd::image_data_t encode(const cv::Mat& rgb, std::int8_t encoding, int jpeg_quality) {
   if (rgb.empty() || rgb.type() != CV_8UC3)
     throw std::invalid_argument("image: expected a non-empty CV_8UC3 RGB image");
-  uvd::image_data_t out;
+  uvd::image_data_t out{};
   out.encoding = encoding;
   out.width = rgb.cols;
   out.height = rgb.rows;
@@ -103,7 +103,7 @@ uvd::image_data_t thumbnail(const cv::Mat& rgb, int size) {
 }
 
 uvd::image_data_t from_bot_core(const bot_core::image_t& image) {
-  uvd::image_data_t out;
+  uvd::image_data_t out{};
   out.width = image.width;
   out.height = image.height;
   out.row_stride = image.row_stride;

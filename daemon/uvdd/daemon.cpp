@@ -158,7 +158,7 @@ void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& ima
   StreamProcessor* processor = processor_for(stream, {stream, "", -1, where.channel});
   if (processor == nullptr) return;
   processor->count_received();
-  uvd::frame_t frame;
+  uvd::frame_t frame{};
   frame.utime = image.utime;
   frame.stream = stream;
   frame.frame_index = processor->next_auto_index();
@@ -242,7 +242,7 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
 }
 
 void Daemon::publish_tasks() {
-  uvd::task_list_t list;
+  uvd::task_list_t list{};
   list.utime = bus::now_utime();
   list.tasks = tasks_.list();
   list.num_tasks = static_cast<int>(list.tasks.size());
@@ -253,7 +253,7 @@ void Daemon::publish_status() {
   const auto now = std::chrono::steady_clock::now();
   const double period = std::chrono::duration<double>(now - last_status_).count();
   last_status_ = now;
-  uvd::status_t status;
+  uvd::status_t status{};
   status.utime = bus::now_utime();
   status.uptime_s = std::chrono::duration<double>(now - started_).count();
   status.encoder = encoder_.fingerprint();

@@ -63,7 +63,7 @@ uvd::subgoals_t DemoRecorder::subgoals(bool final) const {
   const double elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
-  uvd::subgoals_t out;
+  uvd::subgoals_t out{};
   out.utime = bus::now_utime();
   out.episode = episode_;
   out.is_final = final;
@@ -92,7 +92,7 @@ uvd::subgoals_t DemoRecorder::subgoals(bool final) const {
 }
 
 uvd::task_t DemoRecorder::task(const uvd::subgoals_t& s, std::int64_t created_utime) const {
-  uvd::task_t t;
+  uvd::task_t t{};
   t.created_utime = created_utime;
   t.id = episode_;
   t.encoder = encoder_;

@@ -42,7 +42,7 @@ uvd::goal_t LiveFollower::step(const std::string& episode,
     if (episode_) reset();
     episode_ = episode;
   }
-  uvd::goal_t out;
+  uvd::goal_t out{};
   out.task_id = spec_.task_id;
   out.goal_mode = spec_.goal_mode;
   out.reward_mode = spec_.reward_mode;

@@ -20,7 +20,7 @@ void Outputs::send(const std::string& channel, const Message& message) {
 }
 
 void Outputs::error(const ErrorContext& where, const std::string& code, const std::string& text) {
-  uvd::error_t message;
+  uvd::error_t message{};
   message.utime = bus::now_utime();
   message.stream = where.stream;
   message.episode = where.episode;

@@ -96,7 +96,7 @@ void StreamProcessor::run_frame(FrameJob& job) {
   }
   ++decoded_;
 
-  uvd::embedding_t out;
+  uvd::embedding_t out{};
   out.utime = bus::now_utime();
   out.frame_utime = frame.utime;
   out.stream = stream_;
@@ -269,7 +269,7 @@ void StreamProcessor::end_demo(const ControlJob& job) {
   if (auto gap = demo.close(job.control.num_frames))
     error(where, "demo_gap", gap_text(*gap) + " at the end of the demo; recorded as missing");
 
-  uvd::subgoals_t list;
+  uvd::subgoals_t list{};
   try {
     list = demo.subgoals(true);
   } catch (const std::invalid_argument& e) {
@@ -290,7 +290,7 @@ void StreamProcessor::end_demo(const ControlJob& job) {
                       list.num_missing, list.num_dropped, list.num_frames));
   services_.outputs.subgoals(list);
   if (list.stored) {
-    uvd::task_list_t tasks;
+    uvd::task_list_t tasks{};
     tasks.utime = bus::now_utime();
     tasks.tasks = services_.tasks.list();
     tasks.num_tasks = static_cast<int>(tasks.tasks.size());
@@ -382,7 +382,7 @@ void StreamProcessor::abandon_demo(const std::string& why) {
 }
 
 uvd::stream_status_t StreamProcessor::status(int queue_depth, double period_s) {
-  uvd::stream_status_t s;
+  uvd::stream_status_t s{};
   s.stream = stream_;
   s.received = received_.load();
   s.decoded = decoded_.load();

@@ -80,6 +80,8 @@ void validate_task(const uvd::task_t& r) {
               static_cast<int>(r.thumbnails.size()) == r.num_subgoals,
           "subgoals/budgets/thumbnails: lengths differ from num_subgoals");
   for (int k = 0; k < r.num_subgoals; ++k) {
+    require(r.thumbnails[k].size == static_cast<int>(r.thumbnails[k].data.size()),
+            fmt::format("thumbnails[{}]: size differs from the number of data bytes", k));
     require(r.subgoals[k] >= 0 && r.subgoals[k] < r.num_frames,
             fmt::format("subgoals[{}]: {} is outside [0, {})", k, r.subgoals[k], r.num_frames));
     require(k == 0 || r.subgoals[k] > r.subgoals[k - 1],
@@ -107,7 +109,7 @@ std::shared_ptr<const StoredTask> make_stored_task(uvd::task_t record) {
 }
 
 uvd::task_info_t task_info(const uvd::task_t& r) {
-  uvd::task_info_t info;
+  uvd::task_info_t info{};
   info.id = r.id;
   info.encoder = r.encoder;
   info.dim = r.dim;
@@ -137,7 +139,8 @@ TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / "tasks") 
       uvd::task_t record = read_file(path);
       if (record.id != path.stem().string())
         throw StorageError(fmt::format("{}: holds task '{}'", path.string(), record.id));
-      tasks_[record.id] = make_stored_task(std::move(record));
+      const std::string id = record.id;
+      tasks_[id] = make_stored_task(std::move(record));
     } catch (const std::exception& e) {
       spdlog::error("tasks: skipping {}: {}", path.string(), e.what());
     }
@@ -151,7 +154,7 @@ uvd::task_t TaskStore::read_file(const fs::path& path) {
   if (!in) throw StorageError(fmt::format("{}: cannot open", path.string()));
   const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
                                 std::istreambuf_iterator<char>());
-  uvd::task_t record;
+  uvd::task_t record{};
   if (record.decode(bytes.data(), 0, static_cast<int>(bytes.size())) !=
       static_cast<int>(bytes.size()))
     throw StorageError(

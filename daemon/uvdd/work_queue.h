@@ -21,7 +21,7 @@ class StreamProcessor;
 struct FrameJob {
   uvd::frame_t frame;    ///< The frame as received (bot_core images converted).
   std::string channel;   ///< Channel it arrived on (for error messages).
-  std::int64_t recv_ns;  ///< Steady-clock receive time.
+  std::int64_t recv_ns = 0;  ///< Steady-clock receive time.
 };
 
 /// A control command, ordered with the stream's frames.

@@ -1,0 +1,108 @@
+/// @file The option table drives defaults, flags, the config file, validation and
+/// --print-config.
+
+#include "daemon/uvdd/config.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace uvd::uvdd {
+namespace {
+
+ParseOutcome parse(std::vector<std::string> args, std::string* out = nullptr,
+                   std::string* err = nullptr) {
+  args.insert(args.begin(), "uvdd");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream o, e;
+  ParseOutcome outcome = parse_command_line(static_cast<int>(argv.size()), argv.data(), o, e);
+  if (out) *out = o.str();
+  if (err) *err = e.str();
+  return outcome;
+}
+
+TEST(Config, DefaultsComeFromTheTable) {
+  const Config c = default_config();
+  EXPECT_EQ(c.lcm_url, "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304");
+  EXPECT_EQ(c.prefix, "UVD_");
+  EXPECT_EQ(c.min_interval, 18);
+  EXPECT_DOUBLE_EQ(c.gamma, 0.08);
+  EXPECT_EQ(c.goal_mode, "budgeted");
+  EXPECT_DOUBLE_EQ(c.epsilon, 0.2);
+  EXPECT_EQ(c.delta, 3);
+  const ParseOutcome parsed = parse({});
+  ASSERT_TRUE(parsed.config);
+  EXPECT_EQ(format_config(*parsed.config), format_config(c));
+}
+
+TEST(Config, EveryOptionIsInHelpAndPrintedConfig) {
+  std::string help, printed;
+  EXPECT_EQ(parse({"--help"}, &help).exit_code, 0);
+  EXPECT_EQ(parse({"--print-config"}, &printed).exit_code, 0);
+  for (const auto& option : option_table()) {
+    EXPECT_NE(help.find("--" + option.name), std::string::npos) << option.name;
+    EXPECT_NE(help.find(option.doc), std::string::npos) << option.name;
+    EXPECT_NE(printed.find("\n" + option.name + " = "), std::string::npos) << option.name;
+  }
+}
+
+TEST(Config, FlagsAreParsedAndOutOfBoundsValuesNameTheOption) {
+  const ParseOutcome ok =
+      parse({"--workers", "4", "--goal-mode", "nearest", "--normalize", "--bot-core", "CAM=cam0"});
+  ASSERT_TRUE(ok.config);
+  EXPECT_EQ(ok.config->workers, 4);
+  EXPECT_EQ(ok.config->goal_mode, "nearest");
+  EXPECT_TRUE(ok.config->normalize);
+  ASSERT_EQ(ok.config->bot_core.size(), 1u);
+
+  std::string err;
+  EXPECT_EQ(parse({"--workers", "0"}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("--workers"), std::string::npos) << err;
+  EXPECT_EQ(parse({"--goal-mode", "fastest"}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("--goal-mode"), std::string::npos) << err;
+  EXPECT_EQ(parse({"--bot-core", "nostream"}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("CHANNEL=STREAM"), std::string::npos) << err;
+  EXPECT_EQ(parse({"--bot-core", "A=x", "--bot-core", "A=y"}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("mapped twice"), std::string::npos) << err;
+  EXPECT_EQ(parse({"--bot-core", "UVD_FRAME=x"}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("prefix"), std::string::npos) << err;
+  EXPECT_EQ(parse({"--no-such-option"}, nullptr, &err).exit_code, 2);
+}
+
+TEST(Config, PrintedConfigReadsBackAndFlagsWin) {
+  std::string printed;
+  ASSERT_EQ(parse({"--print-config", "--workers", "3", "--prefix", "LAB_", "--bot-core", "CAM=cam0",
+                   "--gamma", "0.5", "--normalize"},
+                  &printed)
+                .exit_code,
+            0);
+  const auto path = std::filesystem::temp_directory_path() / "uvdd_config_test.toml";
+  std::ofstream(path) << printed;
+  const ParseOutcome from_file = parse({"--config", path.string()});
+  ASSERT_TRUE(from_file.config);
+  EXPECT_EQ(from_file.config->workers, 3);
+  EXPECT_EQ(from_file.config->prefix, "LAB_");
+  EXPECT_DOUBLE_EQ(from_file.config->gamma, 0.5);
+  EXPECT_TRUE(from_file.config->normalize);
+  ASSERT_EQ(from_file.config->bot_core.size(), 1u);
+  EXPECT_EQ(from_file.config->bot_core[0], "CAM=cam0");
+  std::string reprinted;
+  parse({"--config", path.string(), "--print-config"}, &reprinted);
+  EXPECT_EQ(reprinted, printed);
+
+  const ParseOutcome overridden = parse({"--config", path.string(), "--workers", "5"});
+  ASSERT_TRUE(overridden.config);
+  EXPECT_EQ(overridden.config->workers, 5);
+
+  std::ofstream(path) << "workers = 99\n";
+  std::string err;
+  EXPECT_EQ(parse({"--config", path.string()}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("workers"), std::string::npos) << err;
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace uvd::uvdd

@@ -1,0 +1,217 @@
+/// @file Every bad input gets an error naming stream, episode, frame, code and reason, and a
+/// well-behaved stream is served completely meanwhile.
+
+#include <gtest/gtest.h>
+
+#include "daemon/bus/image_data.h"
+#include "tests/daemon/daemon_harness.h"
+#include "tests/encode/test_media.h"
+
+namespace uvd::uvdd {
+namespace {
+
+using testing::Harness;
+
+cv::Mat scene(int t) { return encode::testing::scene_frame(t, 30, 160, 120); }
+
+uvd::frame_t live_frame(const std::string& stream, int index, uvd::image_data_t image) {
+  uvd::frame_t f{};
+  f.utime = bus::now_utime();
+  f.stream = stream;
+  f.episode = "e";
+  f.frame_index = index;
+  f.role = uvd::frame_t::ROLE_LIVE;
+  f.image = std::move(image);
+  return f;
+}
+
+struct BadInput {
+  std::string code;     // expected error code
+  std::string mention;  // expected in the text
+  std::function<void(Harness&)> send;
+};
+
+TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
+  Harness h("bad", [](Config& c) {
+    c.bot_core = {"BOT_CAM=botcam"};
+    c.max_pixels = 1'000'000;
+  });
+  // A task for the good stream.
+  h.client->begin_demo("cam0", "task");
+  for (int t = 0; t < 90; ++t)
+    h.client->send_frame("cam0", "task", t, client::Role::kDemo, scene(t), client::Encoding::kPng);
+  h.client->end_demo("cam0", "task", 90);
+  ASSERT_TRUE(h.client->wait_final_subgoals("cam0", "task").stored);
+  h.client->follow_task("good", "task");
+
+  const uvd::image_data_t jpeg = bus::encode(scene(5), uvd::image_data_t::ENCODING_JPEG);
+  auto with = [&](auto change) {
+    uvd::image_data_t image = jpeg;
+    change(image);
+    image.size = static_cast<int>(image.data.size());
+    return image;
+  };
+  const std::vector<BadInput> cases = {
+      {"decode_failed", "jpeg",
+       [&](Harness& x) {
+         x.client->follow_task("bad1", "task");
+         x.client->send_frame(live_frame("bad1", 0, with([](auto& i) {
+                                           for (std::size_t k = 200; k < i.data.size(); k += 7)
+                                             i.data[k] ^= 0x5a;
+                                           i.data.resize(i.data.size() / 2);
+                                         })));
+       }},
+      {"decode_failed", "",
+       [&](Harness& x) {
+         x.client->send_frame(live_frame("bad2", 0, with([](auto& i) { i.data.clear(); })));
+       }},
+      {"decode_failed", "encoding",
+       [&](Harness& x) {
+         x.client->send_frame(live_frame("bad3", 0, with([](auto& i) { i.encoding = 42; })));
+       }},
+      {"decode_failed", "",
+       [&](Harness& x) {
+         uvd::image_data_t raw = bus::encode(scene(1), uvd::image_data_t::ENCODING_RGB8);
+         raw.width = 1000;  // declared size does not match the bytes
+         x.client->send_frame(live_frame("bad4", 0, raw));
+       }},
+      {"decode_failed", "",
+       [&](Harness& x) {
+         uvd::image_data_t raw{};
+         raw.encoding = uvd::image_data_t::ENCODING_MONO8;
+         raw.width = 20000;
+         raw.height = 20000;  // over --max-pixels
+         raw.data.assign(16, 0);
+         raw.size = 16;
+         x.client->send_frame(live_frame("bad5", 0, raw));
+       }},
+      {"bad_field", "role",
+       [&](Harness& x) {
+         uvd::frame_t f = live_frame("bad6", 0, jpeg);
+         f.role = 9;
+         x.client->send_frame(f);
+       }},
+      {"bad_field", "frame_index",
+       [&](Harness& x) { x.client->send_frame(live_frame("bad7", -4, jpeg)); }},
+      {"bad_stream", "stream",
+       [&](Harness& x) { x.client->send_frame(live_frame("has space", 0, jpeg)); }},
+      {"unknown_task", "nope", [&](Harness& x) { x.client->follow_task("bad8", "nope"); }},
+      {"no_task", "SET_TASK",
+       [&](Harness& x) { x.client->send_frame(live_frame("bad9", 0, jpeg)); }},
+      {"bad_task_id", "episode", [&](Harness& x) { x.client->begin_demo("bad10", "../evil"); }},
+      {"task_exists", "task", [&](Harness& x) { x.client->begin_demo("bad11", "task"); }},
+      {"no_demo", "BEGIN_DEMO",
+       [&](Harness& x) {
+         uvd::frame_t f = live_frame("bad12", 0, jpeg);
+         f.role = uvd::frame_t::ROLE_DEMO;
+         x.client->send_frame(f);
+       }},
+      {"no_demo", "no demo", [&](Harness& x) { x.client->end_demo("bad13", "never", 3); }},
+      {"demo_gap", "3..5",
+       [&](Harness& x) {
+         x.client->begin_demo("bad14", "gappy");
+         for (int t : {0, 1, 2, 6})
+           x.client->send_frame("bad14", "gappy", t, client::Role::kDemo, scene(t));
+       }},
+      {"demo_out_of_order", "frame_index",
+       [&](Harness& x) {
+         x.client->begin_demo("bad15", "dup");
+         for (int t : {0, 1, 1})
+           x.client->send_frame("bad15", "dup", t, client::Role::kDemo, scene(t));
+       }},
+      {"empty_demo", "no frame",
+       [&](Harness& x) {
+         x.client->begin_demo("bad16", "empty");
+         x.client->end_demo("bad16", "empty", 0);
+       }},
+      {"malformed_message", "frame_t",
+       [&](Harness& x) {
+         uvd::error_t not_a_frame{};
+         x.bus->publish(x.client->channels().frame, not_a_frame);
+       }},
+      {"bad_command", "command",
+       [&](Harness& x) {
+         uvd::control_t c{};
+         c.stream = "bad17";
+         c.command = 77;
+         x.bus->publish(x.client->channels().control, c);
+       }},
+      {"bad_field", "goal_mode",
+       [&](Harness& x) {
+         x.client->follow_images("bad18", {scene(3)}, client::RewardMode::kDefault);
+         uvd::control_t c{};
+         c.stream = "bad18";
+         c.command = uvd::control_t::COMMAND_SET_TASK;
+         c.goal_mode = uvd::control_t::GOAL_MODE_BUDGETED;
+         c.num_subgoal_images = 1;
+         c.subgoal_images = {jpeg};
+         x.bus->publish(x.client->channels().control, c);
+       }},
+      {"decode_failed", "pixelformat",
+       [&](Harness& x) {
+         bot_core::image_t image{};
+         image.pixelformat = bot_core::image_t::PIXEL_FORMAT_BAYER_RGGB;
+         image.width = 4;
+         image.height = 4;
+         image.data.assign(16, 0);
+         image.size = 16;
+         x.bus->publish("BOT_CAM", image);
+       }},
+      {"unknown_task", "gone", [&](Harness& x) { x.client->delete_task("gone"); }},
+      {"bad_task_id", "task_id", [&](Harness& x) { x.client->delete_task("a/b"); }},
+  };
+
+  int good_frames = 0;
+  int good_answers = 0;
+  h.client->on_goal([&](const uvd::goal_t& g) {
+    if (g.stream == "good") ++good_answers;
+  });
+  for (const BadInput& bad : cases) {
+    const std::size_t before = h.errors.size();
+    bad.send(h);
+    // The good stream keeps being answered, frame after frame, while the bad input is handled.
+    for (int k = 0; k < 3; ++k) {
+      h.client->send_frame("good", "g", good_frames, client::Role::kLive, scene(good_frames % 90));
+      h.client->wait_goal("good", "g", good_frames);
+      ++good_frames;
+    }
+    const uvd::error_t* found = nullptr;
+    ASSERT_TRUE(h.pump_until([&] {
+      for (std::size_t i = before; i < h.errors.size(); ++i)
+        if (h.errors[i].code == bad.code && h.errors[i].text.find(bad.mention) != std::string::npos)
+          found = &h.errors[i];
+      return found != nullptr;
+    })) << "no '"
+        << bad.code << "' error mentioning '" << bad.mention << "'";
+    EXPECT_FALSE(found->text.empty());
+  }
+  EXPECT_EQ(good_answers, good_frames);
+  for (const auto& e : h.errors) EXPECT_NE(e.stream, "good") << e.code << ": " << e.text;
+
+  // The frame-level errors carry their stream and frame.
+  const uvd::error_t* neg = nullptr;
+  for (const auto& e : h.errors)
+    if (e.stream == "bad7") neg = &e;
+  ASSERT_NE(neg, nullptr);
+  EXPECT_EQ(neg->frame_index, -4);
+  EXPECT_EQ(neg->episode, "e");
+  EXPECT_EQ(neg->channel, h.client->channels().frame);
+
+  // Counters in the heartbeat.
+  h.daemon->publish_status();
+  const uvd::status_t status = h.client->wait_status();
+  for (const auto& st : status.streams) {
+    if (st.stream == "good") {
+      EXPECT_EQ(st.received, good_frames);
+      EXPECT_EQ(st.rejected, 0);
+      EXPECT_EQ(st.dropped, 0);
+    }
+    if (st.stream == "bad1") {
+      EXPECT_EQ(st.rejected, 1);
+    }
+  }
+  EXPECT_GE(status.errors, static_cast<std::int64_t>(cases.size()));
+}
+
+}  // namespace
+}  // namespace uvd::uvdd

@@ -1,0 +1,251 @@
+/// @file uvdd in-process over memq://: demos become the core's subgoals and persistent tasks,
+/// live frames get the core's goals and rewards, bot_core images are served like native
+/// frames, and every bad input gets an error while other streams keep being served.
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "daemon/bus/image_data.h"
+#include "daemon/core/decompose.h"
+#include "daemon/core/goal_relay.h"
+#include "daemon/core/reward.h"
+#include "tests/daemon/daemon_harness.h"
+#include "tests/encode/test_media.h"
+
+namespace uvd::uvdd {
+namespace {
+
+using testing::Harness;
+
+constexpr int kStage = 40;  // frames per stage of the test scene (3 stages)
+
+cv::Mat scene(int t) { return encode::testing::scene_frame(t, kStage, 160, 120); }
+
+Embeddings embed_scene(encode::Encoder& encoder, const std::vector<int>& ts) {
+  std::vector<cv::Mat> images;
+  for (int t : ts) {
+    // What the daemon decodes: the PNG the client sends, decoded again.
+    images.push_back(bus::decode(bus::encode(scene(t), uvd::image_data_t::ENCODING_PNG)));
+  }
+  return encoder.encode(images);
+}
+
+std::vector<int> range(int n) {
+  std::vector<int> v(n);
+  for (int i = 0; i < n; ++i) v[i] = i;
+  return v;
+}
+
+uvd::subgoals_t record_demo(Harness& h, const std::string& stream, const std::string& episode,
+                            int frames = 3 * kStage) {
+  h.client->begin_demo(stream, episode);
+  for (int t = 0; t < frames; ++t)
+    h.client->send_frame(stream, episode, t, client::Role::kDemo, scene(t), client::Encoding::kPng);
+  h.client->end_demo(stream, episode, frames);
+  return h.client->wait_final_subgoals(stream, episode, std::chrono::seconds(30));
+}
+
+TEST(Daemon, DemoSubgoalsEqualTheOfflineDecompositionAndTheTaskPersists) {
+  Harness h("demo", [](Config& c) { c.provisional_interval = 0.001; });
+  std::vector<uvd::subgoals_t> provisional;
+  h.client->on_subgoals([&](const uvd::subgoals_t& s) {
+    if (!s.is_final) provisional.push_back(s);
+  });
+  const uvd::subgoals_t s = record_demo(h, "cam0", "demo-1");
+
+  const Embeddings offline = embed_scene(*h.encoder, range(3 * kStage));
+  const std::vector<int> expected = decompose(offline, DecomposeParams{});
+  ASSERT_GE(expected.size(), 2u);
+  EXPECT_EQ(s.subgoals, expected);
+  EXPECT_EQ(s.budgets, budgets(expected));
+  EXPECT_EQ(s.num_frames, 3 * kStage);
+  EXPECT_EQ(s.num_missing, 0);
+  EXPECT_TRUE(s.stored);
+  EXPECT_TRUE(s.is_final);
+  EXPECT_EQ(s.encoder, h.encoder->fingerprint());
+  ASSERT_EQ(s.thumbnails.size(), expected.size());
+  const cv::Mat thumb = bus::decode(s.thumbnails[0]);
+  EXPECT_EQ(std::max(thumb.cols, thumb.rows), h.config.thumbnail_size);
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    for (int j = 0; j < offline.cols(); ++j)
+      ASSERT_FLOAT_EQ(s.embeddings[k][j], offline(expected[k], j));
+
+  // Provisional lists came while the demo ran, each the decomposition of a prefix.
+  ASSERT_GE(provisional.size(), 2u);
+  EXPECT_LT(provisional.front().num_frames, 3 * kStage);
+  for (const uvd::subgoals_t& p : provisional)
+    EXPECT_EQ(p.subgoals, decompose(offline.topRows(p.num_frames), DecomposeParams{}));
+
+  // The task is on disk; a fresh store (a restarted daemon) has it.
+  TaskStore reopened(h.dir);
+  const auto task = reopened.get("demo-1");
+  ASSERT_NE(task, nullptr);
+  EXPECT_EQ(task->record.subgoals, expected);
+  EXPECT_EQ(task->frames, offline);
+  EXPECT_EQ(task->labels, relabel(expected, 3 * kStage));
+}
+
+// Runs the core offline exactly as the daemon should, for comparison.
+struct Offline {
+  GoalRelay relay;
+  RewardShaper shaper;
+};
+
+TEST(Daemon, LiveGoalsAndRewardsEqualTheCoreOffline) {
+  Harness h("live");
+  record_demo(h, "cam0", "task-a");
+  const auto task = h.store->get("task-a");
+  ASSERT_NE(task, nullptr);
+
+  // A rollout that is not the demo: slower (every 10th frame twice), then a pause at the end.
+  std::vector<int> rollout;
+  for (int t = 0; t < 3 * kStage; ++t) {
+    rollout.push_back(t);
+    if (t % 10 == 0) rollout.push_back(t);
+  }
+  for (int i = 0; i < 6; ++i) rollout.push_back(3 * kStage - 1);
+  const Embeddings observations = embed_scene(*h.encoder, rollout);
+
+  struct Mode {
+    client::GoalMode goal;
+    client::RewardMode reward;
+    RelayMode relay_mode;
+    bool final_only;
+  };
+  for (const Mode mode :
+       {Mode{client::GoalMode::kBudgeted, client::RewardMode::kUvd, RelayMode::kBudgeted, false},
+        Mode{client::GoalMode::kDistance, client::RewardMode::kFinalGoal, RelayMode::kDistance,
+             true}}) {
+    const std::string stream = "robot" + std::to_string(static_cast<int>(mode.goal));
+    h.client->follow_task(stream, "task-a", mode.goal, mode.reward);
+    RelayParams relay;
+    relay.mode = mode.relay_mode;
+    RewardParams reward;
+    reward.final_goal_only = mode.final_only;
+    Offline offline{GoalRelay(task->subgoals, task->budgets, relay),
+                    RewardShaper(task->subgoals, reward)};
+    int switches = 0;
+    for (std::size_t i = 0; i < rollout.size(); ++i) {
+      h.client->send_frame(stream, "rollout-1", static_cast<int>(i), client::Role::kLive,
+                           scene(rollout[i]), client::Encoding::kPng);
+      const uvd::goal_t g = h.client->wait_goal(stream, "rollout-1", static_cast<int>(i));
+      const RelayStep step = offline.relay.observe(observations.row(i).transpose());
+      const RewardTerms terms =
+          offline.shaper.step(observations.row(i).transpose(), step.goal_index);
+      ASSERT_EQ(g.goal_index, step.goal_index) << "frame " << i;
+      ASSERT_EQ(g.next_goal_index, step.next_goal_index) << "frame " << i;
+      ASSERT_EQ(g.num_goals, task->subgoals.rows());
+      ASSERT_EQ(g.goal_frame, task->record.subgoals[step.goal_index]);
+      ASSERT_DOUBLE_EQ(g.distance, step.distance);
+      ASSERT_DOUBLE_EQ(g.normalized_distance, step.normalized_distance);
+      ASSERT_EQ(g.switched != 0, step.switched);
+      ASSERT_EQ(g.forced != 0, step.forced);
+      ASSERT_EQ(g.done != 0, step.done);
+      ASSERT_DOUBLE_EQ(g.reward.progress, terms.progress);
+      ASSERT_DOUBLE_EQ(g.reward.subgoal_bonus, terms.subgoal_bonus);
+      ASSERT_DOUBLE_EQ(g.reward.final_bonus, terms.final_bonus);
+      ASSERT_DOUBLE_EQ(g.reward.total, terms.total);
+      ASSERT_DOUBLE_EQ(g.reward.final_normalized_distance, terms.final_normalized_distance);
+      switches += step.switched;
+    }
+    EXPECT_GE(switches, 1);  // the comparison exercised goal switching
+  }
+  EXPECT_TRUE(h.errors.empty()) << h.errors.front().code << ": " << h.errors.front().text;
+}
+
+TEST(Daemon, NearestModeGivesTheSubgoalOfTheNearestDemoFrame) {
+  Harness h("nearest");
+  const uvd::subgoals_t s = record_demo(h, "cam0", "task-n");
+  h.client->follow_task("arm", "task-n", client::GoalMode::kNearest);
+  const std::vector<int> labels = relabel(s.subgoals, s.num_frames);
+  for (int t : {3, 41, 82, 119}) {
+    h.client->send_frame("arm", "r", t, client::Role::kLive, scene(t), client::Encoding::kPng);
+    const uvd::goal_t g = h.client->wait_goal("arm", "r", t);
+    // The same image is in the demo (static stretches of the scene may tie; lowest row wins).
+    ASSERT_GE(g.nearest_frame, 0);
+    EXPECT_LE(g.nearest_frame, t);
+    EXPECT_EQ(g.goal_index, labels[g.nearest_frame]);
+    EXPECT_EQ(labels[g.nearest_frame], labels[t]);
+    EXPECT_EQ(g.goal_mode, uvd::control_t::GOAL_MODE_NEAREST);
+  }
+}
+
+TEST(Daemon, BotCoreJpegStreamIsServedLikeNativeFrames) {
+  Harness h("botcore", [](Config& c) { c.bot_core = {"CAMERA_LEFT=botcam"}; });
+  record_demo(h, "cam0", "task-b");
+  h.client->follow_task("botcam", "task-b");
+  h.client->follow_task("native", "task-b");
+  std::vector<uvd::goal_t> bot_goals;
+  h.client->on_goal([&](const uvd::goal_t& g) {
+    if (g.stream == "botcam") bot_goals.push_back(g);
+  });
+  for (int t = 0; t < 3 * kStage; t += 5) {
+    const uvd::image_data_t jpeg = bus::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
+    bot_core::image_t image{};
+    image.utime = bus::now_utime();
+    image.width = jpeg.width;
+    image.height = jpeg.height;
+    image.row_stride = 0;
+    image.pixelformat = bot_core::image_t::PIXEL_FORMAT_MJPEG;
+    image.data = jpeg.data;
+    image.size = static_cast<int>(jpeg.data.size());
+    image.nmetadata = 1;
+    image.metadata.resize(1);
+    image.metadata[0].key = "exposure";
+    image.metadata[0].value = {1, 2};
+    image.metadata[0].n = 2;
+    h.bus->publish("CAMERA_LEFT", image);
+    uvd::frame_t native{};
+    native.utime = image.utime;
+    native.stream = "native";
+    native.episode = "";
+    native.frame_index = static_cast<int>(bot_goals.size());
+    native.role = uvd::frame_t::ROLE_LIVE;
+    native.image = jpeg;
+    h.client->send_frame(native);
+    const uvd::goal_t n = h.client->wait_goal("native", "", native.frame_index);
+    ASSERT_TRUE(h.pump_until(
+        [&] { return bot_goals.size() == static_cast<std::size_t>(n.frame_index + 1); }));
+    const uvd::goal_t& b = bot_goals.back();
+    EXPECT_EQ(b.frame_index, n.frame_index);
+    EXPECT_EQ(b.goal_index, n.goal_index);
+    EXPECT_DOUBLE_EQ(b.distance, n.distance);
+    EXPECT_DOUBLE_EQ(b.reward.total, n.reward.total);
+  }
+  EXPECT_EQ(bot_goals.size(), static_cast<std::size_t>((3 * kStage + 4) / 5));
+}
+
+TEST(Daemon, TaskOfAnotherEncoderIsRefused) {
+  Harness h("mismatch");
+  record_demo(h, "cam0", "mine");
+  uvd::task_t foreign = h.store->get("mine")->record;
+  foreign.id = "foreign";
+  foreign.encoder = "ffffffffffffffff";
+  h.store->put(foreign);
+  h.client->follow_task("arm", "foreign");
+  const uvd::error_t* e = h.wait_error("encoder_mismatch");
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->stream, "arm");
+  EXPECT_NE(e->text.find("ffffffffffffffff"), std::string::npos) << e->text;
+  EXPECT_NE(e->text.find(h.encoder->fingerprint()), std::string::npos) << e->text;
+}
+
+TEST(Daemon, ShutdownFinishesQueuedWork) {
+  Harness h("shutdown");
+  std::vector<uvd::embedding_t> embeddings;
+  h.client->on_embedding([&](const uvd::embedding_t& e) { embeddings.push_back(e); });
+  // Demo frames are never dropped, so every one of them must be embedded before the exit.
+  const int frames = 60;
+  h.client->begin_demo("cam0", "late");
+  for (int t = 0; t < frames; ++t)
+    h.client->send_frame("cam0", "late", t, client::Role::kDemo, scene(t));
+  h.daemon->poll(0);  // everything is queued now
+  h.daemon->shutdown();
+  while (h.bus->handle(0) > 0) {
+  }
+  EXPECT_EQ(embeddings.size(), static_cast<std::size_t>(frames));
+}
+
+}  // namespace
+}  // namespace uvd::uvdd

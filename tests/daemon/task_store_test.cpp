@@ -1,0 +1,141 @@
+/// @file The task library: atomic files, reload, id validation, corrupt files.
+
+#include "daemon/uvdd/task_store.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "daemon/uvdd/ids.h"
+
+namespace uvd::uvdd {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() /
+           ("uvd_task_store_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+uvd::task_t make_task(const std::string& id, int frames = 40, int dim = 3) {
+  uvd::task_t t{};
+  t.created_utime = 1700000000000000;
+  t.id = id;
+  t.encoder = "0123456789abcdef";
+  t.min_interval = 18;
+  t.gamma = 0.08;
+  t.num_frames = frames;
+  t.dim = dim;
+  for (int i = 0; i < frames; ++i) {
+    t.embeddings.push_back(std::vector<float>(dim, static_cast<float>(i)));
+    t.frame_indices.push_back(i);
+    t.labels.push_back(i <= 19 ? 0 : 1);
+  }
+  t.num_subgoals = 2;
+  t.subgoals = {19, frames - 1};
+  t.budgets = {20, frames - 20};
+  t.thumbnails.assign(2, uvd::image_data_t{});
+  return t;
+}
+
+TEST(TaskIds, PathsAndDotsAreRefused) {
+  EXPECT_FALSE(task_id_problem("pick-place_1.v2"));
+  EXPECT_TRUE(task_id_problem(""));
+  EXPECT_TRUE(task_id_problem(".."));
+  EXPECT_TRUE(task_id_problem("../etc"));
+  EXPECT_TRUE(task_id_problem("a/b"));
+  EXPECT_TRUE(task_id_problem(".hidden"));
+  EXPECT_TRUE(task_id_problem("a b"));
+  EXPECT_TRUE(task_id_problem(std::string(kMaxTaskIdLength + 1, 'a')));
+  EXPECT_FALSE(task_id_problem(std::string(kMaxTaskIdLength, 'a')));
+  EXPECT_TRUE(stream_id_problem(""));
+  EXPECT_TRUE(stream_id_problem("cam 0"));
+  EXPECT_FALSE(stream_id_problem("robot1/cam_left"));
+}
+
+TEST(TaskStore, PutSurvivesReopeningAndRemoveDeletesTheFile) {
+  TempDir dir;
+  {
+    TaskStore store(dir.path);
+    EXPECT_EQ(store.size(), 0);
+    const auto task = store.put(make_task("demo-1"));
+    EXPECT_EQ(task->subgoals.rows(), 2);
+    EXPECT_FLOAT_EQ(task->subgoals(0, 0), 19.0f);
+    EXPECT_TRUE(fs::exists(dir.path / "tasks" / "demo-1.task"));
+    store.put(make_task("demo-2"));
+  }
+  TaskStore reopened(dir.path);
+  ASSERT_EQ(reopened.size(), 2);
+  const auto task = reopened.get("demo-1");
+  ASSERT_NE(task, nullptr);
+  EXPECT_EQ(task->record.subgoals, (std::vector<int>{19, 39}));
+  EXPECT_EQ(task->frames.rows(), 40);
+  EXPECT_EQ(reopened.list().front().id, "demo-1");
+  EXPECT_TRUE(reopened.remove("demo-1"));
+  EXPECT_FALSE(reopened.remove("demo-1"));
+  EXPECT_FALSE(fs::exists(dir.path / "tasks" / "demo-1.task"));
+  EXPECT_EQ(TaskStore(dir.path).size(), 1);
+}
+
+TEST(TaskStore, InvalidRecordsAreRefusedNamingTheField) {
+  TempDir dir;
+  TaskStore store(dir.path);
+  auto bad_id = make_task("../x");
+  EXPECT_THROW(store.put(bad_id), std::invalid_argument);
+  auto bad_subgoal = make_task("ok");
+  bad_subgoal.subgoals[1] = 40;
+  try {
+    store.put(bad_subgoal);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("subgoals[1]"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(store.size(), 0);
+  EXPECT_TRUE(fs::is_empty(dir.path / "tasks"));
+}
+
+TEST(TaskStore, CorruptFilesAreSkippedAndLeftoverTemporariesRemoved) {
+  TempDir dir;
+  { TaskStore(dir.path).put(make_task("good")); }
+  const fs::path tasks = dir.path / "tasks";
+  std::ofstream(tasks / "junk.task") << "not an lcm message";
+  // A truncated copy of a real task file.
+  {
+    std::ifstream in(tasks / "good.task", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(tasks / "cut.task", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  // A file whose content is another task.
+  fs::copy_file(tasks / "good.task", tasks / "other.task");
+  std::ofstream(tasks / ".good.7.tmp") << "half written";
+  TaskStore store(dir.path);
+  EXPECT_EQ(store.size(), 1);
+  EXPECT_TRUE(store.contains("good"));
+  EXPECT_FALSE(fs::exists(tasks / ".good.7.tmp"));
+  EXPECT_THROW(TaskStore::read_file(tasks / "cut.task"), StorageError);
+}
+
+TEST(TaskStore, ReplacingATaskIsAtomic) {
+  TempDir dir;
+  TaskStore store(dir.path);
+  store.put(make_task("t", 40));
+  store.put(make_task("t", 60));
+  EXPECT_EQ(TaskStore(dir.path).get("t")->record.num_frames, 60);
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir.path / "tasks")) {
+    (void)entry;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
+}
+
+}  // namespace
+}  // namespace uvd::uvdd

@@ -1,0 +1,87 @@
+/// @file Per-stream queues: newest-wins for live frames, bounded demo frames, order, drain.
+
+#include "daemon/uvdd/work_queue.h"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+namespace uvd::uvdd {
+namespace {
+
+Job frame(int index, std::int8_t role) {
+  FrameJob job{};
+  job.frame.frame_index = index;
+  job.frame.role = role;
+  return job;
+}
+
+int index_of(const Job& job) { return std::get<FrameJob>(job).frame.frame_index; }
+
+TEST(WorkQueue, LiveFramesNewestWins) {
+  WorkQueue queue(2, 10);
+  Lane lane;
+  EXPECT_EQ(queue.push(lane, frame(0, uvd::frame_t::ROLE_LIVE)), PushResult::kQueued);
+  EXPECT_EQ(queue.push(lane, frame(1, uvd::frame_t::ROLE_LIVE)), PushResult::kQueued);
+  EXPECT_EQ(queue.push(lane, frame(2, uvd::frame_t::ROLE_LIVE)), PushResult::kQueuedDroppedOldest);
+  EXPECT_EQ(queue.depth(lane), 2);
+  Lane* taken = nullptr;
+  Job job;
+  ASSERT_TRUE(queue.take(taken, job));
+  EXPECT_EQ(index_of(job), 1);
+  queue.finished(*taken);
+  ASSERT_TRUE(queue.take(taken, job));
+  EXPECT_EQ(index_of(job), 2);
+  queue.finished(*taken);
+}
+
+TEST(WorkQueue, DemoFramesAreRefusedWhenFullNeverReplaced) {
+  WorkQueue queue(1, 2);
+  Lane lane;
+  EXPECT_EQ(queue.push(lane, frame(0, uvd::frame_t::ROLE_DEMO)), PushResult::kQueued);
+  EXPECT_EQ(queue.push(lane, frame(1, uvd::frame_t::ROLE_DEMO)), PushResult::kQueued);
+  EXPECT_EQ(queue.push(lane, frame(2, uvd::frame_t::ROLE_DEMO)), PushResult::kRejectedFull);
+  // Controls are never refused and live frames do not displace demo frames.
+  EXPECT_EQ(queue.push(lane, ControlJob{}), PushResult::kQueued);
+  EXPECT_EQ(queue.push(lane, frame(9, uvd::frame_t::ROLE_LIVE)), PushResult::kQueued);
+  EXPECT_EQ(queue.depth(lane), 4);
+}
+
+TEST(WorkQueue, OneStreamRunsInOrderOnOneWorkerAtATimeAndStopDrains) {
+  WorkQueue queue(1000, 1000);
+  Lane a, b;
+  for (int i = 0; i < 500; ++i) {
+    queue.push(a, frame(i, uvd::frame_t::ROLE_DEMO));
+    queue.push(b, frame(i, uvd::frame_t::ROLE_DEMO));
+  }
+  std::vector<int> seen_a, seen_b;
+  std::atomic<int> running_a{0};
+  std::atomic<bool> overlap{false};
+  auto worker = [&] {
+    Lane* lane = nullptr;
+    Job job;
+    while (queue.take(lane, job)) {
+      if (lane == &a) {
+        if (running_a.fetch_add(1) != 0) overlap = true;
+        seen_a.push_back(index_of(job));
+        running_a.fetch_sub(1);
+      } else {
+        seen_b.push_back(index_of(job));
+      }
+      queue.finished(*lane);
+    }
+  };
+  std::thread w1(worker), w2(worker), w3(worker);
+  queue.stop();  // workers still drain everything queued
+  w1.join();
+  w2.join();
+  w3.join();
+  EXPECT_FALSE(overlap);
+  ASSERT_EQ(seen_a.size(), 500u);
+  ASSERT_EQ(seen_b.size(), 500u);
+  for (int i = 0; i < 500; ++i) EXPECT_EQ(seen_a[i], i);
+  EXPECT_EQ(queue.push(a, frame(0, uvd::frame_t::ROLE_LIVE)), PushResult::kRejectedStopping);
+}
+
+}  // namespace
+}  // namespace uvd::uvdd
