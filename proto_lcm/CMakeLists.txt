@@ -36,7 +36,8 @@ add_custom_target(uvd_lcm_cpp DEPENDS ${cpp_headers})
 
 add_library(uvd_lcm_types INTERFACE)
 add_dependencies(uvd_lcm_types uvd_lcm_cpp)
-target_include_directories(uvd_lcm_types INTERFACE ${LCM_CPP_DIR} ${LCM_INCLUDE_DIR})
+# SYSTEM: warnings in lcm-gen output are not ours to fix.
+target_include_directories(uvd_lcm_types SYSTEM INTERFACE ${LCM_CPP_DIR} ${LCM_INCLUDE_DIR})
 target_link_libraries(uvd_lcm_types INTERFACE ${LCM_LIBRARY})
 
 if(JAVAC AND JAR AND EXISTS ${LCM_JAVA_JAR})
