@@ -1,4 +1,4 @@
-/// @file `uvd decompose`: subgoals of one demonstration from its embeddings.
+/// @file `uvd decompose`: subgoals of one demonstration from its embeddings, a video or frames.
 
 #include <chrono>
 #include <cstdint>
@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "clients/cli/commands.h"
+#include "clients/cli/frame_input.h"
 #include "clients/cli/subgoal_method.h"
 #include "daemon/core/decompose.h"
 #include "daemon/io/npy.h"
+#include "daemon/report/decomposition_report.h"
 
 namespace uvd::cli {
 namespace {
@@ -26,7 +28,77 @@ struct DecomposeOptions {
   std::string method = "uvd";
   std::string json_path;
   std::string labels_path;
+  FrameInputOptions input;
+  EncoderChoice encoder;
+  std::string save_embeddings_path;
+  std::string report_dir;
+  bool quiet = false;
 };
+
+/// Longer side of the frames kept for subgoals.png.
+constexpr int kThumbnailSide = 480;
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+/// The demonstration to decompose, from --embeddings or from frames through an encoder.
+struct Demonstration {
+  io::NpyEmbeddings embeddings;
+  nlohmann::json encoder = nullptr;  // identity, when known
+  nlohmann::json fps = nullptr;
+  std::vector<std::optional<double>> times;
+  std::vector<cv::Mat> thumbnails;
+  std::string source;
+  double load_ms = 0;
+  double encode_ms = 0;
+};
+
+Demonstration load_embeddings(const std::string& path) {
+  Demonstration demo;
+  demo.source = path;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    demo.embeddings = io::read_embeddings_npy(path);
+  } catch (const io::NpyError& e) {
+    throw InputError(std::string("--embeddings: ") + e.what());
+  }
+  demo.load_ms = ms_since(start);
+  // Written by --save-embeddings / uvd embed: which encoder made them, and when frames were.
+  std::ifstream meta_file(embeddings_meta_path(path));
+  if (meta_file) {
+    try {
+      const nlohmann::json meta = nlohmann::json::parse(meta_file);
+      demo.encoder = meta.value("encoder", nlohmann::json(nullptr));
+      demo.fps = meta.value("fps", nlohmann::json(nullptr));
+      for (const auto& t : meta.value("times_s", nlohmann::json::array()))
+        demo.times.push_back(t.is_number() ? std::optional<double>(t.get<double>()) : std::nullopt);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("--embeddings: bad " + embeddings_meta_path(path) + ": " + e.what());
+    }
+  }
+  return demo;
+}
+
+Demonstration encode_frames(const DecomposeOptions& options) {
+  auto encoder = open_encoder(options.encoder);
+  auto source = open_frame_input(options.input);
+  encode::EncodedFrames encoded = encode_input(options.input, *source, *encoder, options.quiet,
+                                               options.report_dir.empty() ? 0 : kThumbnailSide);
+  if (!options.save_embeddings_path.empty())
+    save_embeddings("--save-embeddings", options.save_embeddings_path, encoded, *encoder, *source);
+  Demonstration demo;
+  demo.source = source->description();
+  demo.encoder = encoder_json(*encoder);
+  if (source->fps()) demo.fps = *source->fps();
+  demo.times = std::move(encoded.times);
+  demo.thumbnails = std::move(encoded.thumbnails);
+  demo.load_ms = encoded.load_ms;
+  demo.encode_ms = encoded.encode_ms;
+  demo.embeddings = std::move(encoded.embeddings);
+  return demo;
+}
 
 void write_json(const std::string& path, const nlohmann::json& json) {
   if (path == "-") {
@@ -53,12 +125,14 @@ void run(const DecomposeOptions& options) {
   if (options.window > 0) params.window = options.window;
   const SubgoalMethod method = parse_subgoal_method(options.method);
 
-  io::NpyEmbeddings embeddings;
-  try {
-    embeddings = io::read_embeddings_npy(options.embeddings_path);
-  } catch (const io::NpyError& e) {
-    throw InputError(std::string("--embeddings: ") + e.what());
-  }
+  const bool from_frames = has_frame_input(options.input);
+  if (from_frames == !options.embeddings_path.empty())
+    throw InputError("give exactly one of --embeddings, --video or --frames");
+  if (!from_frames && !options.save_embeddings_path.empty())
+    throw InputError("--save-embeddings needs --video or --frames");
+  Demonstration demo =
+      from_frames ? encode_frames(options) : load_embeddings(options.embeddings_path);
+  const io::NpyEmbeddings& embeddings = demo.embeddings;
   const auto [num_frames, dim] = std::visit(
       [](const auto& m) { return std::pair<int, int>(int(m.rows()), int(m.cols())); }, embeddings);
 
@@ -69,7 +143,32 @@ void run(const DecomposeOptions& options) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   nlohmann::json json = decomposition_json(subgoals, num_frames, dim, params, method);
-  json["timing_ms"] = {{"decompose", decompose_ms}};
+  json["encoder"] = demo.encoder;
+  json["fps"] = demo.fps;
+  json["timing_ms"] = {
+      {"load", demo.load_ms}, {"encode", demo.encode_ms}, {"decompose", decompose_ms}};
+  if (!options.report_dir.empty()) {
+    report::DecompositionReport r;
+    r.embeddings =
+        std::visit([](const auto& m) { return Embeddings(m.template cast<float>()); }, embeddings);
+    r.params = params;
+    r.subgoals = subgoals;
+    r.thumbnails = std::move(demo.thumbnails);
+    r.times = demo.times;
+    r.source = demo.source;
+    r.encoder = demo.encoder;
+    r.extra = {{"method", options.method}, {"fps", demo.fps}, {"timing_ms", json["timing_ms"]}};
+    try {
+      const report::ReportFiles files = report::write_decomposition_report(options.report_dir, r);
+      json["report"] = {
+          {"curves", files.curves_png},
+          {"subgoals", files.subgoals_png.empty() ? nlohmann::json(nullptr)
+                                                  : nlohmann::json(files.subgoals_png)},
+          {"json", files.report_json}};
+    } catch (const std::runtime_error& e) {
+      throw InputError(std::string("--report: ") + e.what());
+    }
+  }
   if (!options.labels_path.empty()) write_labels(options.labels_path, subgoals, num_frames);
   if (!options.json_path.empty()) {
     write_json(options.json_path, json);
@@ -90,8 +189,14 @@ void add_decompose_command(CLI::App& app) {
   command
       ->add_option("--embeddings", options->embeddings_path,
                    "Embeddings .npy: float32 or float64, shape (frames, dims), C order")
-      ->required()
       ->check(CLI::ExistingFile);
+  add_frame_input_options(command, options->input);
+  add_encoder_options(command, options->encoder);
+  command->add_option("--save-embeddings", options->save_embeddings_path,
+                      "With --video/--frames: also write the embeddings (.npy + .encoder.json)");
+  command->add_option("--report", options->report_dir,
+                      "Write curves.png, subgoals.png (frames only) and report.json here");
+  command->add_flag("--quiet", options->quiet, "No progress bar on stderr");
   command
       ->add_option("--min-interval", options->params.min_interval,
                    "Minimal frames between subgoals (m)")

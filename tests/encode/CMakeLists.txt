@@ -12,6 +12,11 @@ foreach(name decode preset encoder frame_source)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 30)
 endforeach()
 
+add_executable(report_test report_test.cpp)
+target_link_libraries(report_test PRIVATE uvd_test_media uvd_report GTest::gtest_main)
+target_compile_options(report_test PRIVATE -Werror)
+gtest_discover_tests(report_test DISCOVERY_TIMEOUT 30)
+
 # The Python side (Debian python3-torch/torchvision/onnx): images made with OpenCV, a random
 # ResNet-50 exported with the VIP preset, torch vs `uvd embed` on the same decoded images.
 set(UVD_ENCODE_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/media)
@@ -33,3 +38,9 @@ target_compile_options(onnx_encoder_test PRIVATE -Werror)
 gtest_discover_tests(onnx_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES
   FIXTURES_REQUIRED encode_vip_model
   ENVIRONMENT UVD_TEST_ONNX_MODEL=${UVD_ENCODE_TEST_DIR}/vip.onnx)
+
+# Throughput benchmark (not a ctest): bench_encoders [--model PATH.onnx]
+add_executable(bench_encoders bench_encoders.cpp)
+target_link_libraries(bench_encoders PRIVATE uvd_test_media benchmark::benchmark fmt::fmt
+                                             nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_encoders PRIVATE UVD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -72,22 +72,48 @@ cv::Mat scene_frame(int t, int frames_per_stage, int width, int height) {
     bgr.row(y).setTo(cv::Scalar(200 - 60.0 * y / height, 190 - 40.0 * y / height, 170));
   cv::rectangle(bgr, P(0, 150), P(320, 240), cv::Scalar(60, 90, 130), cv::FILLED);
   cv::rectangle(bgr, P(200, 60), P(300, 150), cv::Scalar(90, 110, 120), cv::FILLED);
-  const auto stage = [&](int k) {
-    const double u = (t - k * frames_per_stage) / static_cast<double>(frames_per_stage - 1);
-    return std::clamp(u, 0.0, 1.0);
+  // Each stage: the gripper travels to its object (first 40 %), moves it (next 50 %), rests.
+  const auto phase = [&](int k, double from, double to) {
+    const double u = (t - k * frames_per_stage) / static_cast<double>(frames_per_stage);
+    const double v = std::clamp((u - from) / (to - from), 0.0, 1.0);
+    return v * v * (3 - 2 * v);  // smoothstep: objects accelerate and brake
   };
+  const auto travel = [&](int k) { return phase(k, 0.0, 0.4); };
+  const auto move = [&](int k) { return phase(k, 0.4, 0.9); };
+  const auto lerp = [](cv::Point2d a, cv::Point2d b, double u) { return a + (b - a) * u; };
   // Stage 0: the block slides right on the table.
-  const double bx = 20 + 120 * stage(0);
+  const double bx = 20 + 120 * move(0);
   cv::rectangle(bgr, P(bx, 120), P(bx + 40, 150), cv::Scalar(40, 40, 200), cv::FILLED, cv::LINE_AA);
-  // Stage 1: the drawer opens (moves down and grows).
-  const double open = 35 * stage(1);
+  // Stage 1: the drawer opens (moves down).
+  const double open = 35 * move(1);
   cv::rectangle(bgr, P(210, 100 + open), P(290, 140 + open), cv::Scalar(40, 160, 200), cv::FILLED,
                 cv::LINE_AA);
   cv::rectangle(bgr, P(240, 115 + open), P(260, 122 + open), cv::Scalar(30, 30, 30), cv::FILLED);
   // Stage 2: the ball is lifted.
-  const double by = 200 - 140 * stage(2);
+  const double by = 200 - 140 * move(2);
   cv::circle(bgr, P(60, by), static_cast<int>(14 * sx), cv::Scalar(60, 180, 60), cv::FILLED,
              cv::LINE_AA);
+  // The gripper: home -> block -> drawer handle -> ball, carrying each object as it moves.
+  const cv::Point2d home(160, 40), block(bx + 20, 112), handle(250, 108 + open), ball(60, by - 16);
+  cv::Point2d g = home;
+  if (t < frames_per_stage) {
+    g = lerp(home, {40, 112}, travel(0));
+    if (move(0) > 0) g = block;
+  } else if (t < 2 * frames_per_stage) {
+    g = lerp({160, 112}, {250, 108}, travel(1));
+    if (move(1) > 0) g = handle;
+  } else {
+    g = lerp({250, 143}, {60, 184}, travel(2));
+    if (move(2) > 0) g = ball;
+  }
+  cv::line(bgr, P(g.x, 0), P(g.x, g.y - 8), cv::Scalar(70, 70, 70), static_cast<int>(6 * sx),
+           cv::LINE_AA);
+  cv::rectangle(bgr, P(g.x - 14, g.y - 10), P(g.x + 14, g.y - 4), cv::Scalar(50, 50, 50),
+                cv::FILLED, cv::LINE_AA);
+  cv::rectangle(bgr, P(g.x - 14, g.y - 10), P(g.x - 10, g.y + 4), cv::Scalar(50, 50, 50),
+                cv::FILLED, cv::LINE_AA);
+  cv::rectangle(bgr, P(g.x + 10, g.y - 10), P(g.x + 14, g.y + 4), cv::Scalar(50, 50, 50),
+                cv::FILLED, cv::LINE_AA);
   return to_rgb(bgr);
 }
 

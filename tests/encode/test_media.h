@@ -11,8 +11,9 @@ namespace uvd::encode::testing {
 /// detail and sensor noise (exercises resampling the way a camera frame does).
 cv::Mat textured_image(int width, int height, unsigned seed);
 
-/// Frame `t` of a fixed-camera scene with three stages of `frames_per_stage` frames each:
-/// a block slides right, a drawer opens, a ball is lifted. RGB.
+/// Frame `t` of a fixed-camera scene with three stages of `frames_per_stage` frames each: a
+/// gripper travels to a block and slides it right, then opens a drawer, then lifts a ball.
+/// RGB.
 cv::Mat scene_frame(int t, int frames_per_stage, int width, int height);
 
 /// Writes the scene as a video (codec by extension: .avi = MJPG, .mp4 = mp4v). Returns false
