@@ -1,0 +1,14 @@
+# End-to-end tests: real uvdd and uvd processes on real LCM, each run inside a private network
+# namespace (netns_run.sh) with ttl=0.
+set(NETNS_RUN ${CMAKE_CURRENT_SOURCE_DIR}/netns_run.sh)
+
+add_executable(e2e_test e2e_test.cpp)
+target_link_libraries(e2e_test PRIVATE uvdd_lib uvd_client uvd_io uvd_test_media
+                                       nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(e2e_test PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>"
+                                            UVD_BIN="$<TARGET_FILE:uvd>")
+target_compile_options(e2e_test PRIVATE -Werror)
+add_dependencies(e2e_test uvdd uvd)
+# The emulator wraps both test discovery and every test run in the network namespace.
+set_target_properties(e2e_test PROPERTIES CROSSCOMPILING_EMULATOR ${NETNS_RUN})
+gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

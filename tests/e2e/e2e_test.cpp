@@ -1,0 +1,339 @@
+/// @file End to end, with real processes on real LCM (UDP multicast inside a private network
+/// namespace, ttl=0): uvdd, the uvd CLI, and this test as a robot stack.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <thread>
+
+#include "clients/lib/uvd_client.h"
+#include "daemon/bus/bus.h"
+#include "daemon/bus/image_data.h"
+#include "daemon/core/goal_relay.h"
+#include "daemon/core/reward.h"
+#include "daemon/io/npy.h"
+#include "daemon/uvdd/task_store.h"
+#include "tests/e2e/process.h"
+#include "tests/encode/test_media.h"
+
+namespace uvd::e2e {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+constexpr int kStage = 40;
+
+cv::Mat scene(int t) { return encode::testing::scene_frame(t, kStage, 160, 120); }
+
+class E2e : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(std::getenv("UVD_IN_NETNS") != nullptr, true)
+        << "run inside tests/e2e/netns_run.sh (LCM traffic must stay in a private namespace)";
+    dir_ = fs::temp_directory_path() /
+           ("uvd_e2e_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // Every test gets its own prefix, so nothing leaks between tests.
+    prefix_ = std::string("E2E") + std::to_string(++counter_) + "_";
+  }
+  void TearDown() override {
+    daemon_.reset();
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  void start_daemon(std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv = {UVDD_BIN,
+                                     "--lcm-url",
+                                     kUrl,
+                                     "--prefix",
+                                     prefix_,
+                                     "--data-dir",
+                                     (dir_ / "data").string(),
+                                     "--log-level",
+                                     "info"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    daemon_ = std::make_unique<Process>(argv, (dir_ / "uvdd.log").string());
+    // Ready once it answers a task list request.
+    client::Client probe({kUrl, prefix_});
+    for (int i = 0; i < 50; ++i) {
+      probe.request_tasks();
+      try {
+        probe.wait_tasks(std::chrono::milliseconds(200));
+        return;
+      } catch (const client::ClientError&) {
+      }
+    }
+    FAIL() << "uvdd did not come up; log in " << dir_ / "uvdd.log";
+  }
+
+  // Writes frames ts of the scene as PNG files; returns the folder.
+  std::string write_frames(const std::string& name, const std::vector<int>& ts) {
+    const fs::path folder = dir_ / name;
+    fs::create_directories(folder);
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      cv::Mat bgr;
+      cv::cvtColor(scene(ts[i]), bgr, cv::COLOR_RGB2BGR);
+      char file[32];
+      std::snprintf(file, sizeof file, "frame%04zu.png", i);
+      cv::imwrite((folder / file).string(), bgr);
+    }
+    return folder.string();
+  }
+
+  std::string cli(const std::string& args) const {
+    return std::string(UVD_BIN) + " " + args + " --lcm-url '" + kUrl + "' --prefix " + prefix_;
+  }
+
+  static std::vector<int> range(int n) {
+    std::vector<int> v(n);
+    for (int i = 0; i < n; ++i) v[i] = i;
+    return v;
+  }
+
+  fs::path dir_;
+  std::string prefix_;
+  std::unique_ptr<Process> daemon_;
+  static inline int counter_ = 0;
+};
+
+TEST_F(E2e, DemoThroughTheDaemonYieldsExactlyTheOfflineSubgoals) {
+  start_daemon();
+  const std::string frames = write_frames("demo", range(3 * kStage));
+  const auto [rc, out] = run(cli("stream --frames " + frames +
+                                 " --stream cam0 --demo demo-1 --encoding png --fps 60 --wait"));
+  ASSERT_EQ(rc, 0) << out;
+  const json streamed = json::parse(out);
+
+  const std::string npy = (dir_ / "demo.npy").string();
+  ASSERT_EQ(run(std::string(UVD_BIN) + " embed --quiet --frames " + frames + " --out " + npy).first,
+            0);
+  const auto [rc2, offline_out] =
+      run(std::string(UVD_BIN) + " decompose --embeddings " + npy + " --json -");
+  ASSERT_EQ(rc2, 0);
+  const json offline = json::parse(offline_out);
+
+  EXPECT_GE(offline["subgoals"].size(), 2u);
+  EXPECT_EQ(streamed["subgoals"], offline["subgoals"]);
+  EXPECT_EQ(streamed["budgets"], offline["budgets"]);
+  EXPECT_EQ(streamed["num_frames"], offline["num_frames"]);
+  EXPECT_EQ(streamed["dim"], offline["dim"]);
+  EXPECT_EQ(streamed["params"], offline["params"]);
+  for (const auto& [key, value] : offline.items())
+    EXPECT_TRUE(streamed.contains(key)) << "uvd stream JSON lacks '" << key << "'";
+  EXPECT_EQ(streamed["task_id"], "demo-1");
+  EXPECT_EQ(streamed["stored"], true);
+  EXPECT_TRUE(streamed["missing_frames"].empty());
+}
+
+TEST_F(E2e, LiveRewardsOverTheBusEqualTheCoreOffline) {
+  start_daemon();
+  const std::string demo = write_frames("demo", range(3 * kStage));
+  ASSERT_EQ(run(cli("stream --frames " + demo +
+                    " --stream cam0 --demo task-l --encoding png --fps 60 --wait --json " +
+                    (dir_ / "s.json").string()))
+                .first,
+            0);
+  // A rollout slower than the demo, with a pause at the end.
+  std::vector<int> ts;
+  for (int t = 0; t < 3 * kStage; ++t) {
+    ts.push_back(t);
+    if (t % 8 == 0) ts.push_back(t);
+  }
+  for (int i = 0; i < 8; ++i) ts.push_back(3 * kStage - 1);
+  const std::string rollout = write_frames("rollout", ts);
+  const auto [rc, out] =
+      run(cli("stream --frames " + rollout +
+              " --stream arm --live task-l --episode r1 --encoding png --fps 30"));
+  ASSERT_EQ(rc, 0) << out;
+  std::vector<json> lines;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) lines.push_back(json::parse(line));
+  ASSERT_EQ(lines.size(), ts.size());
+
+  // The core, offline, on the task file the daemon wrote and the rollout embedded offline.
+  const uvd::task_t record = uvdd::TaskStore::read_file(dir_ / "data" / "tasks" / "task-l.task");
+  const auto task = uvdd::make_stored_task(record);
+  const std::string npy = (dir_ / "rollout.npy").string();
+  ASSERT_EQ(
+      run(std::string(UVD_BIN) + " embed --quiet --frames " + rollout + " --out " + npy).first, 0);
+  const Embeddings observations = std::get<Embeddings>(io::read_embeddings_npy(npy));
+  GoalRelay relay(task->subgoals, task->budgets, RelayParams{});
+  RewardShaper shaper(task->subgoals, RewardParams{});
+  int switches = 0;
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const json& g = lines[i];
+    ASSERT_EQ(g["frame"], static_cast<int>(i));
+    const RelayStep step = relay.observe(observations.row(i).transpose());
+    const RewardTerms r = shaper.step(observations.row(i).transpose(), step.goal_index);
+    ASSERT_EQ(g["goal_index"], step.goal_index) << i;
+    ASSERT_EQ(g["next_goal_index"], step.next_goal_index) << i;
+    ASSERT_EQ(g["switched"], step.switched) << i;
+    ASSERT_EQ(g["done"], step.done) << i;
+    ASSERT_DOUBLE_EQ(g["distance"].get<double>(), step.distance) << i;
+    ASSERT_DOUBLE_EQ(g["normalized_distance"].get<double>(), step.normalized_distance) << i;
+    ASSERT_DOUBLE_EQ(g["reward"]["progress"].get<double>(), r.progress) << i;
+    ASSERT_DOUBLE_EQ(g["reward"]["subgoal_bonus"].get<double>(), r.subgoal_bonus) << i;
+    ASSERT_DOUBLE_EQ(g["reward"]["final_bonus"].get<double>(), r.final_bonus) << i;
+    ASSERT_DOUBLE_EQ(g["reward"]["total"].get<double>(), r.total) << i;
+    switches += step.switched;
+  }
+  EXPECT_GE(switches, 1);
+}
+
+TEST_F(E2e, KillNineAfterATaskWasAnnouncedThenRestartServesIt) {
+  start_daemon();
+  const std::string demo = write_frames("demo", range(3 * kStage));
+  ASSERT_EQ(run(cli("stream --frames " + demo +
+                    " --stream cam0 --demo survivor --fps 60 --wait "
+                    "--json " +
+                    (dir_ / "s.json").string()))
+                .first,
+            0);
+  daemon_->signal(SIGKILL);
+  EXPECT_EQ(daemon_->wait(), 128 + SIGKILL);
+  start_daemon();
+  const auto [rc, listed] = run(cli("tasks list --json"));
+  ASSERT_EQ(rc, 0);
+  const json tasks = json::parse(listed);
+  ASSERT_EQ(tasks.size(), 1u);
+  EXPECT_EQ(tasks[0]["id"], "survivor");
+  const json announced = json::parse(std::ifstream(dir_ / "s.json"));
+  EXPECT_EQ(tasks[0]["subgoals"], announced["subgoals"]);
+  const auto [rc2, out] =
+      run(cli("stream --frames " + demo + " --stream arm --live survivor --fps 30"));
+  ASSERT_EQ(rc2, 0);
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 3 * kStage);
+  EXPECT_NE(out.find("\"done\":true"), std::string::npos);
+}
+
+TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
+  start_daemon({"--bot-core", "CAMERA_FRONT=front"});
+  const std::string demo = write_frames("demo", range(3 * kStage));
+  ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo bc --fps 60 --wait --json " +
+                    (dir_ / "s.json").string()))
+                .first,
+            0);
+  client::Client client({kUrl, prefix_});
+  auto camera = bus::make_lcm_bus(kUrl);  // a robot stack's own LCM publisher
+  client.follow_task("front", "bc");
+  std::vector<uvd::goal_t> goals;
+  client.on_goal([&](const uvd::goal_t& g) {
+    if (g.stream == "front") goals.push_back(g);
+  });
+  const int frames = 3 * kStage;
+  for (int t = 0; t < frames; ++t) {
+    const uvd::image_data_t jpeg = bus::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
+    bot_core::image_t image{};
+    image.utime = bus::now_utime();
+    image.width = jpeg.width;
+    image.height = jpeg.height;
+    image.pixelformat = bot_core::image_t::PIXEL_FORMAT_MJPEG;
+    image.data = jpeg.data;
+    image.size = jpeg.size;
+    camera->publish("CAMERA_FRONT", image);
+    client.handle(33);  // 30 Hz
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (goals.size() < static_cast<std::size_t>(frames) &&
+         std::chrono::steady_clock::now() < deadline)
+    client.handle(50);
+  ASSERT_EQ(goals.size(), static_cast<std::size_t>(frames));
+  EXPECT_EQ(goals.back().frame_index, frames - 1);
+  EXPECT_TRUE(goals.back().done);
+  EXPECT_EQ(goals.back().task_id, "bc");
+}
+
+TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
+  start_daemon();
+  const std::string demo = write_frames("demo", range(3 * kStage));
+  ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo t --fps 60 --wait --json " +
+                    (dir_ / "s.json").string()))
+                .first,
+            0);
+  client::Client client({kUrl, prefix_});
+  auto raw = bus::make_lcm_bus(kUrl);
+  std::vector<uvd::error_t> errors;
+  client.on_error([&](const uvd::error_t& e) { errors.push_back(e); });
+  int good_goals = 0;
+  client.on_goal([&](const uvd::goal_t& g) { good_goals += g.stream == "good"; });
+  client.follow_task("good", "t");
+
+  const uvd::image_data_t jpeg = bus::encode(scene(10), uvd::image_data_t::ENCODING_JPEG);
+  const std::vector<std::pair<std::string, std::function<void(int)>>> bad = {
+      {"decode_failed",
+       [&](int i) {
+         uvd::frame_t f{};
+         f.stream = "bad";
+         f.episode = "b";
+         f.frame_index = i;
+         f.role = uvd::frame_t::ROLE_LIVE;
+         f.image = jpeg;
+         f.image.data.resize(f.image.data.size() / 3);
+         f.image.size = static_cast<int>(f.image.data.size());
+         client.send_frame(f);
+       }},
+      {"malformed_message", [&](int) { raw->publish(client.channels().frame, uvd::error_t{}); }},
+      {"unknown_task", [&](int) { client.follow_task("bad2", "missing"); }},
+      {"bad_stream", [&](int i) { client.send_frame("", "x", i, client::Role::kLive, scene(1)); }},
+      {"bad_task_id", [&](int) { client.begin_demo("bad3", "../../etc/passwd"); }},
+      {"no_demo",
+       [&](int i) { client.send_frame("bad4", "nodemo", i, client::Role::kDemo, scene(1)); }},
+  };
+  // 3 s of the good stream at 30 Hz with a bad input every 5th frame.
+  const int frames = 90;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < frames; ++i) {
+    const auto due = start + std::chrono::microseconds(33333) * i;
+    while (std::chrono::steady_clock::now() < due) client.handle(1);
+    client.send_frame("good", "g", i, client::Role::kLive, scene(i % (3 * kStage)));
+    if (i % 5 == 0) bad[(i / 5) % bad.size()].second(i);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (good_goals < frames && std::chrono::steady_clock::now() < deadline) client.handle(50);
+  EXPECT_EQ(good_goals, frames);
+  for (const auto& [code, send] : bad) {
+    const bool seen = std::any_of(errors.begin(), errors.end(),
+                                  [&](const uvd::error_t& e) { return e.code == code; });
+    EXPECT_TRUE(seen) << "no " << code << " error";
+  }
+  for (const auto& e : errors) EXPECT_NE(e.stream, "good") << e.code << ": " << e.text;
+  const uvd::status_t status = client.wait_status();
+  for (const auto& s : status.streams) {
+    if (s.stream != "good") continue;
+    EXPECT_EQ(s.received, frames);
+    EXPECT_EQ(s.dropped, 0);
+    EXPECT_EQ(s.rejected, 0);
+    EXPECT_GT(s.latency_p99_ms, 0.0);
+  }
+}
+
+TEST_F(E2e, SigtermFinishesQueuedWorkAndExitsZero) {
+  start_daemon();
+  client::Client client({kUrl, prefix_});
+  std::vector<int> embedded;
+  client.on_embedding([&](const uvd::embedding_t& e) { embedded.push_back(e.frame_index); });
+  client.begin_demo("cam0", "cut");
+  for (int t = 0; t < 60; ++t) client.send_frame("cam0", "cut", t, client::Role::kDemo, scene(t));
+  daemon_->signal(SIGTERM);
+  EXPECT_EQ(daemon_->wait(), 0);
+  while (client.handle(200) > 0) {
+  }
+  EXPECT_EQ(embedded.size(), 60u);  // every frame it had received was still processed
+  std::ifstream log(dir_ / "uvdd.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("not stored"), std::string::npos);  // the unfinished demo is reported
+  EXPECT_NE(text.find("uvdd: stopped"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace uvd::e2e
