@@ -18,12 +18,13 @@ add_library(uvd_sim
   episode.cpp
   dataset_writer.cpp
   quality.cpp
+  demo_report.cpp
 )
 target_include_directories(uvd_sim PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_sim
   PUBLIC mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
   PRIVATE uvd_io EGL)
-target_link_libraries(uvd_sim PUBLIC uvd_core uvd_encode)
+target_link_libraries(uvd_sim PUBLIC uvd_core uvd_encode PRIVATE uvd_report)
 
 add_executable(uvd-sim
   app/main.cpp
@@ -31,5 +32,8 @@ add_executable(uvd-sim
   app/render_command.cpp
   app/generate_command.cpp
   app/quality_command.cpp
+  app/record_command.cpp
+  app/rollout_command.cpp
+  app/policy_command.cpp
 )
-target_link_libraries(uvd-sim PRIVATE uvd_sim uvd_cli_commands CLI11::CLI11)
+target_link_libraries(uvd-sim PRIVATE uvd_sim uvd_client uvd_cli_commands CLI11::CLI11)

@@ -20,7 +20,7 @@ std::vector<int> Episode::completion_frames() const {
 Episode run_expert_episode(KitchenEnv& env, Renderer& renderer, const EpisodeSpec& spec,
                            const StepCallback& on_step) {
   env.reset(spec.seed);
-  ScriptedExpert expert(spec.order, spec.seed ^ 0x9E3779B97F4A7C15ull, spec.expert);
+  ScriptedExpert expert(spec.order, expert_seed(spec.seed), spec.expert);
   Episode episode;
   episode.order = spec.order;
   episode.seed = spec.seed;

@@ -45,6 +45,11 @@ struct Episode {
   std::vector<int> completion_frames() const;
 };
 
+/// The expert's noise seed for an episode seed (shared by every process running the expert).
+inline std::uint64_t expert_seed(std::uint64_t episode_seed) {
+  return episode_seed ^ 0x9E3779B97F4A7C15ull;
+}
+
 /// Called after each recorded step with the frame index and the frame.
 using StepCallback = std::function<void(int index, const cv::Mat& frame)>;
 

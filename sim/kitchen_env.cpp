@@ -142,6 +142,7 @@ int KitchenEnv::id(mjtObj type, const std::string& name) const {
 }
 
 void KitchenEnv::reset(std::uint64_t seed) {
+  seed_ = seed;
   std::mt19937_64 rng(seed);
   auto uniform = [&rng](double half) {
     return std::uniform_real_distribution<double>(-half, half)(rng);
@@ -182,6 +183,25 @@ void KitchenEnv::reset(std::uint64_t seed) {
   for (int i = 0; i < substeps_; ++i) mj_step(model_, data_);
   update_completion();
   update_visual_state();
+}
+
+void KitchenEnv::mirror(std::uint64_t seed, const std::vector<double>& qpos,
+                        std::optional<Subtask> grasped) {
+  if (static_cast<int>(qpos.size()) != model_->nq) {
+    throw std::invalid_argument("qpos: " + std::to_string(qpos.size()) +
+                                " values, the kitchen has " + std::to_string(model_->nq));
+  }
+  if (seed != seed_) reset(seed);
+  std::copy(qpos.begin(), qpos.end(), data_->qpos);
+  for (int i = 0; i < kNumSubtasks; ++i) model_->eq_active[grasp_eq_[i]] = 0;
+  grasped_ = grasped;
+  if (grasped) model_->eq_active[grasp_eq_[subtask_index(*grasped)]] = 1;
+  mj_forward(model_, data_);
+  target_ = ee_position();
+}
+
+std::vector<double> KitchenEnv::qpos() const {
+  return std::vector<double>(data_->qpos, data_->qpos + model_->nq);
 }
 
 void KitchenEnv::step(const Action& action) {

@@ -60,6 +60,15 @@ class KitchenEnv {
   /// Applies one action for one control period (1/15 s of physics).
   void step(const Action& action);
 
+  /// Mirrors another process's simulator for a scripted expert: resets with its `seed` (same
+  /// scene randomisation) when that differs from the last one, then copies its `qpos` and grasp.
+  /// Throws std::invalid_argument if `qpos` has the wrong size.
+  void mirror(std::uint64_t seed, const std::vector<double>& qpos, std::optional<Subtask> grasped);
+  /// The full MuJoCo qpos.
+  std::vector<double> qpos() const;
+  /// The seed of the last reset.
+  std::uint64_t seed() const { return seed_; }
+
   /// Control steps since the last reset.
   int steps() const { return steps_; }
   /// [ee x, y, z, ee vx, vy, vz, finger left, finger right] (m, m/s).
@@ -114,6 +123,7 @@ class KitchenEnv {
   RandomizationParams randomization_;
   int substeps_ = 40;
   int steps_ = 0;
+  std::uint64_t seed_ = 0;
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d joint_offset_ = Eigen::Vector3d::Zero();  // ee position - slide joint values
   double gripper_command_ = -1.0;

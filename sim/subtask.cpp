@@ -56,6 +56,14 @@ std::string format_task_order(const std::vector<Subtask>& order) {
   return out;
 }
 
+std::string default_episode_id(const std::vector<Subtask>& order, std::uint64_t seed) {
+  static const std::array<const char*, kNumSubtasks> codes = {"mw", "kt", "bb", "tb",
+                                                              "ls", "sc", "hc"};
+  std::string id = "kitchen";
+  for (Subtask s : order) id += std::string("-") + codes[subtask_index(s)];
+  return id + "-s" + std::to_string(seed);
+}
+
 std::vector<std::vector<Subtask>> all_orders(std::vector<Subtask> set) {
   std::sort(set.begin(), set.end());
   std::vector<std::vector<Subtask>> orders;

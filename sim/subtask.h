@@ -2,6 +2,7 @@
 /// @file The seven kitchen subtasks, their names and task-order parsing.
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,10 @@ std::vector<Subtask> parse_task_order(const std::string& text);
 
 /// Comma-separated names.
 std::string format_task_order(const std::vector<Subtask>& order);
+
+/// A short task/episode id for an order and seed, e.g. "kitchen-mw-kt-bb-ls-s0" (valid as a
+/// uvdd task id).
+std::string default_episode_id(const std::vector<Subtask>& order, std::uint64_t seed);
 
 /// Every permutation of `set` (lexicographic in kAllSubtasks order), e.g. 24 for four subtasks.
 std::vector<std::vector<Subtask>> all_orders(std::vector<Subtask> set);

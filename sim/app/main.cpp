@@ -11,9 +11,9 @@ int main(int argc, char** argv) {
   uvd::sim::add_render_command(app);
   uvd::sim::add_generate_command(app);
   uvd::sim::add_quality_command(app);
-  // BUS uvd::sim::add_record_command(app);
-  // BUS uvd::sim::add_rollout_command(app);
-  // BUS uvd::sim::add_policy_command(app);
+  uvd::sim::add_record_command(app);
+  uvd::sim::add_rollout_command(app);
+  uvd::sim::add_policy_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

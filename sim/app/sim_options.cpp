@@ -101,13 +101,14 @@ const std::vector<SimOption>& sim_option_table() {
            "Episode id (a recorded demo's task id); empty = "
            "derived from the order and seed"),
       text("task", &C::task, "", "task id",
-           "Task the rollout follows (empty = latest recorded "
-           "by `record` with the same order and seed)"),
+           "Task the rollout follows (the id `uvd-sim record` printed)"),
       number("action-timeout-ms", &C::action_timeout_ms, 1000, 1, 60000,
              "Rollout: hold still if no action arrives within this time (counted)"),
       number("goal-timeout-ms", &C::goal_timeout_ms, 3000, 1, 60000,
              "Wait this long for the daemon's goal or subgoals"),
       text("report", &C::report, "", "folder", "Write a report folder here (empty = none)"),
+      number("rate", &C::rate, 15.0, 0.0, 1000.0,
+             "Control steps per second on the bus (0 = as fast as the loop goes)"),
       flag("quiet", &C::quiet, "No progress bar, fewer lines"),
   };
   return table;

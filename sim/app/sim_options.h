@@ -35,6 +35,7 @@ struct SimConfig {
   int action_timeout_ms = 0;  ///< Rollout: wait this long for an action, then hold still.
   int goal_timeout_ms = 0;    ///< Rollout: wait this long for the daemon's goal.
   std::string report;         ///< Rollout: write a report folder here (empty = none).
+  double rate = 0;            ///< Control steps per second on the bus (0 = as fast as possible).
   bool quiet = false;         ///< No progress bar, fewer lines.
 };
 

@@ -1,0 +1,120 @@
+/// @file `uvd-sim policy`: a policy process on the bus. Until a learned policy exists the
+/// scripted expert stands in: it mirrors the sim from each observation's privileged state and
+/// answers with an action; it also follows uvdd's goal for the stream (logged).
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "clients/lib/uvd_client.h"
+#include "daemon/bus/bus.h"
+#include "sim/app/commands.h"
+#include "sim/app/sim_options.h"
+#include "sim/episode.h"
+#include "sim/kitchen_env.h"
+#include "sim/sim_channels.h"
+#include "uvd/sim_action_t.hpp"
+#include "uvd/sim_observation_t.hpp"
+
+namespace uvd::sim {
+namespace {
+
+const std::vector<std::string> kOptions = {"lcm-url", "prefix", "stream", "quiet"};
+
+std::atomic<bool> stop_requested{false};
+
+extern "C" void on_signal(int) { stop_requested = true; }
+
+/// Answers every observation of the configured stream with the expert's action.
+class ExpertPolicy {
+ public:
+  ExpertPolicy(bus::Bus& bus, const SimConfig& config)
+      : bus_(bus), config_(config), channels_(config.prefix) {}
+
+  void on_observation(const uvd::sim_observation_t& obs, const bus::Received&) {
+    if (obs.stream != config_.stream) return;
+    if (obs.episode != episode_ || !expert_) {
+      episode_ = obs.episode;
+      const auto seed = static_cast<std::uint64_t>(obs.seed);
+      expert_.emplace(parse_task_order(obs.task_order), expert_seed(seed));
+      goal_index_ = -1;
+      std::printf("policy: new rollout '%s' (%s, seed %llu)\n", obs.episode.c_str(),
+                  obs.task_order.c_str(), static_cast<unsigned long long>(seed));
+    }
+    std::optional<Subtask> grasped;
+    if (obs.grasped >= 0 && obs.grasped < kNumSubtasks) grasped = kAllSubtasks[obs.grasped];
+    env_.mirror(static_cast<std::uint64_t>(obs.seed), obs.qpos, grasped);
+    const Action action = expert_->act(env_);
+    uvd::sim_action_t out;
+    out.utime = bus::now_utime();
+    out.stream = obs.stream;
+    out.episode = obs.episode;
+    out.step = obs.step;
+    const auto a = action.to_array();
+    out.dx = a[0];
+    out.dy = a[1];
+    out.dz = a[2];
+    out.gripper = a[3];
+    out.goal_index = goal_index_;
+    bus_.publish(channels_.action, out);
+    ++answered_;
+  }
+
+  void on_goal(const uvd::goal_t& goal) {
+    if (goal.stream != config_.stream || goal.episode != episode_) return;
+    if (goal.next_goal_index != goal_index_ && !config_.quiet) {
+      std::printf("policy: conditioned on subgoal g%d of %d (frame %d of the demo)\n",
+                  goal.next_goal_index, goal.num_goals, goal.goal_frame);
+    }
+    goal_index_ = goal.next_goal_index;
+  }
+
+  int answered() const { return answered_; }
+
+ private:
+  bus::Bus& bus_;
+  const SimConfig& config_;
+  SimChannels channels_;
+  KitchenEnv env_;
+  std::optional<ScriptedExpert> expert_;
+  std::string episode_;
+  int goal_index_ = -1;
+  int answered_ = 0;
+};
+
+void run(const SimConfig& config) {
+  auto bus = bus::make_lcm_bus(config.lcm_url);
+  client::Client client(*bus, config.prefix);
+  ExpertPolicy policy(*bus, config);
+  bus->subscribe(SimChannels(config.prefix).observation, &ExpertPolicy::on_observation, &policy,
+                 100);
+  client.on_goal([&policy](const uvd::goal_t& goal) { policy.on_goal(goal); });
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::printf("policy: scripted expert serving stream '%s' (Ctrl-C to stop)\n",
+              config.stream.c_str());
+  std::fflush(stdout);
+  while (!stop_requested) {
+    client.handle(100);
+    std::fflush(stdout);
+  }
+  std::printf("policy: stopped after %d actions\n", policy.answered());
+}
+
+}  // namespace
+
+void add_policy_command(CLI::App& app) {
+  auto config = std::make_shared<SimConfig>(default_sim_config());
+  CLI::App* command = app.add_subcommand(
+      "policy", "Policy process on the bus (the scripted expert stands in for a learned one)");
+  add_sim_options(*command, *config, kOptions);
+  command->callback([command, config] {
+    if (!print_config_requested(*command, *config, kOptions)) run(*config);
+  });
+}
+
+}  // namespace uvd::sim

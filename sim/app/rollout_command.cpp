@@ -1,0 +1,253 @@
+/// @file `uvd-sim rollout`: the kitchen on the bus. Each control step it sends the camera frame
+/// to uvdd (live), publishes an observation, and applies the action a policy process answers
+/// with (holding still on a timeout); logs rewards, subgoal switches and ground truth.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <thread>
+
+#include "clients/lib/uvd_client.h"
+#include "daemon/bus/bus.h"
+#include "daemon/bus/image_data.h"
+#include "sim/app/commands.h"
+#include "sim/app/sim_options.h"
+#include "sim/demo_report.h"
+#include "sim/kitchen_env.h"
+#include "sim/renderer.h"
+#include "sim/sim_channels.h"
+#include "uvd/sim_action_t.hpp"
+#include "uvd/sim_observation_t.hpp"
+
+namespace uvd::sim {
+namespace {
+
+const std::vector<std::string> kOptions = {"order",
+                                           "seed",
+                                           "task",
+                                           "width",
+                                           "height",
+                                           "max-steps",
+                                           "lcm-url",
+                                           "prefix",
+                                           "stream",
+                                           "episode",
+                                           "action-timeout-ms",
+                                           "goal-timeout-ms",
+                                           "rate",
+                                           "report",
+                                           "quiet"};
+
+using Clock = std::chrono::steady_clock;
+
+/// Collects the actions of the running rollout, by step.
+struct ActionInbox {
+  std::string episode;
+  std::map<int, uvd::sim_action_t> actions;
+  int foreign = 0;  // actions for other rollouts (ignored)
+
+  void on_action(const uvd::sim_action_t& action, const bus::Received&) {
+    if (action.episode != episode) {
+      ++foreign;
+      return;
+    }
+    actions[action.step] = action;
+  }
+};
+
+uvd::sim_observation_t observation(const KitchenEnv& env, const SimConfig& config,
+                                   const std::string& episode, int step, const cv::Mat& rgb,
+                                   std::int64_t utime, const std::vector<Subtask>& order) {
+  uvd::sim_observation_t obs;
+  obs.utime = utime;
+  obs.stream = config.stream;
+  obs.episode = episode;
+  obs.step = step;
+  obs.image = bus::encode(rgb, uvd::image_data_t::ENCODING_JPEG);
+  const Eigen::VectorXf proprio = env.proprio();
+  obs.proprio.assign(proprio.data(), proprio.data() + proprio.size());
+  obs.num_proprio = static_cast<int>(obs.proprio.size());
+  obs.seed = static_cast<std::int64_t>(env.seed());
+  obs.task_order = format_task_order(order);
+  obs.qpos = env.qpos();
+  obs.nq = static_cast<int>(obs.qpos.size());
+  obs.grasped = env.grasped() ? static_cast<std::int8_t>(subtask_index(*env.grasped())) : -1;
+  const auto done = env.completed();
+  for (Subtask s : order) obs.completed.push_back(done[subtask_index(s)]);
+  obs.num_subtasks = static_cast<int>(obs.completed.size());
+  return obs;
+}
+
+int count_done(const KitchenEnv& env, const std::vector<Subtask>& order) {
+  int n = 0;
+  for (Subtask s : order) n += env.completion_steps()[subtask_index(s)] ? 1 : 0;
+  return n;
+}
+
+void run(const SimConfig& config) {
+  const std::vector<Subtask> order = parse_task_order(config.order);
+  if (config.task.empty()) {
+    throw std::invalid_argument("--task: required (the task id `uvd-sim record` printed)");
+  }
+  const std::string episode = config.episode.empty()
+                                  ? "rollout-s" + std::to_string(config.seed) + "-" +
+                                        std::to_string(bus::now_utime() / 1000)
+                                  : config.episode;
+  auto bus = bus::make_lcm_bus(config.lcm_url);
+  client::Client client(*bus, config.prefix);
+  client.on_error([](const uvd::error_t& e) {
+    std::cerr << "uvdd error on " << e.stream << "/" << e.episode << " frame " << e.frame_index
+              << ": " << e.text << "\n";
+  });
+  ActionInbox inbox;
+  inbox.episode = episode;
+  const SimChannels channels(config.prefix);
+  bus->subscribe(channels.action, &ActionInbox::on_action, &inbox, 100);
+
+  std::cout << "rollout: waiting for uvdd ...\n" << std::flush;
+  client.wait_status(std::chrono::milliseconds(config.goal_timeout_ms + 2000));
+  client.follow_task(config.stream, config.task);
+  std::cout << "rollout: '" << episode << "' follows task '" << config.task << "' ("
+            << format_task_order(order) << "), seed " << config.seed << "; actions on "
+            << channels.action << "\n"
+            << std::flush;
+
+  KitchenEnv env;
+  env.reset(config.seed);
+  Renderer renderer(env.model(), config.width, config.height);
+  std::vector<RolloutStep> log;
+  std::vector<std::pair<std::string, int>> completions;
+  double total_return = 0.0;
+  int switches = 0, timeouts = 0, goal_timeouts = 0, after_done = 0;
+  bool relay_done = false;
+  const auto period = std::chrono::duration<double>(config.rate > 0 ? 1.0 / config.rate : 0.0);
+  auto next = Clock::now();
+  for (int t = 0; t < config.max_steps; ++t) {
+    const cv::Mat rgb = renderer.render(env.model(), env.data());
+    const std::int64_t utime =
+        client.send_frame(config.stream, episode, t, client::Role::kLive, rgb);
+    bus->publish(channels.observation, observation(env, config, episode, t, rgb, utime, order));
+
+    RolloutStep step;
+    step.step = t;
+    try {
+      const uvd::goal_t goal = client.wait_goal(config.stream, episode, t,
+                                                std::chrono::milliseconds(config.goal_timeout_ms));
+      step.goal_index = goal.goal_index;
+      step.next_goal_index = goal.next_goal_index;
+      step.reward = goal.reward.total;
+      step.normalized_distance = goal.normalized_distance;
+      step.switched = goal.switched;
+      total_return += goal.reward.total;
+      relay_done = goal.done;
+      if (goal.switched) {
+        ++switches;
+        std::printf(
+            "rollout: step %4d  subgoal switch g%d -> g%d of %d%s  (dn %.3f, return %.2f)\n", t,
+            goal.goal_index, goal.next_goal_index, goal.num_goals, goal.forced ? " (budget)" : "",
+            goal.normalized_distance, total_return);
+      }
+    } catch (const client::ClientError& e) {
+      ++goal_timeouts;
+      std::printf("rollout: step %4d  no goal from uvdd: %s\n", t, e.what());
+    }
+
+    // The policy's answer for this step, or hold still.
+    const auto deadline = Clock::now() + std::chrono::milliseconds(config.action_timeout_ms);
+    while (!inbox.actions.count(t) && Clock::now() < deadline) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+      bus->handle(static_cast<int>(std::max<long long>(1, left.count())));
+    }
+    Action action = Action::hold(env.gripper_closed() ? 1.0 : -1.0);
+    if (auto it = inbox.actions.find(t); it != inbox.actions.end()) {
+      const float values[4] = {it->second.dx, it->second.dy, it->second.dz, it->second.gripper};
+      action = Action::from_array(values);
+      inbox.actions.erase(inbox.actions.begin(), std::next(it));
+    } else {
+      step.action_timeout = true;
+      ++timeouts;
+    }
+    const int done_before = count_done(env, order);
+    env.step(action);
+    step.completed = count_done(env, order);
+    if (step.completed > done_before) {
+      for (Subtask s : order) {
+        const auto& c = env.completion_steps()[subtask_index(s)];
+        if (c && *c == env.steps()) {
+          completions.emplace_back(subtask_name(s), t + 1);
+          std::printf("rollout: step %4d  ground truth: %s done (%d/%zu), return %.2f\n", t + 1,
+                      subtask_name(s).c_str(), step.completed, order.size(), total_return);
+        }
+      }
+    }
+    if (!config.quiet && t % 15 == 0) {
+      std::printf("rollout: step %4d  goal %s  reward %+.3f  dn %.3f  return %.2f\n", t,
+                  step.goal_index ? ("g" + std::to_string(*step.goal_index)).c_str() : "-",
+                  step.reward, step.normalized_distance, total_return);
+    }
+    std::fflush(stdout);
+    log.push_back(step);
+    if (step.completed == static_cast<int>(order.size()) && ++after_done > 3) break;
+    next += std::chrono::duration_cast<Clock::duration>(period);
+    std::this_thread::sleep_until(next);
+  }
+  const int done = count_done(env, order);
+  std::printf(
+      "rollout: %zu steps, return %.2f, %d subgoal switches%s, ground truth %d/%zu "
+      "subtasks complete, %d action timeouts (held still), %d goal timeouts\n",
+      log.size(), total_return, switches, relay_done ? " (relay done)" : "", done, order.size(),
+      timeouts, goal_timeouts);
+  if (!config.report.empty()) {
+    const std::filesystem::path dir(config.report);
+    std::filesystem::create_directories(dir);
+    write_reward_trace(log, completions, (dir / "reward_trace.png").string());
+    nlohmann::json steps = nlohmann::json::array();
+    for (const RolloutStep& s : log) {
+      steps.push_back({{"step", s.step},
+                       {"goal_index", s.goal_index ? nlohmann::json(*s.goal_index) : nullptr},
+                       {"reward", s.reward},
+                       {"normalized_distance", s.normalized_distance},
+                       {"switched", s.switched},
+                       {"action_timeout", s.action_timeout},
+                       {"completed", s.completed}});
+    }
+    nlohmann::json gt = nlohmann::json::object();
+    for (const auto& [name, step] : completions) gt[name] = step;
+    const nlohmann::json json = {{"episode", episode},
+                                 {"task", config.task},
+                                 {"task_order", format_task_order(order)},
+                                 {"seed", config.seed},
+                                 {"steps", log.size()},
+                                 {"return", total_return},
+                                 {"subgoal_switches", switches},
+                                 {"relay_done", relay_done},
+                                 {"completed", done},
+                                 {"subtasks", order.size()},
+                                 {"ground_truth_completions", gt},
+                                 {"action_timeouts", timeouts},
+                                 {"goal_timeouts", goal_timeouts},
+                                 {"trace", steps}};
+    std::ofstream(dir / "rollout.json") << json.dump(2) << "\n";
+  }
+}
+
+}  // namespace
+
+void add_rollout_command(CLI::App& app) {
+  auto config = std::make_shared<SimConfig>(default_sim_config());
+  CLI::App* command = app.add_subcommand(
+      "rollout", "Run the kitchen on the bus, stepping with actions from a policy process");
+  add_sim_options(*command, *config, kOptions);
+  command->callback([command, config] {
+    if (!print_config_requested(*command, *config, kOptions)) run(*config);
+  });
+}
+
+}  // namespace uvd::sim
