@@ -12,3 +12,13 @@ add_dependencies(e2e_test uvdd uvd)
 # The emulator wraps both test discovery and every test run in the network namespace.
 set_target_properties(e2e_test PROPERTIES CROSSCOMPILING_EMULATOR ${NETNS_RUN})
 gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+# lcm-spy under xvfb-run: finds the project's types and decodes live traffic (screenshot in
+# the build directory).
+add_executable(xwd_to_png xwd_to_png.cpp)
+target_link_libraries(xwd_to_png PRIVATE uvd_encode)  # for its OpenCV
+add_test(NAME lcm_spy_decodes_live_traffic
+         COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_spy_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(lcm_spy_decodes_live_traffic PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+add_dependencies(e2e_test xwd_to_png make_test_media uvd_lcm_jar)
