@@ -22,3 +22,9 @@ add_test(NAME lcm_spy_decodes_live_traffic
                  ${PROJECT_BINARY_DIR})
 set_tests_properties(lcm_spy_decodes_live_traffic PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 add_dependencies(e2e_test xwd_to_png make_test_media uvd_lcm_jar)
+
+# Load benchmark (not part of ctest): see the header of bench_streams.cpp.
+add_executable(bench_streams bench_streams.cpp)
+target_link_libraries(bench_streams PRIVATE uvd_client uvd_bus uvd_test_media benchmark::benchmark)
+target_compile_definitions(bench_streams PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>")
+add_dependencies(bench_streams uvdd)

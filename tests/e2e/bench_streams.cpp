@@ -1,0 +1,161 @@
+/// @file Load benchmark: N live streams of 224 x 224 JPEG at 30 Hz into a real uvdd process
+/// (pixel encoder, real LCM over UDP) for UVD_BENCH_SECONDS (default 60) each; reports frames
+/// dropped anywhere (daemon queue or never answered) and frame-to-reward latency p50/p99
+/// (frame utime to goal_t receipt in this process). Run inside tests/e2e/netns_run.sh:
+///   tests/e2e/netns_run.sh build/bin/bench_streams --benchmark_filter='/16$'
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "clients/lib/uvd_client.h"
+#include "daemon/bus/bus.h"
+#include "daemon/bus/image_data.h"
+#include "tests/e2e/process.h"
+#include "tests/encode/test_media.h"
+
+namespace {
+
+constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+constexpr int kFrames = 120;
+constexpr double kRate = 30.0;
+
+double seconds_per_run() {
+  const char* s = std::getenv("UVD_BENCH_SECONDS");
+  return s ? std::atof(s) : 60.0;
+}
+
+std::vector<uvd::image_data_t> jpeg_frames() {
+  std::vector<uvd::image_data_t> frames;
+  for (int t = 0; t < kFrames; ++t)
+    frames.push_back(uvd::bus::encode(uvd::encode::testing::scene_frame(t, kFrames / 3, 224, 224),
+                                      uvd::image_data_t::ENCODING_JPEG));
+  return frames;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p / 100.0 * v.size()))];
+}
+
+void BM_LiveStreams(benchmark::State& state) {
+  if (std::getenv("UVD_IN_NETNS") == nullptr) {
+    state.SkipWithError("run inside tests/e2e/netns_run.sh");
+    return;
+  }
+  const int streams = static_cast<int>(state.range(0));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("uvd_bench_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string prefix = "BENCH" + std::to_string(streams) + "_";
+  uvd::e2e::Process daemon({UVDD_BIN, "--lcm-url", kUrl, "--prefix", prefix, "--data-dir",
+                            (dir / "data").string(), "--log-level", "warn"},
+                           (dir.string() + ".log"));
+  const auto frames = jpeg_frames();
+  uvd::client::Client client({kUrl, prefix});
+  for (int i = 0;; ++i) {  // wait for the daemon
+    client.request_tasks();
+    try {
+      client.wait_tasks(std::chrono::milliseconds(200));
+      break;
+    } catch (const uvd::client::ClientError&) {
+      if (i > 50) {
+        state.SkipWithError("uvdd did not start");
+        return;
+      }
+    }
+  }
+  auto send = [&](const std::string& stream, const std::string& episode, int index,
+                  std::int8_t role, const uvd::image_data_t& image) {
+    uvd::frame_t f{};
+    f.utime = uvd::bus::now_utime();
+    f.stream = stream;
+    f.episode = episode;
+    f.frame_index = index;
+    f.role = role;
+    f.image = image;
+    client.send_frame(f);
+  };
+  client.begin_demo("demo", "task");
+  for (int t = 0; t < kFrames; ++t) {
+    send("demo", "task", t, uvd::frame_t::ROLE_DEMO, frames[t]);
+    client.handle(2);
+  }
+  client.end_demo("demo", "task", kFrames);
+  client.wait_final_subgoals("demo", "task");
+  for (int s = 0; s < streams; ++s) client.follow_task("s" + std::to_string(s), "task");
+
+  std::vector<double> latencies_ms;
+  std::int64_t answered = 0;
+  client.on_goal([&](const uvd::goal_t& g) {
+    latencies_ms.push_back(static_cast<double>(uvd::bus::now_utime() - g.frame_utime) / 1000.0);
+    ++answered;
+  });
+  std::int64_t errors = 0;
+  client.on_error([&](const uvd::error_t&) { ++errors; });
+
+  std::int64_t sent = 0;
+  const double seconds = seconds_per_run();
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const int ticks = static_cast<int>(seconds * kRate);
+    for (int tick = 0; tick < ticks; ++tick) {
+      for (int s = 0; s < streams; ++s) {
+        // Streams are spread evenly over each 1/30 s period, as independent cameras are.
+        const auto due =
+            start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>((tick + s / double(streams)) / kRate));
+        for (auto now = std::chrono::steady_clock::now(); now < due;
+             now = std::chrono::steady_clock::now())
+          client.handle(static_cast<int>(std::max<std::int64_t>(
+              0, std::chrono::duration_cast<std::chrono::milliseconds>(due - now).count())));
+        send("s" + std::to_string(s), "run", tick, uvd::frame_t::ROLE_LIVE, frames[tick % kFrames]);
+        ++sent;
+      }
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    while (answered < sent && std::chrono::steady_clock::now() < deadline) client.handle(20);
+  }
+  const uvd::status_t status = client.wait_status();
+  std::int64_t dropped = 0, received = 0;
+  for (const auto& st : status.streams) {
+    if (st.stream == "demo") continue;
+    dropped += st.dropped;
+    received += st.received;
+  }
+  state.counters["streams"] = streams;
+  state.counters["frames_sent"] = static_cast<double>(sent);
+  state.counters["daemon_received"] = static_cast<double>(received);
+  state.counters["daemon_dropped"] = static_cast<double>(dropped);
+  state.counters["unanswered"] = static_cast<double>(sent - answered);
+  state.counters["errors"] = static_cast<double>(errors);
+  state.counters["latency_p50_ms"] = percentile(latencies_ms, 50);
+  state.counters["latency_p99_ms"] = percentile(latencies_ms, 99);
+  state.counters["zero_drops"] = (dropped == 0 && answered == sent && errors == 0) ? 1 : 0;
+  daemon.signal(SIGTERM);
+  daemon.wait();
+  std::filesystem::remove_all(dir);
+}
+
+BENCHMARK(BM_LiveStreams)
+    ->Arg(1)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(12)
+    ->Arg(16)
+    ->Arg(20)
+    ->Arg(24)
+    ->Arg(32)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
