@@ -32,6 +32,10 @@ add_test(NAME encode_export_parity
 set_tests_properties(encode_export_parity PROPERTIES
   FIXTURES_REQUIRED encode_media FIXTURES_SETUP encode_vip_model TIMEOUT 900)
 
+add_test(NAME encode_export_unit
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_export_encoder.py)
+set_tests_properties(encode_export_unit PROPERTIES TIMEOUT 300)
+
 add_executable(onnx_encoder_test onnx_encoder_test.cpp)
 target_link_libraries(onnx_encoder_test PRIVATE uvd_test_media GTest::gtest_main)
 target_compile_options(onnx_encoder_test PRIVATE -Werror)

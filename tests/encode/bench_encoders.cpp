@@ -49,6 +49,7 @@ std::map<std::string, double>& results() {
   return instance;
 }
 
+// Inference only: the pipeline overlaps preprocessing (measured separately) with it.
 void bench_embed(benchmark::State& state, const std::string& key) {
   Encoder& encoder = *encoders().at(key);
   const int batch = static_cast<int>(state.range(0));
@@ -57,6 +58,18 @@ void bench_embed(benchmark::State& state, const std::string& key) {
     inputs.push_back(encoder.preprocess(uvd::encode::testing::textured_image(640, 480, i)));
   encoder.embed(inputs);  // warm-up: allocation for this batch shape
   for (auto _ : state) benchmark::DoNotOptimize(encoder.embed(inputs));
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * batch,
+                                                  benchmark::Counter::kIsRate);
+}
+
+// The pixel encoder does its work in preprocess(): time the whole encode() of 640x480 frames.
+void bench_encode(benchmark::State& state, const std::string& key) {
+  Encoder& encoder = *encoders().at(key);
+  const int batch = static_cast<int>(state.range(0));
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < batch; ++i)
+    frames.push_back(uvd::encode::testing::textured_image(640, 480, i));
+  for (auto _ : state) benchmark::DoNotOptimize(encoder.encode(frames));
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * batch,
                                                   benchmark::Counter::kIsRate);
 }
@@ -87,7 +100,12 @@ class Collector : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& run : runs) {
       const auto it = run.counters.find("frames/s");
-      if (it != run.counters.end()) results()[run.benchmark_name()] = it->second.value;
+      if (it == run.counters.end()) continue;
+      // "embed_onnx/16/min_time:3.000/real_time" -> "embed_onnx/16"
+      std::string name = run.benchmark_name();
+      for (const char* suffix : {"/min_time", "/real_time"})
+        if (const auto at = name.find(suffix); at != std::string::npos) name.resize(at);
+      results()[name] = it->second.value;
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -182,12 +200,17 @@ int main(int argc, char** argv) {
   encoders()["onnx"] = uvd::encode::make_encoder("onnx:" + model, {cores, 16});
   benchmark::RegisterBenchmark("decode_jpeg_640x480", bench_decode_jpeg);
   benchmark::RegisterBenchmark("preprocess_vip_640x480", bench_preprocess);
-  for (const std::string key : {"pixel", "onnx"})
-    for (const int batch : {1, 16})
-      benchmark::RegisterBenchmark(("embed_" + key).c_str(), bench_embed, key)
-          ->Arg(batch)
-          ->Unit(benchmark::kMillisecond)
-          ->MinTime(key == "onnx" ? 3.0 : 0.5);
+  for (const int batch : {1, 16}) {
+    benchmark::RegisterBenchmark("encode_pixel", bench_encode, std::string("pixel"))
+        ->Arg(batch)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark("embed_onnx", bench_embed, std::string("onnx"))
+        ->Arg(batch)
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(batch == 1 ? 3.0 : 6.0)
+        ->UseRealTime();
+  }
 
   int bench_argc = static_cast<int>(rest.size());
   benchmark::Initialize(&bench_argc, rest.data());
@@ -228,9 +251,11 @@ int main(int argc, char** argv) {
                              100.0 * gflops / peak.gflops);
   }
   for (const int batch : {1, 16}) {
-    const std::string key = fmt::format("embed_pixel/{}", batch);
+    const std::string key = fmt::format("encode_pixel/{}", batch);
     if (results().count(key))
-      std::cout << fmt::format("{:<26} {:>6} {:>10.0f}\n", "pixel", batch, results()[key]);
+      std::cout << fmt::format(
+          "{:<26} {:>6} {:>10.0f}   (640x480 frames, preprocessing included)\n", "pixel", batch,
+          results()[key]);
   }
   for (const char* key : {"decode_jpeg_640x480", "preprocess_vip_640x480"})
     if (results().count(key))

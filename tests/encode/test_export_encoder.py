@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""Unit tests of deploy/export_encoder.py: refusals with clear messages, the Identity rewrite
+OpenCV 4.6 needs, and checkpoint loading with wrapper prefixes."""
+
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+import onnx
+import torch
+from onnx import TensorProto, helper, numpy_helper
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(HERE, "..", "..", "deploy", "export_encoder.py")
+sys.path.insert(0, os.path.dirname(SCRIPT))
+import export_encoder  # noqa: E402
+
+
+def run_script(*args):
+    return subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True,
+                          check=False)
+
+
+class Refusals(unittest.TestCase):
+    def test_vit_preset_fails_with_a_clear_message(self):
+        result = run_script("--preset", "clip-vit-b16", "--random-weights", "--out", "/tmp/x.onnx")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("Vision Transformer", result.stderr)
+        self.assertIn("Expand", result.stderr)
+        self.assertNotIn("Traceback", result.stderr)
+
+    def test_unknown_preset(self):
+        result = run_script("--preset", "alexnet", "--random-weights", "--out", "/tmp/x.onnx")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("--preset alexnet: unknown", result.stderr)
+        self.assertNotIn("Traceback", result.stderr)
+
+    def test_missing_package_points_to_the_alternatives(self):
+        # Debian has no `vip` package: the script must say what to do instead.
+        result = run_script("--preset", "vip", "--out", "/tmp/x.onnx")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("package is not installed", result.stderr)
+        self.assertIn("--random-weights", result.stderr)
+
+    def test_parity_needs_the_binary(self):
+        result = run_script("--preset", "r3m", "--random-weights", "--out", "/tmp/x.onnx",
+                            "--parity-images", "/tmp")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("--uvd", result.stderr)
+
+
+class IdentityRewrite(unittest.TestCase):
+    def test_identities_over_initializers_and_outputs_disappear(self):
+        weight = numpy_helper.from_array(np.arange(6, dtype=np.float32).reshape(2, 3), "w")
+        nodes = [
+            helper.make_node("Identity", ["w"], ["w_shared"]),  # what torch emits
+            helper.make_node("MatMul", ["x", "w_shared"], ["y"]),
+            helper.make_node("Identity", ["y"], ["z"]),
+            helper.make_node("Relu", ["z"], ["r"]),
+            helper.make_node("Identity", ["r"], ["out"]),  # a graph output
+        ]
+        graph = helper.make_graph(
+            nodes, "g", [helper.make_tensor_value_info("x", TensorProto.FLOAT, [1, 2])],
+            [helper.make_tensor_value_info("out", TensorProto.FLOAT, [1, 3])], [weight])
+        model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 13)])
+        removed = export_encoder.remove_identity_nodes(model)
+        self.assertEqual(removed, 3)
+        self.assertFalse([n for n in model.graph.node if n.op_type == "Identity"])
+        onnx.checker.check_model(model)
+        matmul, relu = model.graph.node
+        self.assertEqual(list(matmul.input), ["x", "w_shared"])
+        self.assertIn("w_shared", {t.name for t in model.graph.initializer})
+        self.assertEqual(list(relu.input), ["y"])
+        self.assertEqual(list(relu.output), ["out"])
+        self.assertEqual(model.graph.output[0].name, "out")
+
+
+class Checkpoints(unittest.TestCase):
+    def test_wrapper_prefixes_are_stripped(self):
+        source = export_encoder.randomize(export_encoder.ARCHITECTURES["r3m"][1](), seed=5)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "r3m.pt")
+            torch.save({"r3m": {"module.convnet." + k: v for k, v in source.state_dict().items()}},
+                       path)
+            loaded = export_encoder.load_from_checkpoint(
+                export_encoder.ARCHITECTURES["r3m"][1](), path)
+            for key, value in source.state_dict().items():
+                self.assertTrue(torch.equal(value, loaded.state_dict()[key]), key)
+            torch.save({"unrelated": torch.zeros(3)}, path)
+            with self.assertRaises(export_encoder.ExportError):
+                export_encoder.load_from_checkpoint(export_encoder.ARCHITECTURES["r3m"][1](), path)
+
+
+class Presets(unittest.TestCase):
+    def test_torch_preprocessing_of_a_constant_image(self):
+        preset = {"resize": "shorter_side_crop", "resize_size": 256, "input_size": 224,
+                  "interpolation": "bilinear", "bgr": False, "scale": 1 / 255.0,
+                  "mean": [0.485, 0.456, 0.406], "std": [0.229, 0.224, 0.225]}
+        image = np.full((300, 400, 3), 128, dtype=np.uint8)
+        x = export_encoder.torch_preprocess(image, preset)
+        self.assertEqual(tuple(x.shape), (3, 224, 224))
+        self.assertAlmostEqual(float(x[0, 10, 10]), (128 / 255 - 0.485) / 0.229, places=5)
+
+    def test_natural_order(self):
+        names = ["f10.png", "f2.png", "f1.png"]
+        self.assertEqual(sorted(names, key=export_encoder.natural_key),
+                         ["f1.png", "f2.png", "f10.png"])
+
+
+if __name__ == "__main__":
+    unittest.main()
