@@ -198,6 +198,7 @@ void KitchenEnv::mirror(std::uint64_t seed, const std::vector<double>& qpos,
   if (grasped) model_->eq_active[grasp_eq_[subtask_index(*grasped)]] = 1;
   mj_forward(model_, data_);
   target_ = ee_position();
+  update_visual_state();
 }
 
 std::vector<double> KitchenEnv::qpos() const {

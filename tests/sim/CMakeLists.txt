@@ -1,0 +1,23 @@
+# Tests of the simulator: real MuJoCo physics, real EGL rendering (Mesa llvmpipe, surfaceless),
+# real files and, for the end-to-end demo, real LCM between processes in a network namespace.
+add_executable(sim_test sim_test.cpp)
+target_link_libraries(sim_test PRIVATE uvd_sim uvd_io GTest::gtest_main)
+target_compile_options(sim_test PRIVATE -Werror)
+gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+add_test(NAME sim_dataset_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dataset_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(sim_dataset_cli PROPERTIES TIMEOUT 300)
+
+# The main-job demo, short version: uvdd + sim record + policy + rollout over LCM.
+add_test(NAME sim_demo_short
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/e2e/netns_run.sh
+                 ${PROJECT_SOURCE_DIR}/deploy/demo_system.sh ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_CURRENT_BINARY_DIR}/demo_short --short)
+set_tests_properties(sim_demo_short PROPERTIES
+  TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "ground truth 2/2 subtasks complete, 0 action timeouts"
+  FAIL_REGULAR_EXPRESSION "NOT stored|error:")
+
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE uvd_sim benchmark::benchmark)

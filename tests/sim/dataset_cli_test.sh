@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# uvd-sim generate writes episodes that `uvd decompose --frames` / `--video` read back; the
+# quality command prints its table. Usage: dataset_cli_test.sh BIN_DIR
+set -euo pipefail
+bin=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+"$bin/uvd-sim" generate --out "$dir/png" --tasks light_switch,microwave --seeds 1 --quiet \
+  --width 128 --height 128
+"$bin/uvd-sim" generate --out "$dir/mp4" --tasks light_switch,microwave --seeds 1 --quiet \
+  --width 128 --height 128 --format mp4
+test -f "$dir/png/index.json"
+for fmt in png mp4; do
+  ep="$dir/$fmt/episode_00001"
+  grep -q '"task_order"' "$ep/meta.json"
+  test -s "$ep/actions.npy" && test -s "$ep/proprio.npy"
+done
+frames=$(ls "$dir/png/episode_00001/frames" | wc -l)
+steps=$(grep -o '"num_steps": [0-9]*' "$dir/png/episode_00001/meta.json" | grep -o '[0-9]*$')
+[[ "$frames" == "$steps" ]] || { echo "frames $frames != num_steps $steps"; exit 1; }
+"$bin/uvd" decompose --frames "$dir/png/episode_00001/frames" --json "$dir/a.json"
+"$bin/uvd" decompose --video "$dir/mp4/episode_00001/video.mp4" --json "$dir/b.json"
+grep -q '"subgoals"' "$dir/a.json"
+grep -q '"subgoals"' "$dir/b.json"
+grep -q "\"num_frames\": $steps" "$dir/a.json" || { echo "decompose saw a different length"; cat "$dir/a.json"; exit 1; }
+"$bin/uvd-sim" quality --episodes 2 --tasks light_switch,microwave --width 128 --height 128 \
+  --quiet --json "$dir/q.json" | tee "$dir/q.txt"
+grep -q "equally spaced" "$dir/q.txt"
+grep -q '"recall"' "$dir/q.json"
+echo "dataset_cli_test: ok"
