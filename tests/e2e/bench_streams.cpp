@@ -145,13 +145,7 @@ void BM_LiveStreams(benchmark::State& state) {
 
 BENCHMARK(BM_LiveStreams)
     ->Arg(1)
-    ->Arg(4)
-    ->Arg(8)
-    ->Arg(12)
-    ->Arg(16)
-    ->Arg(20)
-    ->Arg(24)
-    ->Arg(32)
+    ->DenseRange(4, 32, 2)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
