@@ -41,15 +41,12 @@ OnnxEncoder::OnnxEncoder(const std::string& model_path, const EncoderOptions& op
     throw std::invalid_argument(fmt::format("encoder {}: OpenCV dnn loaded an empty net", name_));
   net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
-  // Dry run: the output must exist and have the declared dimension.
-  const cv::Mat probe(cv::Size(sidecar_.input_size, sidecar_.input_size), CV_8UC3,
-                      cv::Scalar(127, 127, 127));
-  Embeddings out;
-  try {
-    out = embed_locked({preprocess(probe)});
-  } catch (const cv::Exception& e) {
-    throw std::invalid_argument(fmt::format("encoder {}: forward pass failed: {}", name_, e.err));
-  }
+  // Dry run with two different images: the output must exist, have the declared dimension,
+  // and the graph must accept batches (some exports only work for a batch of one in 4.6).
+  const cv::Mat grey(cv::Size(sidecar_.input_size, sidecar_.input_size), CV_8UC3,
+                     cv::Scalar(127, 127, 127));
+  const cv::Mat dark(grey.size(), CV_8UC3, cv::Scalar(20, 60, 100));
+  const Embeddings out = embed_locked({preprocess(grey), preprocess(dark)});
   if (!out.allFinite())
     throw std::invalid_argument(
         fmt::format("encoder {}: forward pass gave non-finite values", name_));
@@ -72,8 +69,14 @@ Embeddings OnnxEncoder::embed_locked(const std::vector<cv::Mat>& inputs) {
           fmt::format("encoder {}: input {} was not made by preprocess()", name_, i));
     std::copy(in.ptr<float>(), in.ptr<float>() + per_image, blob.ptr<float>(i));
   }
-  net_.setInput(blob, sidecar_.input);
-  const cv::Mat out = net_.forward(sidecar_.output);
+  cv::Mat out;
+  try {
+    net_.setInput(blob, sidecar_.input);
+    out = net_.forward(sidecar_.output);
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(
+        fmt::format("encoder {}: forward pass failed for a batch of {}: {}", name_, n, e.err));
+  }
   if (out.total() != static_cast<std::size_t>(n) * sidecar_.dim)
     throw std::invalid_argument(
         fmt::format("encoder {}: output '{}' has {} values per image, the sidecar says dim {}",

@@ -11,9 +11,11 @@ namespace uvd::encode {
 /// ONNX encoder: preprocessing from the sidecar's preset, inference with OpenCV dnn (CPU).
 class OnnxEncoder : public Encoder {
  public:
-  /// Loads `model_path` and its sidecar, then runs one forward pass to check that the output
-  /// exists and has the declared dimension. `options.threads` > 0 sets OpenCV's (process-wide)
-  /// thread count. Throws std::invalid_argument naming the file and the reason.
+  /// Loads `model_path` and its sidecar, then runs one forward pass on a batch of two to check
+  /// that the graph takes batches and the output exists with the declared dimension. A failing
+  /// forward pass, then or later, throws std::invalid_argument naming the model. `options.threads`
+  /// > 0 sets OpenCV's (process-wide) thread count. Throws std::invalid_argument naming the file
+  /// and the reason.
   OnnxEncoder(const std::string& model_path, const EncoderOptions& options);
 
   const std::string& name() const override { return name_; }
