@@ -75,9 +75,18 @@ EglContext::EglContext() {
 }
 
 EglContext::~EglContext() {
-  eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  // The display is shared by every context of the process: never eglTerminate it here.
+  if (eglGetCurrentContext() == context_) {
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  }
   eglDestroyContext(display_, context_);
-  eglTerminate(display_);
+}
+
+void EglContext::make_current() {
+  if (eglGetCurrentContext() != context_ &&
+      !eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
+    egl_fail("eglMakeCurrent (surfaceless)");
+  }
 }
 
 Renderer::Renderer(const mjModel* model, int width, int height, const std::string& camera)
@@ -112,11 +121,13 @@ Renderer::Renderer(const mjModel* model, int width, int height, const std::strin
 }
 
 Renderer::~Renderer() {
+  egl_->make_current();
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
 }
 
 cv::Mat Renderer::render(const mjModel* model, const mjData* data) {
+  egl_->make_current();
   mjv_updateScene(model, const_cast<mjData*>(data), &option_, nullptr, &camera_, mjCAT_ALL,
                   &scene_);
   const mjrRect viewport = {0, 0, width_, height_};

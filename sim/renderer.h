@@ -20,6 +20,8 @@ class EglContext {
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;
 
+  /// Makes this context current on the calling thread (if it is not already).
+  void make_current();
   /// GL_RENDERER of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   const std::string& renderer() const { return renderer_; }
 
@@ -29,8 +31,9 @@ class EglContext {
   std::string renderer_;
 };
 
-/// Renders RGB images of one model from a named fixed camera into an offscreen buffer.
-/// Single-threaded: use it on the thread that created it.
+/// Renders RGB images of one model from a named fixed camera into an offscreen buffer. Several
+/// renderers may coexist; each makes its own context current when it renders. Use a renderer on
+/// the thread that created it.
 class Renderer {
  public:
   /// `width` x `height` in pixels (1..4096). Throws std::invalid_argument for a bad size or an
