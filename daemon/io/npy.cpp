@@ -44,7 +44,8 @@ Header parse_header(const std::string& path, const std::string& bytes) {
     prefix = 10;
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) fail(path, "truncated header");
-    for (int k = 3; k >= 0; --k) header_len = (header_len << 8) | static_cast<unsigned char>(bytes[8 + k]);
+    for (int k = 3; k >= 0; --k)
+      header_len = (header_len << 8) | static_cast<unsigned char>(bytes[8 + k]);
     prefix = 12;
   } else {
     fail(path, "unsupported .npy format version " + std::to_string(major));
@@ -68,8 +69,8 @@ Header parse_header(const std::string& path, const std::string& bytes) {
   }
   const std::string dims = match[1];
   const std::regex number("\\d+");
-  for (auto it = std::sregex_iterator(dims.begin(), dims.end(), number); it != std::sregex_iterator();
-       ++it) {
+  for (auto it = std::sregex_iterator(dims.begin(), dims.end(), number);
+       it != std::sregex_iterator(); ++it) {
     header.shape.push_back(std::stoull(it->str()));
   }
   return header;
@@ -113,8 +114,8 @@ EmbeddingMatrix<Scalar> copy_matrix(const char* data, std::size_t rows, std::siz
 
 void write_raw(const std::string& path, const std::string& descr, const void* data,
                std::size_t item_size, const std::vector<std::size_t>& shape) {
-  std::string dict = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " +
-                     shape_text(shape) + ", }";
+  std::string dict =
+      "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " + shape_text(shape) + ", }";
   // Magic (6) + version (2) + length (2) + dict + newline, padded to a multiple of 64.
   const std::size_t unpadded = kMagicSize + 4 + dict.size() + 1;
   dict.append((64 - unpadded % 64) % 64, ' ');
@@ -193,8 +194,9 @@ void write_npy(const std::string& path, const std::int32_t* data,
 }
 
 void write_embeddings_npy(const std::string& path, const Embeddings& embeddings) {
-  write_npy(path, embeddings.data(),
-            {static_cast<std::size_t>(embeddings.rows()), static_cast<std::size_t>(embeddings.cols())});
+  write_npy(
+      path, embeddings.data(),
+      {static_cast<std::size_t>(embeddings.rows()), static_cast<std::size_t>(embeddings.cols())});
 }
 
 }  // namespace uvd::io
