@@ -1,15 +1,22 @@
 #!/usr/bin/env bash
-# The main job on built-in defaults: set up, build, then decompose a sample demonstration.
-# Usage: deploy/demo.sh [output dir, default out/demo]
+# The main job on built-in defaults: install the Debian packages, build, then run the whole
+# system inside a private network namespace: uvdd starts, the MuJoCo kitchen records a
+# four-subtask demo over the LCM bus, the daemon announces its subgoals, a rollout (policy in a
+# separate process) follows that task while the sim prints rewards and subgoal switches, and a
+# report folder appears (curves, subgoals vs ground truth, reward trace).
+# Usage: deploy/demo.sh [--short] [output dir, default out/demo]
+#   --short: two subtasks, no real-time pacing (what CI runs as the sim_demo_short test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+short=""
+if [[ "${1:-}" == --short ]]; then
+  short=--short
+  shift
+fi
 out=${1:-out/demo}
+start=$(date +%s)
 deploy/install_deps.sh
 deploy/build.sh
-mkdir -p "$out"
-build/bin/uvd synth --out "$out/embeddings.npy" --meta "$out/truth.json"
-build/bin/uvd decompose --embeddings "$out/embeddings.npy" --json "$out/subgoals.json" \
-  --labels "$out/labels.npy"
-echo "ground-truth subtask ends: $(tr -d ' \n' < "$out/truth.json" | grep -o '"completions":\[[0-9,]*\]')"
-echo "UVD subgoals:              $(tr -d ' \n' < "$out/subgoals.json" | grep -o '"subgoals":\[[0-9,]*\]')"
-echo "results in $out/"
+echo "demo: set-up and build took $(($(date +%s) - start)) s; starting the system"
+tests/e2e/netns_run.sh deploy/demo_system.sh build/bin "$out" $short
+echo "demo: total wall time $(($(date +%s) - start)) s"
