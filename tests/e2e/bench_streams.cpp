@@ -111,10 +111,11 @@ void BM_LiveStreams(benchmark::State& state) {
         const auto due =
             start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                         std::chrono::duration<double>((tick + s / double(streams)) / kRate));
+        // Wait in handle() (at least 1 ms, never spinning: this process shares the cores).
         for (auto now = std::chrono::steady_clock::now(); now < due;
              now = std::chrono::steady_clock::now())
           client.handle(static_cast<int>(std::max<std::int64_t>(
-              0, std::chrono::duration_cast<std::chrono::milliseconds>(due - now).count())));
+              1, std::chrono::duration_cast<std::chrono::milliseconds>(due - now).count())));
         send("s" + std::to_string(s), "run", tick, uvd::frame_t::ROLE_LIVE, frames[tick % kFrames]);
         ++sent;
       }

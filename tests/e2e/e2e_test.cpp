@@ -216,6 +216,40 @@ TEST_F(E2e, KillNineAfterATaskWasAnnouncedThenRestartServesIt) {
   EXPECT_NE(out.find("\"done\":true"), std::string::npos);
 }
 
+TEST_F(E2e, TasksAndMonitorCommandsTalkToTheDaemon) {
+  start_daemon();
+  const std::string demo = write_frames("demo", range(3 * kStage));
+  ASSERT_EQ(run(cli("stream --frames " + demo +
+                    " --stream cam0 --demo shown --fps 60 --wait "
+                    "--json " +
+                    (dir_ / "s.json").string()))
+                .first,
+            0);
+  const json announced = json::parse(std::ifstream(dir_ / "s.json"));
+  const auto [rc, shown] = run(cli("tasks show shown --json"));
+  ASSERT_EQ(rc, 0);
+  const json task = json::parse(shown);
+  EXPECT_EQ(task["subgoals"], announced["subgoals"]);
+  EXPECT_EQ(task["budgets"], announced["budgets"]);
+  EXPECT_EQ(task["num_frames"], 3 * kStage);
+
+  const auto [rc_monitor, screen] = run(cli("monitor --count 1"));
+  ASSERT_EQ(rc_monitor, 0);
+  EXPECT_NE(screen.find("cam0"), std::string::npos) << screen;
+  EXPECT_NE(screen.find("tasks 1"), std::string::npos) << screen;
+
+  EXPECT_EQ(
+      run(cli("stream --frames " + demo + " --stream cam1 --demo shown --fps 200 --wait 2>&1"))
+          .first,
+      2);  // the id exists: refused, never overwritten
+  EXPECT_EQ(run(cli("tasks delete shown")).first, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "data" / "tasks" / "shown.task"));
+  EXPECT_EQ(run(cli("tasks delete shown 2>&1")).first, 2);
+  EXPECT_EQ(run(cli("tasks show shown 2>&1")).first, 2);
+  EXPECT_EQ(json::parse(run(cli("tasks list --json")).second).size(), 0u);
+  EXPECT_EQ(run(cli("stream --frames " + demo + " --stream arm --live shown 2>&1")).first, 2);
+}
+
 TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
   start_daemon({"--bot-core", "CAMERA_FRONT=front"});
   const std::string demo = write_frames("demo", range(3 * kStage));
