@@ -146,7 +146,11 @@ std::int64_t Client::send_frame(const std::string& stream, const std::string& ep
   return frame.utime;
 }
 
-void Client::send_frame(const uvd::frame_t& frame) { bus_.publish(channels_.frame, frame); }
+void Client::send_frame(const uvd::frame_t& frame) {
+  if (frame.image.size != static_cast<int>(frame.image.data.size()))
+    throw std::invalid_argument("frame.image.size: differs from the number of data bytes");
+  bus_.publish(channels_.frame, frame);
+}
 
 void Client::follow_task(const std::string& stream, const std::string& task_id, GoalMode goal_mode,
                          RewardMode reward_mode) {

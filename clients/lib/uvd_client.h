@@ -103,7 +103,8 @@ class Client {
   std::int64_t send_frame(const std::string& stream, const std::string& episode, int frame_index,
                           Role role, const cv::Mat& rgb, Encoding encoding = Encoding::kJpeg,
                           std::int64_t utime = 0);
-  /// Sends an already-encoded frame as is.
+  /// Sends an already-encoded frame as is; throws std::invalid_argument if image.size differs
+  /// from the number of data bytes.
   void send_frame(const uvd::frame_t& frame);
   /// Makes `stream` follow stored task `task_id`.
   void follow_task(const std::string& stream, const std::string& task_id,

@@ -1,0 +1,98 @@
+/// @file The client library against an in-process uvdd on memq://: answers, refusals surfaced
+/// as ClientError with the daemon's error attached, timeouts.
+
+#include <gtest/gtest.h>
+
+#include "clients/lib/uvd_client.h"
+#include "tests/daemon/daemon_harness.h"
+#include "tests/encode/test_media.h"
+
+namespace uvd::client {
+namespace {
+
+using uvdd::testing::Harness;
+
+cv::Mat scene(int t) { return encode::testing::scene_frame(t, 40, 160, 120); }
+
+void record(Harness& h, const std::string& id) {
+  h.client->begin_demo("cam0", id);
+  for (int t = 0; t < 120; ++t)
+    h.client->send_frame("cam0", id, t, Role::kDemo, scene(t), Encoding::kPng);
+  h.client->end_demo("cam0", id, 120);
+  const uvd::subgoals_t s = h.client->wait_final_subgoals("cam0", id);
+  ASSERT_TRUE(s.stored);
+  ASSERT_EQ(s.num_frames, 120);
+}
+
+TEST(Client, RecordsFollowsAndGetsAGoalPerFrame) {
+  Harness h("client_follow");
+  record(h, "t1");
+  h.client->follow_task("arm", "t1", GoalMode::kDistance, RewardMode::kUvd);
+  for (int t = 0; t < 120; t += 10) {
+    const std::int64_t utime = h.client->send_frame("arm", "r", t, Role::kLive, scene(t));
+    const uvd::goal_t g = h.client->wait_goal("arm", "r", t);
+    EXPECT_EQ(g.frame_utime, utime);
+    EXPECT_EQ(g.task_id, "t1");
+    EXPECT_EQ(g.goal_mode, uvd::control_t::GOAL_MODE_DISTANCE);
+    EXPECT_EQ(g.reward_mode, uvd::control_t::REWARD_MODE_UVD);
+  }
+  h.client->request_tasks();
+  const uvd::task_list_t tasks = h.client->wait_tasks();
+  ASSERT_EQ(tasks.num_tasks, 1);
+  EXPECT_EQ(tasks.tasks[0].id, "t1");
+}
+
+TEST(Client, InlineSubgoalImagesAreFollowed) {
+  Harness h("client_inline");
+  h.client->follow_images("arm", {scene(40), scene(119)});
+  const uvd::goal_t first = [&] {
+    h.client->send_frame("arm", "r", 0, Role::kLive, scene(0));
+    return h.client->wait_goal("arm", "r", 0);
+  }();
+  EXPECT_EQ(first.num_goals, 2);
+  EXPECT_EQ(first.goal_frame, -1);
+  EXPECT_TRUE(first.task_id.empty());
+}
+
+TEST(Client, RefusalsCarryTheDaemonsError) {
+  Harness h("client_refusal");
+  record(h, "t1");
+  // A rejected frame: wait_goal throws with the error attached.
+  uvd::frame_t bad{};
+  bad.stream = "arm";
+  bad.episode = "r";
+  bad.frame_index = 3;
+  bad.role = uvd::frame_t::ROLE_LIVE;
+  bad.image.encoding = uvd::image_data_t::ENCODING_JPEG;
+  bad.image.data = {0xFF, 0xD8, 0xFF, 0x00};
+  bad.image.size = 4;
+  h.client->send_frame(bad);
+  try {
+    h.client->wait_goal("arm", "r", 3);
+    FAIL() << "no ClientError";
+  } catch (const ClientError& e) {
+    ASSERT_TRUE(e.error);
+    EXPECT_EQ(e.error->code, "decode_failed");
+    EXPECT_EQ(e.error->frame_index, 3);
+  }
+  // A demo whose id exists.
+  h.client->begin_demo("cam1", "t1");
+  h.client->end_demo("cam1", "t1", 0);
+  try {
+    h.client->wait_final_subgoals("cam1", "t1");
+    FAIL() << "no ClientError";
+  } catch (const ClientError& e) {
+    ASSERT_TRUE(e.error);
+    EXPECT_EQ(e.error->code, "task_exists");
+  }
+}
+
+TEST(Client, WaitingForNothingTimesOut) {
+  auto bus = bus::make_lcm_bus("memq://");
+  Client client(*bus);
+  EXPECT_THROW(client.wait_goal("arm", "r", 0, std::chrono::milliseconds(50)), ClientError);
+  EXPECT_THROW(client.wait_status(std::chrono::milliseconds(50)), ClientError);
+}
+
+}  // namespace
+}  // namespace uvd::client
