@@ -99,7 +99,11 @@ def clip_modified_resnet(layers=(3, 4, 6, 3), output_dim=1024, heads=32, input_r
             return self.relu3(out + identity)
 
     class AttentionPool2d(nn.Module):
-        # Same parameters as CLIP's; attention written out so the ONNX graph stays plain.
+        """CLIP's attention pooling (same parameters and result), written with 4-D tensors only:
+        1x1 convolutions for the projections, grouped 1x1 convolutions to sum and to expand per
+        head, global pooling for the sums over positions. OpenCV 4.6 dnn mis-shapes the
+        original's (HW+1, N, C) token sequence for batches > 1."""
+
         def __init__(self, spacial_dim, embed_dim, num_heads, out_dim):
             super().__init__()
             self.positional_embedding = nn.Parameter(
@@ -109,19 +113,70 @@ def clip_modified_resnet(layers=(3, 4, 6, 3), output_dim=1024, heads=32, input_r
             self.v_proj = nn.Linear(embed_dim, embed_dim)
             self.c_proj = nn.Linear(embed_dim, out_dim)
             self.num_heads = num_heads
+            head = embed_dim // num_heads
+            self.register_buffer("head_sum", torch.ones(num_heads, head, 1, 1), persistent=False)
+            self.register_buffer("head_expand", torch.ones(embed_dim, 1, 1, 1), persistent=False)
+
+        def folded_constants(self):
+            """Projection weights as 1x1 kernels and the positional terms folded into biases:
+            W p_0 + b for the mean token, W p_j + b per position as a (1, C, H, W) map.
+            Frozen (plain tensors) while exporting, so the graph holds them as initializers."""
+            if getattr(self, "frozen", None) is not None:
+                return self.frozen
+            pos = self.positional_embedding
+            c = pos.shape[1]
+            side = int(round(math.sqrt(pos.shape[0] - 1)))
+            out = {}
+            for name in ("q", "k", "v"):
+                linear = getattr(self, name + "_proj")
+                out[name + "_w"] = linear.weight.reshape(c, c, 1, 1)
+                out[name + "_b0"] = linear.bias + linear.weight @ pos[0]
+            heads = self.num_heads
+            head = c // heads
+            bias_k = (pos[1:] @ self.k_proj.weight.t() + self.k_proj.bias).t()  # C x HW
+            bias_v = (pos[1:] @ self.v_proj.weight.t() + self.v_proj.bias).t()
+            # q . (W_k p_j + b_k) summed per head, for every position j: one 1x1 convolution
+            # from C channels to heads * HW channels (block-diagonal over heads).
+            score = torch.zeros(heads, side * side, c)
+            for h in range(heads):
+                score[h, :, h * head:(h + 1) * head] = bias_k[h * head:(h + 1) * head].t()
+            out["score_bias_w"] = score.reshape(heads * side * side, c, 1, 1)
+            # sum_j a_hj (W_v p_j + b_v)_c: a grouped H x W convolution of the attention maps.
+            out["value_bias_w"] = bias_v.reshape(c, 1, side, side)
+            return out
 
         def forward(self, x):
             n, c, h, w = x.shape
-            x = x.flatten(start_dim=2).permute(0, 2, 1)  # N, HW, C
-            x = torch.cat([x.mean(dim=1, keepdim=True), x], dim=1)  # N, HW+1, C
-            x = x + self.positional_embedding[None, :, :]
-            head = c // self.num_heads
-            q = self.q_proj(x[:, :1]).reshape(n, 1, self.num_heads, head).permute(0, 2, 1, 3)
-            k = self.k_proj(x).reshape(n, -1, self.num_heads, head).permute(0, 2, 3, 1)
-            v = self.v_proj(x).reshape(n, -1, self.num_heads, head).permute(0, 2, 1, 3)
-            attn = torch.softmax(torch.matmul(q, k) / math.sqrt(head), dim=-1)
-            out = torch.matmul(attn, v).permute(0, 2, 1, 3).reshape(n, c)
-            return self.c_proj(out)
+            F = torch.nn.functional
+            groups = self.num_heads
+            scale = 1.0 / math.sqrt(c // groups)
+
+            folded = self.folded_constants()
+            weight = {name: folded[name + "_w"] for name in ("q", "k", "v")}
+            token_bias = {name: folded[name + "_b0"] for name in ("q", "k", "v")}
+
+            def spread(t):  # (N, K, 1, 1) -> (N, K, H, W) without broadcasting
+                return F.interpolate(t, size=(h, w), mode="nearest")
+
+            m = F.adaptive_avg_pool2d(x, 1)  # the mean token (before its positional term)
+            q = F.conv2d(m, weight["q"], token_bias["q"])
+            k_0 = F.conv2d(m, weight["k"], token_bias["k"])
+            v_0 = F.conv2d(m, weight["v"], token_bias["v"])
+            k_s = F.conv2d(x, weight["k"])  # positional terms: score_bias_w, value_bias_w
+            v_s = F.conv2d(x, weight["v"])
+            s_bias = F.conv2d(q, folded["score_bias_w"]).reshape(-1, groups, h, w)
+            s_s = (F.conv2d(spread(q) * k_s, self.head_sum, groups=groups) + s_bias) * scale
+            s_0 = F.conv2d(q * k_0, self.head_sum, groups=groups) * scale
+            top = torch.maximum(F.adaptive_max_pool2d(s_s, 1), s_0)  # softmax, stabilised
+            e_s = torch.exp(s_s - spread(top))
+            e_0 = torch.exp(s_0 - top)
+            denominator = F.adaptive_avg_pool2d(e_s, 1) * (h * w) + e_0
+            attention = e_s / spread(denominator)  # N, heads, H, W
+            a_s = F.conv2d(attention, self.head_expand, groups=groups)
+            a_0 = F.conv2d(e_0 / denominator, self.head_expand, groups=groups)
+            pooled = (F.adaptive_avg_pool2d(a_s * v_s, 1) * (h * w) + a_0 * v_0
+                      + F.conv2d(attention, folded["value_bias_w"], groups=groups))
+            return self.c_proj(torch.flatten(pooled, 1))
 
     class ModifiedResNet(nn.Module):
         def __init__(self):
@@ -321,11 +376,16 @@ def export_onnx(model, path, input_size, opset):
     import onnx  # noqa: PLC0415
 
     dummy = torch.zeros(1, 3, input_size, input_size)
+    pools = [m for m in model.modules() if hasattr(m, "folded_constants")]
     with torch.no_grad():
+        for pool in pools:
+            pool.frozen = {k: v.detach().clone() for k, v in pool.folded_constants().items()}
         torch.onnx.export(model, dummy, str(path), input_names=["input"],
                           output_names=["embedding"], opset_version=opset,
                           dynamic_axes={"input": {0: "batch"}, "embedding": {0: "batch"}},
                           do_constant_folding=True)
+    for pool in pools:
+        pool.frozen = None
     graph = onnx.load(str(path))
     removed = remove_identity_nodes(graph)
     onnx.checker.check_model(graph)

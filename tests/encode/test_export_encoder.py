@@ -94,6 +94,36 @@ class Checkpoints(unittest.TestCase):
                 export_encoder.load_from_checkpoint(export_encoder.ARCHITECTURES["r3m"][1](), path)
 
 
+class ClipAttentionPool(unittest.TestCase):
+    def test_the_4d_rewrite_equals_clips_attention_pooling(self):
+        model = export_encoder.randomize(export_encoder.clip_modified_resnet(), seed=1).eval()
+        pool = model.attnpool
+        x = torch.randn(3, 2048, 7, 7)
+
+        def clip_reference(x):  # CLIP model.py AttentionPool2d.forward
+            x = x.flatten(start_dim=2).permute(2, 0, 1)
+            x = torch.cat([x.mean(dim=0, keepdim=True), x], dim=0)
+            x = x + pool.positional_embedding[:, None, :]
+            out, _ = torch.nn.functional.multi_head_attention_forward(
+                query=x[:1], key=x, value=x, embed_dim_to_check=x.shape[-1],
+                num_heads=pool.num_heads, q_proj_weight=pool.q_proj.weight,
+                k_proj_weight=pool.k_proj.weight, v_proj_weight=pool.v_proj.weight,
+                in_proj_weight=None,
+                in_proj_bias=torch.cat([pool.q_proj.bias, pool.k_proj.bias, pool.v_proj.bias]),
+                bias_k=None, bias_v=None, add_zero_attn=False, dropout_p=0,
+                out_proj_weight=pool.c_proj.weight, out_proj_bias=pool.c_proj.bias,
+                use_separate_proj_weight=True, training=False, need_weights=False)
+            return out.squeeze(0)
+
+        with torch.no_grad():
+            ours, reference = pool(x), clip_reference(x)
+        self.assertLess(float((ours - reference).norm() / reference.norm()), 1e-5)
+        # Same parameter names as CLIP's visual.attnpool, so real weights load unchanged.
+        self.assertEqual(sorted(k for k in pool.state_dict()),
+                         sorted(["positional_embedding"] + [f"{p}_proj.{t}" for p in "kqvc"
+                                                            for t in ("weight", "bias")]))
+
+
 class Presets(unittest.TestCase):
     def test_torch_preprocessing_of_a_constant_image(self):
         preset = {"resize": "shorter_side_crop", "resize_size": 256, "input_size": 224,
