@@ -274,7 +274,10 @@ void Daemon::poll(int timeout_ms) {
 
 void Daemon::run(const std::function<bool()>& stop) {
   while (!stop()) poll(100);
-  spdlog::info("uvdd: stopping, finishing queued work");
+  spdlog::info("uvdd: stopping, finishing received work");
+  // What already reached this host was sent before the stop: take it in too.
+  while (bus_.handle(0) > 0) {
+  }
   shutdown();
 }
 

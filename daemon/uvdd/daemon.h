@@ -33,7 +33,8 @@ class Daemon {
   ~Daemon();
 
   /// Dispatches bus messages and publishes the heartbeat until `stop()` returns true; then
-  /// finishes every queued job, publishes a last heartbeat and returns.
+  /// takes in the messages already waiting, finishes every queued job, publishes a last
+  /// heartbeat and returns.
   void run(const std::function<bool()>& stop);
   /// Dispatches bus messages for up to `timeout_ms` and publishes the heartbeat when due
   /// (for tests that drive the daemon step by step).

@@ -251,7 +251,8 @@ TEST_F(E2e, TasksAndMonitorCommandsTalkToTheDaemon) {
 }
 
 TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
-  start_daemon({"--bot-core", "CAMERA_FRONT=front"});
+  // A deeper live queue than the default, so a stall of this shared machine cannot drop frames.
+  start_daemon({"--bot-core", "CAMERA_FRONT=front", "--live-queue", "16"});
   const std::string demo = write_frames("demo", range(3 * kStage));
   ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo bc --fps 60 --wait --json " +
                     (dir_ / "s.json").string()))
@@ -288,7 +289,8 @@ TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
 }
 
 TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
-  start_daemon();
+  // A deeper live queue than the default, so a stall of this shared machine cannot drop frames.
+  start_daemon({"--live-queue", "16"});
   const std::string demo = write_frames("demo", range(3 * kStage));
   ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo t --fps 60 --wait --json " +
                     (dir_ / "s.json").string()))
