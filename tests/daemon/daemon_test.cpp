@@ -231,6 +231,35 @@ TEST(Daemon, TaskOfAnotherEncoderIsRefused) {
   EXPECT_NE(e->text.find(h.encoder->fingerprint()), std::string::npos) << e->text;
 }
 
+TEST(Daemon, DemoQueueOverflowIsReportedNeverSilent) {
+  // One worker and room for one waiting demo frame; memq hands the daemon all frames at once.
+  Harness h("overflow", [](Config& c) {
+    c.demo_queue = 1;
+    c.workers = 1;
+  });
+  const int frames = 3 * kStage;
+  h.client->begin_demo("cam0", "flood");
+  for (int t = 0; t < frames; ++t)
+    h.client->send_frame("cam0", "flood", t, client::Role::kDemo, scene(t));
+  h.client->end_demo("cam0", "flood", frames);
+  const uvd::subgoals_t s = h.client->wait_final_subgoals("cam0", "flood");
+  int overflow_errors = 0;
+  for (const auto& e : h.errors) overflow_errors += e.code == "demo_overflow";
+  EXPECT_GT(s.num_dropped, 0);
+  EXPECT_EQ(overflow_errors, s.num_dropped);
+  EXPECT_EQ(s.num_missing, s.num_dropped);
+  EXPECT_EQ(s.num_frames + s.num_missing, frames);
+  // The last subgoal is the last frame that made it; missing ones are never passed off as seen.
+  int last_received = frames - 1;
+  while (std::count(s.missing_frames.begin(), s.missing_frames.end(), last_received) != 0)
+    --last_received;
+  EXPECT_EQ(s.subgoal_frames.back(), last_received);
+  for (const int f : s.subgoal_frames)
+    EXPECT_EQ(std::count(s.missing_frames.begin(), s.missing_frames.end(), f), 0);
+  EXPECT_TRUE(h.wait_error("demo_incomplete") != nullptr);
+  EXPECT_TRUE(s.stored);
+}
+
 TEST(Daemon, ShutdownFinishesQueuedWork) {
   Harness h("shutdown");
   std::vector<uvd::embedding_t> embeddings;
