@@ -275,8 +275,9 @@ void Daemon::poll(int timeout_ms) {
 void Daemon::run(const std::function<bool()>& stop) {
   while (!stop()) poll(100);
   spdlog::info("uvdd: stopping, finishing received work");
-  // What already reached this host was sent before the stop: take it in too.
-  while (bus_.handle(0) > 0) {
+  // What already reached this host was sent before the stop: take it in too (until the bus
+  // has been quiet for 50 ms).
+  while (bus_.handle(50) > 0) {
   }
   shutdown();
 }

@@ -51,6 +51,8 @@ class E2e : public ::testing::Test {
     if (!HasFailure()) fs::remove_all(dir_);
   }
 
+  // These tests check what uvdd answers, not how much load it takes (bench_streams does): a
+  // deep live queue keeps a stall of this shared machine from dropping a stale frame.
   void start_daemon(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {UVDD_BIN,
                                      "--lcm-url",
@@ -60,7 +62,9 @@ class E2e : public ::testing::Test {
                                      "--data-dir",
                                      (dir_ / "data").string(),
                                      "--log-level",
-                                     "info"};
+                                     "info",
+                                     "--live-queue",
+                                     "64"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     daemon_ = std::make_unique<Process>(argv, (dir_ / "uvdd.log").string());
     // Ready once it answers a task list request.
@@ -251,8 +255,7 @@ TEST_F(E2e, TasksAndMonitorCommandsTalkToTheDaemon) {
 }
 
 TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
-  // A deeper live queue than the default, so a stall of this shared machine cannot drop frames.
-  start_daemon({"--bot-core", "CAMERA_FRONT=front", "--live-queue", "16"});
+  start_daemon({"--bot-core", "CAMERA_FRONT=front"});
   const std::string demo = write_frames("demo", range(3 * kStage));
   ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo bc --fps 60 --wait --json " +
                     (dir_ / "s.json").string()))
@@ -289,8 +292,7 @@ TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
 }
 
 TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
-  // A deeper live queue than the default, so a stall of this shared machine cannot drop frames.
-  start_daemon({"--live-queue", "16"});
+  start_daemon();
   const std::string demo = write_frames("demo", range(3 * kStage));
   ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo t --fps 60 --wait --json " +
                     (dir_ / "s.json").string()))
@@ -360,6 +362,12 @@ TEST_F(E2e, SigtermFinishesQueuedWorkAndExitsZero) {
   client.on_embedding([&](const uvd::embedding_t& e) { embedded.push_back(e.frame_index); });
   client.begin_demo("cam0", "cut");
   for (int t = 0; t < 60; ++t) client.send_frame("cam0", "cut", t, client::Role::kDemo, scene(t));
+  // Stop once the daemon has taken in every frame (its heartbeat says so).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  for (bool all_in = false; !all_in && std::chrono::steady_clock::now() < deadline;) {
+    for (const auto& s : client.wait_status().streams)
+      all_in |= s.stream == "cam0" && s.received == 60;
+  }
   daemon_->signal(SIGTERM);
   EXPECT_EQ(daemon_->wait(), 0);
   while (client.handle(200) > 0) {
