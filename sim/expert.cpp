@@ -60,7 +60,7 @@ ScriptedExpert::ScriptedExpert(std::vector<Subtask> order, std::uint64_t seed, E
     : order_(std::move(order)), params_(params), rng_(seed) {
   if (order_.empty()) throw std::invalid_argument("expert: empty task order");
   if (params_.speed <= 0 || params_.speed > KitchenEnv::kMaxDisplacement) {
-    throw std::invalid_argument("expert.speed: must be in (0, 0.03] m per step");
+    throw std::invalid_argument("expert.speed: must be in (0, 0.045] m per step");
   }
   if (params_.pause_min < 0 || params_.pause_max < params_.pause_min) {
     throw std::invalid_argument("expert.pause_max: must be >= pause_min >= 0");
@@ -200,7 +200,8 @@ Action ScriptedExpert::act(const KitchenEnv& env) {
       return manipulate(env);
     case ExpertPhase::kRelease:
       if (phase_steps_ == 1) {
-        retreat_ = env.ee_position() + approach_offset(s) + 0.3 * jitter();
+        retreat_ =
+            env.ee_position() + approach_offset(s).normalized() * params_.retreat + 0.3 * jitter();
       }
       if (phase_steps_ > kReleaseSteps) {
         // A stalled part (not at its goal, not given up) is attempted again.
@@ -218,14 +219,14 @@ Action ScriptedExpert::act(const KitchenEnv& env) {
           next_subtask();
           return Action::hold(kOpen);
         }
-        enter(ExpertPhase::kRetreat);
+        enter(params_.retreat > 0 ? ExpertPhase::kRetreat : ExpertPhase::kPause);
+        pause_length_ =
+            std::uniform_int_distribution<int>(params_.pause_min, params_.pause_max)(rng_);
         return act(env);
       }
       return Action::hold(kOpen);
     case ExpertPhase::kRetreat:
       if ((env.ee_position() - retreat_).norm() < kArrive || phase_steps_ > 20) {
-        pause_length_ =
-            std::uniform_int_distribution<int>(params_.pause_min, params_.pause_max)(rng_);
         enter(ExpertPhase::kPause);
         return act(env);
       }

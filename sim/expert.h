@@ -13,12 +13,13 @@ namespace uvd::sim {
 
 /// Motion parameters of the expert (per-episode variation is drawn from its seed).
 struct ExpertParams {
-  double speed = 0.02;              ///< Nominal end-effector speed (m per control step).
+  double speed = 0.035;             ///< Nominal end-effector speed (m per control step).
   double speed_jitter = 0.2;        ///< Per-episode speed scale drawn from 1 +- this.
   double action_noise = 0.0015;     ///< Gaussian noise on every displacement (m, std).
   double waypoint_jitter = 0.01;    ///< Uniform jitter of approach and retreat points (m).
-  int pause_min = 3;                ///< Shortest pause after a subtask (control steps).
-  int pause_max = 7;                ///< Longest pause after a subtask (control steps).
+  double retreat = 0.0;             ///< Back-off from a released handle (m; 0 = none).
+  int pause_min = 0;                ///< Shortest pause after a subtask (control steps).
+  int pause_max = 2;                ///< Longest pause after a subtask (control steps).
   int max_retries = 3;              ///< Grasp attempts per subtask before giving up on it.
   int max_steps_per_subtask = 200;  ///< Gives up on a subtask after this many steps.
 };

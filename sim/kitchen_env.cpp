@@ -24,13 +24,13 @@ struct PartSpec {
 
 // Indexed by subtask_index. Kettle values are distances to the pad (m).
 constexpr std::array<PartSpec, kNumSubtasks> kParts = {{
-    {"microwave", "microwave_handle", "grasp_microwave", -1.0, -1.15},
+    {"microwave", "microwave_handle", "grasp_microwave", -1.0, -1.05},
     {"kettle", "kettle_handle", "grasp_kettle", 0.05, 0.0},
-    {"knob_bottom", "knob_bottom_handle", "grasp_knob_bottom", 1.1, 1.3},
-    {"knob_top", "knob_top_handle", "grasp_knob_top", 1.1, 1.3},
-    {"light_switch", "light_switch_handle", "grasp_light_switch", 0.8, 0.95},
-    {"slide_cabinet", "slide_cabinet_handle", "grasp_slide_cabinet", 0.2, 0.23},
-    {"hinge_cabinet", "hinge_cabinet_handle", "grasp_hinge_cabinet", 1.0, 1.15},
+    {"knob_bottom", "knob_bottom_handle", "grasp_knob_bottom", 1.1, 1.15},
+    {"knob_top", "knob_top_handle", "grasp_knob_top", 1.1, 1.15},
+    {"light_switch", "light_switch_handle", "grasp_light_switch", 0.8, 0.85},
+    {"slide_cabinet", "slide_cabinet_handle", "grasp_slide_cabinet", 0.2, 0.21},
+    {"hinge_cabinet", "hinge_cabinet_handle", "grasp_hinge_cabinet", 1.0, 1.05},
 }};
 
 // Bodies whose base position is jittered at reset.
@@ -43,7 +43,7 @@ const Eigen::Vector3d kWorkspaceHi(0.7, 0.52, 0.88);
 // Centre of the initial end-effector box.
 const Eigen::Vector3d kHome(0.0, -0.16, 0.45);
 // The integrated target never leads the end-effector by more than this (m).
-constexpr double kMaxLead = 0.06;
+constexpr double kMaxLead = 0.08;
 constexpr double kFingerTravel = 0.022;
 constexpr double kKettleRestHeight = 0.01;
 

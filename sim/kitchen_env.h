@@ -102,7 +102,7 @@ class KitchenEnv {
   bool gripper_closed() const;
 
   /// Largest end-effector displacement per control step (m).
-  static constexpr double kMaxDisplacement = 0.03;
+  static constexpr double kMaxDisplacement = 0.045;
   /// Distance from the grasp point to a handle within which closing the gripper grasps it (m).
   static constexpr double kGraspRadius = 0.035;
 

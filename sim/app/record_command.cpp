@@ -57,7 +57,9 @@ void run(const SimConfig& config) {
   const auto period = std::chrono::duration<double>(config.rate > 0 ? 1.0 / config.rate : 0.0);
   auto next = std::chrono::steady_clock::now();
   const Episode episode = run_expert_episode(env, renderer, spec, [&](int t, const cv::Mat& rgb) {
-    client.send_frame(config.stream, episode_id, t, client::Role::kDemo, rgb);
+    // PNG: lossless, so the daemon embeds exactly the frames the report decomposes offline.
+    client.send_frame(config.stream, episode_id, t, client::Role::kDemo, rgb,
+                      client::Encoding::kPng);
     client.handle(0);
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);
@@ -77,7 +79,10 @@ void run(const SimConfig& config) {
   if (!config.report.empty()) {
     const std::filesystem::path dir(config.report);
     write_episode(episode, (dir / "demo").string(), VideoFormat::kPng);
-    write_demo_report(episode, uvd, dir.string());
+    const DemoReportFiles files = write_demo_report(episode, uvd, dir.string());
+    std::cout << "record: offline decomposition of the same frames (pixel encoder, defaults) "
+              << (files.offline_matches ? "gives the same subgoals" : "DIFFERS from uvdd's")
+              << "\n";
     nlohmann::json json = {
         {"task_id", episode_id},     {"task_order", format_task_order(order)},
         {"seed", config.seed},       {"num_frames", episode.size()},
