@@ -22,7 +22,7 @@ fi
 rm -rf "$out"
 mkdir -p "$out/report" "$out/logs"
 url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
-start=$(date +%s.%N)
+start=$(date +%s%N)
 
 pids=()
 cleanup() {
@@ -50,11 +50,11 @@ echo "        from the policy process over LCM =="
 cleanup
 trap - EXIT
 pids=()
-elapsed=$(echo "$(date +%s.%N) - $start" | bc)
+elapsed_ms=$((($(date +%s%N) - start) / 1000000))
 echo
 echo "== summary =="
 grep -h "uvdd announced\|ground-truth completions" "$out/logs/record.log" | sed 's/^record: /  /'
 tail -n 1 "$out/logs/rollout.log" | sed 's/^rollout: /  rollout: /'
 echo "  policy: $(tail -n 1 "$out/logs/policy.log" | sed 's/^policy: //')"
-printf '  wall time of the system run: %.1f s\n' "$elapsed"
+printf '  wall time of the system run: %d.%01d s\n' $((elapsed_ms / 1000)) $((elapsed_ms % 1000 / 100))
 echo "report: $out/report/ (curves.png, subgoals.png, subgoals_vs_ground_truth.png, reward_trace.png, report.json, rollout.json, demo/)"
