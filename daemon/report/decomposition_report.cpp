@@ -106,7 +106,7 @@ cv::Mat render_subgoal_sheet(const DecompositionReport& r) {
     tile.caption = fmt::format("g{}  (budget {} frames)", k, budgets[k]);
     const std::string t = time_text(r, frame);
     tile.detail =
-        t.empty() ? fmt::format("frame {}", frame) : fmt::format("frame {}  -  {}", frame, t);
+        t.empty() ? fmt::format("frame {}", frame) : fmt::format("frame {}  ·  t = {}", frame, t);
     tile.accent = subgoal_colour(r.subgoals.size(), k);
     sheet.tiles.push_back(std::move(tile));
   }

@@ -32,6 +32,15 @@ add_test(NAME encode_export_parity
 set_tests_properties(encode_export_parity PROPERTIES
   FIXTURES_REQUIRED encode_media FIXTURES_SETUP encode_vip_model TIMEOUT 900)
 
+# The CLIP RN50 tower (LIV preset): its attention pooling is the export most at risk in 4.6.
+add_test(NAME encode_export_parity_liv
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/deploy/export_encoder.py
+                 --preset liv --random-weights --seed 4 --out ${UVD_ENCODE_TEST_DIR}/liv.onnx
+                 --parity-images ${UVD_ENCODE_TEST_DIR}/images --uvd $<TARGET_FILE:uvd>
+                 --max-rel-err 1e-4 --max-resize-diff 0.01)
+set_tests_properties(encode_export_parity_liv PROPERTIES FIXTURES_REQUIRED encode_media
+                                                         TIMEOUT 900)
+
 add_test(NAME encode_export_unit
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_export_encoder.py)
 set_tests_properties(encode_export_unit PROPERTIES TIMEOUT 300)

@@ -49,11 +49,12 @@ TEST(PixelEncoder, IgnoresBrightnessOffsetButSeesTheScene) {
 }
 
 TEST(PixelEncoder, DistanceToTheGoalShrinksAsTheStageProgresses) {
-  // Within one stage the scene approaches its end state monotonically.
+  // While the gripper slides the block (40 %..90 % of stage 0) the scene approaches the stage's
+  // end state monotonically.
   PixelEncoder encoder;
   const Embedding goal = encoder.encode_one(testing::scene_frame(19, 20, 320, 240));
   double previous = 1e9;
-  for (int t = 0; t < 20; t += 4) {
+  for (int t = 9; t <= 18; t += 3) {
     const double d = (encoder.encode_one(testing::scene_frame(t, 20, 320, 240)) - goal).norm();
     EXPECT_LT(d, previous) << t;
     previous = d;
