@@ -19,6 +19,11 @@ if [[ "$short" == --short ]]; then
   order=microwave,light_switch
   rate=0
 fi
+# Only ever clear a folder that an earlier demo run made.
+if [[ -d "$out" && -n "$(ls -A "$out")" && ! -f "$out/logs/uvdd.log" ]]; then
+  echo "demo_system.sh: $out exists and is not an earlier demo's output; choose another folder" >&2
+  exit 2
+fi
 rm -rf "$out"
 mkdir -p "$out/report" "$out/logs"
 url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
