@@ -58,13 +58,9 @@ void run(const SimConfig& config) {
 }  // namespace
 
 void add_generate_command(CLI::App& app) {
-  auto config = std::make_shared<SimConfig>(default_sim_config());
-  CLI::App* command = app.add_subcommand(
-      "generate", "Write scripted demonstrations: every order of --tasks x --seeds episodes");
-  add_sim_options(*command, *config, kOptions);
-  command->callback([command, config] {
-    if (!print_config_requested(*command, *config, kOptions)) run(*config);
-  });
+  add_sim_command(app, "generate",
+                  "Write scripted demonstrations: every order of --tasks x --seeds episodes",
+                  kOptions, run);
 }
 
 }  // namespace uvd::sim

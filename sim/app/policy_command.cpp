@@ -108,13 +108,9 @@ void run(const SimConfig& config) {
 }  // namespace
 
 void add_policy_command(CLI::App& app) {
-  auto config = std::make_shared<SimConfig>(default_sim_config());
-  CLI::App* command = app.add_subcommand(
-      "policy", "Policy process on the bus (the scripted expert stands in for a learned one)");
-  add_sim_options(*command, *config, kOptions);
-  command->callback([command, config] {
-    if (!print_config_requested(*command, *config, kOptions)) run(*config);
-  });
+  add_sim_command(app, "policy",
+                  "Policy process on the bus (the scripted expert stands in for a learned one)",
+                  kOptions, run);
 }
 
 }  // namespace uvd::sim

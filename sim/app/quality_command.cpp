@@ -99,13 +99,9 @@ void run(const SimConfig& config) {
 }  // namespace
 
 void add_quality_command(CLI::App& app) {
-  auto config = std::make_shared<SimConfig>(default_sim_config());
-  CLI::App* command = app.add_subcommand(
-      "quality", "Generate demos, decompose each offline, score recall of GT completions");
-  add_sim_options(*command, *config, kOptions);
-  command->callback([command, config] {
-    if (!print_config_requested(*command, *config, kOptions)) run(*config);
-  });
+  add_sim_command(app, "quality",
+                  "Generate demos, decompose each offline, score recall of GT completions",
+                  kOptions, run);
 }
 
 }  // namespace uvd::sim

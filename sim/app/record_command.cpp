@@ -97,13 +97,9 @@ void run(const SimConfig& config) {
 }  // namespace
 
 void add_record_command(CLI::App& app) {
-  auto config = std::make_shared<SimConfig>(default_sim_config());
-  CLI::App* command = app.add_subcommand(
-      "record", "Stream an expert demonstration to uvdd and print the subgoals it announces");
-  add_sim_options(*command, *config, kOptions);
-  command->callback([command, config] {
-    if (!print_config_requested(*command, *config, kOptions)) run(*config);
-  });
+  add_sim_command(app, "record",
+                  "Stream an expert demonstration to uvdd and print the subgoals it announces",
+                  kOptions, run);
 }
 
 }  // namespace uvd::sim

@@ -33,12 +33,7 @@ void run(const SimConfig& config) {
 }  // namespace
 
 void add_render_command(CLI::App& app) {
-  auto config = std::make_shared<SimConfig>(default_sim_config());
-  CLI::App* command = app.add_subcommand("render", "Render the seeded initial state to a PNG");
-  add_sim_options(*command, *config, kOptions);
-  command->callback([command, config] {
-    if (!print_config_requested(*command, *config, kOptions)) run(*config);
-  });
+  add_sim_command(app, "render", "Render the seeded initial state to a PNG", kOptions, run);
 }
 
 }  // namespace uvd::sim

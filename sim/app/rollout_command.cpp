@@ -241,13 +241,9 @@ void run(const SimConfig& config) {
 }  // namespace
 
 void add_rollout_command(CLI::App& app) {
-  auto config = std::make_shared<SimConfig>(default_sim_config());
-  CLI::App* command = app.add_subcommand(
-      "rollout", "Run the kitchen on the bus, stepping with actions from a policy process");
-  add_sim_options(*command, *config, kOptions);
-  command->callback([command, config] {
-    if (!print_config_requested(*command, *config, kOptions)) run(*config);
-  });
+  add_sim_command(app, "rollout",
+                  "Run the kitchen on the bus, stepping with actions from a policy process",
+                  kOptions, run);
 }
 
 }  // namespace uvd::sim

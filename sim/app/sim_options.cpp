@@ -1,6 +1,7 @@
 #include "sim/app/sim_options.h"
 
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -145,6 +146,16 @@ bool print_config_requested(const CLI::App& command, const SimConfig& config,
               << o.name << " = " << o.format_value(config) << "\n";
   }
   return true;
+}
+
+void add_sim_command(CLI::App& app, const std::string& name, const std::string& description,
+                     const std::vector<std::string>& options, void (*run)(const SimConfig&)) {
+  auto config = std::make_shared<SimConfig>(default_sim_config());
+  CLI::App* command = app.add_subcommand(name, description);
+  add_sim_options(*command, *config, options);
+  command->callback([command, config, options, run] {
+    if (!print_config_requested(*command, *config, options)) run(*config);
+  });
 }
 
 }  // namespace uvd::sim

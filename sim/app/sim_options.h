@@ -63,4 +63,9 @@ void add_sim_options(CLI::App& command, SimConfig& config, const std::vector<std
 bool print_config_requested(const CLI::App& command, const SimConfig& config,
                             const std::vector<std::string>& names);
 
+/// Declares subcommand `name` with the named options of the table; it runs `run` on the
+/// effective config unless --print-config was asked for.
+void add_sim_command(CLI::App& app, const std::string& name, const std::string& description,
+                     const std::vector<std::string>& options, void (*run)(const SimConfig&));
+
 }  // namespace uvd::sim
