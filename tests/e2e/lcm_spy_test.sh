@@ -9,7 +9,13 @@ src=$1 build=$2
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 work=$(mktemp -d)
 pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$work"; }
+groups=()  # process groups: xvfb-run leaves its Xvfb behind when only the script is killed
+cleanup() {
+  for g in "${groups[@]}"; do kill -- "-$g" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  rm -rf "$work"
+}
 trap cleanup EXIT
 jar=$build/share/java/uvd_lcm_types.jar
 
@@ -19,9 +25,9 @@ jar=$build/share/java/uvd_lcm_types.jar
 pids+=($!)
 
 mkdir -p "$work/fb"
-UVD_LCM_JAR=$jar xvfb-run -a -s "-screen 0 1280x900x24 -fbdir $work/fb" \
+UVD_LCM_JAR=$jar setsid xvfb-run -a -s "-screen 0 1280x900x24 -fbdir $work/fb" \
   "$src/deploy/lcm-spy.sh" "--lcm-url=$url" >"$work/spy.log" 2>&1 &
-pids+=($!)
+groups+=($!)
 
 javac -nowarn -cp "$jar:/usr/share/java/lcm.jar" -d "$work" "$src/tests/e2e/SpyDecodeCheck.java"
 java -cp "$work:$jar:/usr/share/java/lcm.jar" SpyDecodeCheck "$url" 14 >"$work/decoded.txt" &
