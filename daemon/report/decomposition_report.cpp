@@ -2,6 +2,8 @@
 
 #include "daemon/report/decomposition_report.h"
 
+#include "daemon/core/distance.h"
+
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -52,14 +54,14 @@ cv::Mat render_decomposition_curves(const DecompositionReport& r) {
     const cv::Scalar colour = palette(static_cast<int>(k));
     LineSeries raw;
     LineSeries smooth;
-    const Eigen::RowVectorXf goal = r.embeddings.row(c.goal);
+    // The raw distances, computed and normalised as the decomposition does.
+    const int dim = static_cast<int>(r.embeddings.cols());
+    const float* goal = r.embeddings.row(c.goal).data();
+    const double first = distance(r.embeddings.row(c.lo).data(), goal, dim);
+    const double scale = r.params.normalize && first > 0 ? first : 1.0;
     for (std::size_t i = 0; i < c.smoothed.size(); ++i) {
       const int t = c.lo + static_cast<int>(i);
-      double d = (r.embeddings.row(t) - goal).norm();
-      if (r.params.normalize) {
-        const double d0 = (r.embeddings.row(c.lo) - goal).norm();
-        d = d0 > 0 ? d / d0 : d;
-      }
+      const double d = distance(r.embeddings.row(t).data(), goal, dim) / scale;
       raw.x.push_back(t);
       raw.y.push_back(d);
       smooth.x.push_back(t);

@@ -2,6 +2,8 @@
 
 #include "daemon/uvdd/live_follower.h"
 
+#include "daemon/core/distance.h"
+
 #include "uvd/control_t.hpp"
 
 namespace uvd::uvdd {
@@ -54,7 +56,8 @@ uvd::goal_t LiveFollower::step(const std::string& episode,
     out.next_goal_index = nearest.subgoal;
     out.nearest_frame = spec_.task->record.frame_indices[nearest.frame];
     out.steps_on_goal = 0;
-    out.distance = (observation - spec_.subgoals.row(nearest.subgoal).transpose()).norm();
+    out.distance = distance(observation.data(), spec_.subgoals.row(nearest.subgoal).data(),
+                            static_cast<int>(observation.size()));
     out.switched = false;
     out.forced = false;
   } else {
