@@ -2,14 +2,13 @@
 
 #include "daemon/report/decomposition_report.h"
 
-#include "daemon/core/distance.h"
-
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "daemon/core/distance.h"
 #include "daemon/report/contact_sheet.h"
 #include "daemon/report/plot.h"
 

@@ -3,7 +3,6 @@
 #include "daemon/uvdd/live_follower.h"
 
 #include "daemon/core/distance.h"
-
 #include "uvd/control_t.hpp"
 
 namespace uvd::uvdd {
