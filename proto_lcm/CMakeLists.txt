@@ -58,3 +58,9 @@ if(JAVAC AND JAR AND EXISTS ${LCM_JAVA_JAR})
 else()
   message(WARNING "javac/jar or ${LCM_JAVA_JAR} missing: the lcm-spy jar is not built")
 endif()
+
+# uvd_proto: the rest of the wire contract in C++: channel names, the default LCM URL, the
+# error codes and the goal/reward mode names. Needs only the generated types.
+add_library(uvd_proto channels.h lcm_url.cpp error_code.cpp modes.cpp)
+target_include_directories(uvd_proto PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uvd_proto PUBLIC uvd_lcm_types)

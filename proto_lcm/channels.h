@@ -1,0 +1,38 @@
+#pragma once
+/// @file The channel names of one uvd deployment, all sharing one configurable prefix.
+
+#include <string>
+
+namespace uvd::proto {
+
+/// The channel prefix used by default.
+inline constexpr const char* kDefaultPrefix = "UVD_";
+
+/// Every channel of one deployment: uvdd's and the simulator's.
+struct Channels {
+  std::string frame;        ///< in: uvd.frame_t
+  std::string control;      ///< in: uvd.control_t
+  std::string embedding;    ///< out: uvd.embedding_t, one per decoded frame
+  std::string subgoals;     ///< out: uvd.subgoals_t, provisional and final
+  std::string goal;         ///< out: uvd.goal_t, one per live frame
+  std::string status;       ///< out: uvd.status_t, 1 Hz
+  std::string error;        ///< out: uvd.error_t, one per rejected input
+  std::string tasks;        ///< out: uvd.task_list_t, on start, change and LIST_TASKS
+  std::string observation;  ///< sim out: uvd.sim_observation_t, one per rollout control step
+  std::string action;       ///< sim in: uvd.sim_action_t, one per observation, from the policy
+
+  /// The channels for `prefix`.
+  explicit Channels(const std::string& prefix = kDefaultPrefix)
+      : frame(prefix + "FRAME"),
+        control(prefix + "CONTROL"),
+        embedding(prefix + "EMBEDDING"),
+        subgoals(prefix + "SUBGOALS"),
+        goal(prefix + "GOAL"),
+        status(prefix + "STATUS"),
+        error(prefix + "ERROR"),
+        tasks(prefix + "TASKS"),
+        observation(prefix + "SIM_OBS"),
+        action(prefix + "SIM_ACTION") {}
+};
+
+}  // namespace uvd::proto
