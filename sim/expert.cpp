@@ -32,7 +32,35 @@ Eigen::Vector3d approach_offset(Subtask s) {
   return is_kettle(s) ? Eigen::Vector3d(0, 0, 0.08) : Eigen::Vector3d(0, -0.07, 0);
 }
 
+bool is_moving(ExpertPhase phase) {
+  return phase == ExpertPhase::kApproach || phase == ExpertPhase::kReach ||
+         phase == ExpertPhase::kManipulate || phase == ExpertPhase::kRetreat;
+}
+
 }  // namespace
+
+ExpertTiming parse_expert_timing(const std::string& text, const std::string& option) {
+  if (text == "human") return ExpertTiming::kHuman;
+  if (text == "regular") return ExpertTiming::kRegular;
+  throw std::invalid_argument(option + ": '" + text + "' is not one of human, regular");
+}
+
+const char* expert_timing_name(ExpertTiming timing) {
+  return timing == ExpertTiming::kHuman ? "human" : "regular";
+}
+
+ExpertParams ExpertParams::with_timing(ExpertTiming timing) {
+  ExpertParams p;
+  if (timing == ExpertTiming::kHuman) {
+    p.movement_speed_jitter = 0.5;  // each movement at 0.5x-1.5x (capped by the robot)
+    p.pause_max = 20;               // after a subtask: 0-20 steps (0-1.3 s)
+    p.pause_before_max = 20;        // before a subtask: 0-20 steps
+    p.hesitation_rate = 0.04;       // about once every 25 moving steps ...
+    p.hesitation_min = 3;           // ... a stop of 3-15 steps
+    p.hesitation_max = 15;
+  }
+  return p;
+}
 
 const char* phase_name(ExpertPhase phase) {
   switch (phase) {
@@ -65,9 +93,37 @@ ScriptedExpert::ScriptedExpert(std::vector<Subtask> order, std::uint64_t seed, E
   if (params_.pause_min < 0 || params_.pause_max < params_.pause_min) {
     throw std::invalid_argument("expert.pause_max: must be >= pause_min >= 0");
   }
+  if (params_.movement_speed_jitter < 0 || params_.movement_speed_jitter >= 1) {
+    throw std::invalid_argument("expert.movement_speed_jitter: must be in [0, 1)");
+  }
+  if (params_.pause_before_max < 0) {
+    throw std::invalid_argument("expert.pause_before_max: must be >= 0");
+  }
+  if (params_.hesitation_rate < 0 || params_.hesitation_rate > 1) {
+    throw std::invalid_argument("expert.hesitation_rate: must be in [0, 1]");
+  }
+  if (params_.hesitation_min < 0 || params_.hesitation_max < params_.hesitation_min) {
+    throw std::invalid_argument("expert.hesitation_max: must be >= hesitation_min >= 0");
+  }
   const double scale = 1.0 + std::uniform_real_distribution<double>(-params_.speed_jitter,
                                                                     params_.speed_jitter)(rng_);
-  speed_ = std::min(params_.speed * scale, KitchenEnv::kMaxDisplacement);
+  episode_speed_ = std::min(params_.speed * scale, KitchenEnv::kMaxDisplacement);
+  speed_ = episode_speed_;
+}
+
+void ScriptedExpert::draw_movement_speed() {
+  if (params_.movement_speed_jitter <= 0) return;  // regular timing draws nothing
+  const double j = params_.movement_speed_jitter;
+  movement_scale_ = 1.0 + std::uniform_real_distribution<double>(-j, j)(rng_);
+  speed_ = std::min(episode_speed_ * movement_scale_, KitchenEnv::kMaxDisplacement);
+}
+
+bool ScriptedExpert::start_hesitation() {
+  if (params_.hesitation_rate <= 0) return false;  // regular timing draws nothing
+  if (std::uniform_real_distribution<double>(0, 1)(rng_) >= params_.hesitation_rate) return false;
+  still_steps_ =
+      std::uniform_int_distribution<int>(params_.hesitation_min, params_.hesitation_max)(rng_);
+  return still_steps_ > 0;
 }
 
 Eigen::Vector3d ScriptedExpert::jitter() {
@@ -78,6 +134,7 @@ Eigen::Vector3d ScriptedExpert::jitter() {
 void ScriptedExpert::enter(ExpertPhase phase) {
   phase_ = phase;
   phase_steps_ = 0;
+  if (is_moving(phase)) draw_movement_speed();
 }
 
 void ScriptedExpert::start_subtask(const KitchenEnv& env) {
@@ -132,6 +189,7 @@ Action ScriptedExpert::manipulate(const KitchenEnv& env) {
         return Action::hold(kOpen);
       }
       ++kettle_waypoint_;
+      draw_movement_speed();
     }
     return move_towards(env, aim, kClose);
   }
@@ -152,16 +210,30 @@ Action ScriptedExpert::manipulate(const KitchenEnv& env) {
     enter(ExpertPhase::kRelease);
     return Action::hold(kOpen);
   }
-  const double rate = slide ? kSlideRate : kAngularRate;
+  const double rate = (slide ? kSlideRate : kAngularRate) * movement_scale_;
   const double step = std::copysign(std::min(rate, std::abs(remaining)), remaining);
   return move_towards(env, env.handle_position_at(s, value + step), kClose);
 }
 
 Action ScriptedExpert::act(const KitchenEnv& env) {
+  const Action action = decide(env);
+  last_gripper_ = action.gripper;
+  return action;
+}
+
+Action ScriptedExpert::decide(const KitchenEnv& env) {
   if (phase_ == ExpertPhase::kDone) return Action::hold(kOpen);
   if (!started_) {
     start_subtask(env);
     started_ = true;
+    if (params_.pause_before_max > 0) {
+      still_steps_ = std::uniform_int_distribution<int>(0, params_.pause_before_max)(rng_);
+    }
+  }
+  // Standing still (a pause before the subtask or a hesitation) keeps the gripper as it is.
+  if (still_steps_ > 0 || (is_moving(phase_) && start_hesitation())) {
+    --still_steps_;
+    return Action::hold(last_gripper_);
   }
   const Subtask s = order_[current_];
   ++phase_steps_;
@@ -171,7 +243,7 @@ Action ScriptedExpert::act(const KitchenEnv& env) {
     case ExpertPhase::kApproach:
       if ((env.ee_position() - approach_).norm() < kArrive) {
         enter(ExpertPhase::kReach);
-        return act(env);
+        return decide(env);
       }
       return move_towards(env, approach_, kOpen);
     case ExpertPhase::kReach: {
@@ -222,19 +294,19 @@ Action ScriptedExpert::act(const KitchenEnv& env) {
         enter(params_.retreat > 0 ? ExpertPhase::kRetreat : ExpertPhase::kPause);
         pause_length_ =
             std::uniform_int_distribution<int>(params_.pause_min, params_.pause_max)(rng_);
-        return act(env);
+        return decide(env);
       }
       return Action::hold(kOpen);
     case ExpertPhase::kRetreat:
       if ((env.ee_position() - retreat_).norm() < kArrive || phase_steps_ > 20) {
         enter(ExpertPhase::kPause);
-        return act(env);
+        return decide(env);
       }
       return move_towards(env, retreat_, kOpen);
     case ExpertPhase::kPause:
       if (phase_steps_ > pause_length_) {
         next_subtask();
-        return act(env);
+        return decide(env);
       }
       return Action::hold(kOpen);
     case ExpertPhase::kDone:

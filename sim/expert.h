@@ -11,17 +11,37 @@
 
 namespace uvd::sim {
 
+/// How the expert's timing varies (drawn from its seed).
+enum class ExpertTiming {
+  kRegular,  ///< Nearly the same time on every subtask: one speed per episode, short pauses.
+  kHuman,    ///< Like a human demonstrator: a speed per movement, pauses, occasional hesitation.
+};
+
+/// Parses "human" or "regular"; throws std::invalid_argument naming `option`.
+ExpertTiming parse_expert_timing(const std::string& text, const std::string& option);
+/// "human" or "regular".
+const char* expert_timing_name(ExpertTiming timing);
+
 /// Motion parameters of the expert (per-episode variation is drawn from its seed).
+/// The defaults are the regular timing; human_timing() adds the human-like variation.
 struct ExpertParams {
-  double speed = 0.035;             ///< Nominal end-effector speed (m per control step).
-  double speed_jitter = 0.2;        ///< Per-episode speed scale drawn from 1 +- this.
-  double action_noise = 0.0015;     ///< Gaussian noise on every displacement (m, std).
-  double waypoint_jitter = 0.01;    ///< Uniform jitter of approach and retreat points (m).
-  double retreat = 0.0;             ///< Back-off from a released handle (m; 0 = none).
-  int pause_min = 0;                ///< Shortest pause after a subtask (control steps).
-  int pause_max = 2;                ///< Longest pause after a subtask (control steps).
-  int max_retries = 3;              ///< Grasp attempts per subtask before giving up on it.
-  int max_steps_per_subtask = 200;  ///< Gives up on a subtask after this many steps.
+  double speed = 0.035;                ///< Nominal end-effector speed (m per control step).
+  double speed_jitter = 0.2;           ///< Per-episode speed scale drawn from 1 +- this.
+  double action_noise = 0.0015;        ///< Gaussian noise on every displacement (m, std).
+  double waypoint_jitter = 0.01;       ///< Uniform jitter of approach and retreat points (m).
+  double retreat = 0.0;                ///< Back-off from a released handle (m; 0 = none).
+  int pause_min = 0;                   ///< Shortest pause after a subtask (control steps).
+  int pause_max = 2;                   ///< Longest pause after a subtask (control steps).
+  int max_retries = 3;                 ///< Grasp attempts per subtask before giving up on it.
+  int max_steps_per_subtask = 200;     ///< Gives up on a subtask after this many steps.
+  double movement_speed_jitter = 0.0;  ///< Each movement's speed scaled by 1 +- this.
+  int pause_before_max = 0;            ///< Longest still pause before starting a subtask.
+  double hesitation_rate = 0.0;        ///< Chance per moving step of stopping for a moment.
+  int hesitation_min = 0;              ///< Shortest hesitation (control steps).
+  int hesitation_max = 0;              ///< Longest hesitation (control steps).
+
+  /// Today's regular timing (the defaults) or the human-like one.
+  static ExpertParams with_timing(ExpertTiming timing);
 };
 
 /// What the expert is doing right now.
@@ -69,11 +89,18 @@ class ScriptedExpert {
   void give_up();
   void next_subtask();
   Eigen::Vector3d jitter();
+  void draw_movement_speed();
+  bool start_hesitation();
+  Action decide(const KitchenEnv& env);
 
   std::vector<Subtask> order_;
   ExpertParams params_;
   std::mt19937_64 rng_;
-  double speed_ = 0.02;
+  double episode_speed_ = 0.02;  // the episode's speed
+  double speed_ = 0.02;          // the current movement's speed
+  double movement_scale_ = 1.0;  // the current movement's factor (also on joint rates)
+  int still_steps_ = 0;          // remaining steps of a pause-before or a hesitation
+  double last_gripper_ = -1.0;
   int current_ = 0;
   ExpertPhase phase_ = ExpertPhase::kApproach;
   bool started_ = false;

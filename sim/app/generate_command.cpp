@@ -17,14 +17,16 @@
 namespace uvd::sim {
 namespace {
 
-const std::vector<std::string> kOptions = {"tasks", "seeds",  "seed",      "width", "height",
-                                           "out",   "format", "max-steps", "quiet"};
+const std::vector<std::string> kOptions = {"tasks", "seeds",  "seed",      "width",  "height",
+                                           "out",   "format", "max-steps", "timing", "quiet"};
 
 void run(const SimConfig& config) {
   if (config.out.empty()) throw std::invalid_argument("--out: required (dataset folder)");
   const VideoFormat format = parse_video_format(config.format, "--format");
   const auto orders = all_orders(parse_task_order(config.tasks));
   const int total = static_cast<int>(orders.size()) * config.seeds;
+  const ExpertParams expert =
+      ExpertParams::with_timing(parse_expert_timing(config.timing, "--timing"));
   KitchenEnv env;
   Renderer renderer(env.model(), config.width, config.height);
   cli::ProgressBar progress("generate", !config.quiet && cli::stderr_is_terminal());
@@ -35,6 +37,7 @@ void run(const SimConfig& config) {
     spec.order = orders[i % orders.size()];
     spec.seed = config.seed + static_cast<std::uint64_t>(i);
     spec.max_steps = config.max_steps;
+    spec.expert = expert;
     const Episode episode = run_expert_episode(env, renderer, spec);
     char name[32];
     std::snprintf(name, sizeof(name), "episode_%05d", i);

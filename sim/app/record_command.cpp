@@ -23,7 +23,7 @@ namespace {
 
 const std::vector<std::string> kOptions = {
     "order",  "seed",    "width",           "height", "max-steps", "lcm-url", "prefix",
-    "stream", "episode", "goal-timeout-ms", "rate",   "report",    "quiet"};
+    "stream", "episode", "goal-timeout-ms", "rate",   "report",    "timing",  "quiet"};
 
 std::string join(const std::vector<int>& values) {
   std::string out;
@@ -53,6 +53,7 @@ void run(const SimConfig& config) {
   spec.order = order;
   spec.seed = config.seed;
   spec.max_steps = config.max_steps;
+  spec.expert = ExpertParams::with_timing(parse_expert_timing(config.timing, "--timing"));
   client.begin_demo(config.stream, episode_id);
   const auto period = std::chrono::duration<double>(config.rate > 0 ? 1.0 / config.rate : 0.0);
   auto next = std::chrono::steady_clock::now();

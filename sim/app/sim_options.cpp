@@ -85,6 +85,8 @@ const std::vector<SimOption>& sim_option_table() {
       number("width", &C::width, 224, 16, 1024, "Camera image width (pixels)"),
       number("height", &C::height, 224, 16, 1024, "Camera image height (pixels)"),
       number("max-steps", &C::max_steps, 900, 10, 100000, "Control steps per episode at most"),
+      text("timing", &C::timing, "human", "human|regular",
+           "Expert timing: human (speed per movement, pauses, hesitation) or regular"),
       text("out", &C::out, "", "path", "Output folder (or .png file for render)"),
       text("format", &C::format, "png", "png|mp4", "Frames on disk: PNG files or one MP4"),
       text("encoder", &C::encoder, "pixel", "pixel|onnx:PATH", "Frozen visual encoder"),

@@ -20,6 +20,7 @@ struct SimConfig {
   int width = 0;              ///< Camera image width.
   int height = 0;             ///< Camera image height.
   int max_steps = 0;          ///< Hard cap on control steps per episode.
+  std::string timing;         ///< Expert timing: human | regular.
   std::string out;            ///< Output folder or file.
   std::string format;         ///< Video format on disk: png | mp4.
   std::string encoder;        ///< Encoder spec for `quality`: pixel | onnx:PATH.
