@@ -1,5 +1,6 @@
 #include "sim/quality.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "daemon/core/baselines.h"
@@ -10,11 +11,16 @@ SubgoalScore& SubgoalScore::operator+=(const SubgoalScore& other) {
   ground_truth += other.ground_truth;
   hits += other.hits;
   subgoals += other.subgoals;
+  precise += other.precise;
   return *this;
 }
 
 double SubgoalScore::recall() const {
   return ground_truth > 0 ? static_cast<double>(hits) / ground_truth : 0.0;
+}
+
+double SubgoalScore::precision() const {
+  return subgoals > 0 ? static_cast<double>(precise) / subgoals : 0.0;
 }
 
 double SubgoalScore::subgoals_per_subtask() const {
@@ -26,13 +32,13 @@ SubgoalScore score_subgoals(const std::vector<int>& subgoals, const std::vector<
   SubgoalScore score;
   score.ground_truth = static_cast<int>(ground_truth.size());
   score.subgoals = static_cast<int>(subgoals.size());
+  const auto near = [tolerance](int a, int b) { return std::abs(a - b) <= tolerance; };
   for (int g : ground_truth) {
-    for (int s : subgoals) {
-      if (std::abs(s - g) <= tolerance) {
-        ++score.hits;
-        break;
-      }
-    }
+    score.hits += std::any_of(subgoals.begin(), subgoals.end(), [&](int s) { return near(s, g); });
+  }
+  for (int s : subgoals) {
+    score.precise +=
+        std::any_of(ground_truth.begin(), ground_truth.end(), [&](int g) { return near(s, g); });
   }
   return score;
 }

@@ -15,17 +15,20 @@ struct SubgoalScore {
   int ground_truth = 0;  ///< Completion frames in the episode.
   int hits = 0;          ///< Completion frames with a subgoal within the tolerance.
   int subgoals = 0;      ///< Subgoals selected.
+  int precise = 0;       ///< Subgoals within the tolerance of some completion frame.
 
   /// Adds another episode's counts.
   SubgoalScore& operator+=(const SubgoalScore& other);
   /// hits / ground_truth (0 if no ground truth).
   double recall() const;
+  /// precise / subgoals (0 if no subgoals).
+  double precision() const;
   /// subgoals / ground_truth (0 if no ground truth).
   double subgoals_per_subtask() const;
 };
 
 /// Counts the completion frames of `ground_truth` that have a subgoal within +-`tolerance`
-/// frames.
+/// frames, and the subgoals that have a completion frame within +-`tolerance`.
 SubgoalScore score_subgoals(const std::vector<int>& subgoals, const std::vector<int>& ground_truth,
                             int tolerance);
 

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -143,6 +145,67 @@ TEST(ScriptedExpert, AllSevenInOneLongEpisode) {
   for (std::size_t k = 1; k < frames.size(); ++k) EXPECT_GT(frames[k], frames[k - 1]);
 }
 
+// Durations of the subtasks of an episode: completion frame minus the previous one.
+std::vector<double> subtask_durations(const Episode& episode) {
+  std::vector<double> durations;
+  int previous = 0;
+  for (int frame : episode.completion_frames()) {
+    durations.push_back(frame - previous);
+    previous = frame;
+  }
+  return durations;
+}
+
+// Coefficient of variation of each order position's duration across episodes, averaged.
+double duration_variation(const std::vector<Episode>& episodes) {
+  double total = 0;
+  const std::size_t positions = episodes.front().order.size();
+  for (std::size_t k = 0; k < positions; ++k) {
+    double sum = 0, sum2 = 0;
+    for (const Episode& e : episodes) {
+      const double d = subtask_durations(e).at(k);
+      sum += d;
+      sum2 += d * d;
+    }
+    const double n = static_cast<double>(episodes.size());
+    const double mean = sum / n;
+    total += std::sqrt(std::max(0.0, sum2 / n - mean * mean)) / mean;
+  }
+  return total / positions;
+}
+
+TEST(ScriptedExpert, HumanTimingVariesDurationsDeterministicallyAndStillSucceeds) {
+  EXPECT_EQ(parse_expert_timing("human", "--timing"), ExpertTiming::kHuman);
+  EXPECT_THROW(parse_expert_timing("fast", "--timing"), std::invalid_argument);
+  std::vector<Episode> regular, human;
+  const std::vector<Subtask> order = parse_task_order("light_switch,microwave");
+  for (std::uint64_t seed = 300; seed < 308; ++seed) {
+    EpisodeSpec spec;
+    spec.order = order;
+    spec.seed = seed;
+    spec.max_steps = 600;
+    regular.push_back(run_expert_episode(shared().env, shared().renderer, spec));
+    spec.expert = ExpertParams::with_timing(ExpertTiming::kHuman);
+    human.push_back(run_expert_episode(shared().env, shared().renderer, spec));
+    ASSERT_TRUE(regular.back().success()) << "regular, seed " << seed;
+    ASSERT_TRUE(human.back().success()) << "human, seed " << seed;
+  }
+  // Same seed, same human-timed demonstration.
+  EpisodeSpec again;
+  again.order = order;
+  again.seed = 300;
+  again.max_steps = 600;
+  again.expert = ExpertParams::with_timing(ExpertTiming::kHuman);
+  const Episode repeat = run_expert_episode(shared().env, shared().renderer, again);
+  ASSERT_EQ(repeat.size(), human.front().size());
+  EXPECT_TRUE((repeat.actions.array() == human.front().actions.array()).all());
+  // Human timing spreads the subtask durations well beyond the regular expert's.
+  const double cv_regular = duration_variation(regular), cv_human = duration_variation(human);
+  std::printf("duration variation (mean CV per order position): regular %.3f, human %.3f\n",
+              cv_regular, cv_human);
+  EXPECT_GT(cv_human, 1.5 * cv_regular);
+}
+
 TEST(KitchenScene, LampAndBurnerLightUpInTheFrame) {
   KitchenEnv& env = shared().env;
   env.reset(9);
@@ -216,9 +279,16 @@ TEST(Quality, ScoresCountHitsWithinTolerance) {
   EXPECT_EQ(s.ground_truth, 4);
   EXPECT_EQ(s.hits, 2);  // 12 (by 10) and 99; 45 and 58 are 7 and 6 away from 52
   EXPECT_EQ(s.subgoals, 4);
+  EXPECT_EQ(s.precise, 2);  // 10 and 99; 30 is 15 away from 45, 52 is 6 away from 58
+  EXPECT_DOUBLE_EQ(s.precision(), 0.5);
   EXPECT_DOUBLE_EQ(s.subgoals_per_subtask(), 1.0);
+  // Two subgoals near one completion: one hit, both precise.
+  const SubgoalScore crowded = score_subgoals({40, 44}, {42, 80}, 5);
+  EXPECT_EQ(crowded.hits, 1);
+  EXPECT_EQ(crowded.precise, 2);
   const SubgoalScore none = score_subgoals({}, {}, 5);
   EXPECT_DOUBLE_EQ(none.recall(), 0.0);
+  EXPECT_DOUBLE_EQ(none.precision(), 0.0);
 }
 
 TEST(Subtasks, OrdersParseAndPermute) {
