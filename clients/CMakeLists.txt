@@ -1,4 +1,4 @@
-foreach(part cli lib)
+foreach(part cli lib policy)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

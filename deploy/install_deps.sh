@@ -11,6 +11,9 @@ packages=(
   libopencv-dev ffmpeg libssl-dev fonts-dejavu-core
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
   libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
+  # the learned policy: libtorch's C++ frontend; its matrix products go through the system
+  # BLAS, so OpenBLAS (pthreads) instead of the several times slower reference BLAS
+  libtorch-dev libopenblas0-pthread
   # tests and tools: network namespaces, lcm-spy, headless X
   iproute2 util-linux default-jdk-headless libjchart2d-java xvfb
   # encoder export and parity tests (Python only here, never in the serving path)

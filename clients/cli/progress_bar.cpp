@@ -18,6 +18,12 @@ ProgressBar::ProgressBar(std::string label, bool enabled)
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
+ProgressBar::ProgressBar(std::string label, bool enabled, std::string unit, std::string rate_unit)
+    : ProgressBar(std::move(label), enabled) {
+  unit_ = std::move(unit);
+  rate_unit_ = std::move(rate_unit);
+}
+
 void ProgressBar::update(int done, std::optional<int> total) {
   done_ = done;
   total_ = total;
@@ -45,13 +51,15 @@ void ProgressBar::draw(bool final) {
     const double fraction = std::min(1.0, static_cast<double>(done_) / *total_);
     const int filled = static_cast<int>(fraction * kWidth);
     line += "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "] ";
-    line += fmt::format("{}/{} frames {:5.1f} fps", done_, *total_, rate);
+    line += fmt::format("{}/{} {} {:5.1f} {}", done_, *total_, unit_, rate, rate_unit_);
+    if (!detail_.empty()) line += "  " + detail_;
     if (rate > 0) {
       const int eta = static_cast<int>(std::max(0, *total_ - done_) / rate + 0.5);
       line += fmt::format("  ETA {}:{:02d}", eta / 60, eta % 60);
     }
   } else {
-    line += fmt::format("{} frames {:5.1f} fps  {:.1f} s", done_, rate, seconds);
+    line += fmt::format("{} {} {:5.1f} {}  {:.1f} s", done_, unit_, rate, rate_unit_, seconds);
+    if (!detail_.empty()) line += "  " + detail_;
   }
   line += "\033[K";
   if (final) line += "\n";

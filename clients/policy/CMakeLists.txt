@@ -1,0 +1,27 @@
+# uvd_policy: the learned goal-conditioned policy (libtorch C++ frontend), its training data
+# and goal labels, training, the model on disk and in-process rollouts in the kitchen.
+# uvd-policy: the command line (train, evaluate).
+# Only policy.cpp and trainer.cpp include torch; every other file sees the torch-free policy.h.
+find_package(Torch REQUIRED)
+find_package(fmt REQUIRED)
+
+add_library(uvd_policy
+  demo_dataset.cpp
+  goal_labels.cpp
+  training_set.cpp
+  policy.cpp
+  trainer.cpp
+  policy_model.cpp
+  rollout.cpp
+)
+target_include_directories(uvd_policy PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uvd_policy
+  PUBLIC uvd_core uvd_encode uvd_sim Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE uvd_io uvd_report ${TORCH_LIBRARIES})
+
+add_executable(uvd-policy
+  app/main.cpp
+  app/train_command.cpp
+  app/evaluate_command.cpp
+)
+target_link_libraries(uvd-policy PRIVATE uvd_policy uvd_cli_commands CLI11::CLI11 fmt::fmt)

@@ -1,0 +1,13 @@
+#pragma once
+/// @file The subcommands of `uvd-policy`.
+
+#include <CLI/CLI.hpp>
+
+namespace uvd::policy {
+
+/// `uvd-policy train`: goal-conditioned behaviour cloning on a `uvd-sim generate` dataset.
+void add_train_command(CLI::App& app);
+/// `uvd-policy evaluate`: in-process rollouts conditioned on a dataset's demonstrations.
+void add_evaluate_command(CLI::App& app);
+
+}  // namespace uvd::policy

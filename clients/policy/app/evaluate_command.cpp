@@ -1,0 +1,186 @@
+/// @file `uvd-policy evaluate`: in-process rollouts of a trained policy in the kitchen, each
+/// conditioned on one demonstration of a dataset (its subgoals, followed by goal relaying),
+/// from initial states no demonstration started from. Prints success and completion.
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "clients/cli/progress_bar.h"
+#include "clients/policy/app/commands.h"
+#include "clients/policy/demo_dataset.h"
+#include "clients/policy/goal_labels.h"
+#include "clients/policy/policy_model.h"
+#include "clients/policy/rollout.h"
+#include "daemon/encode/encoder.h"
+#include "sim/subtask.h"
+
+namespace uvd::policy {
+namespace {
+
+struct EvaluateConfig {
+  std::string model;
+  std::string data;
+  std::string goals;  // empty = the model's label method
+  std::string encoder = "pixel";
+  int rollouts = 2;
+  std::uint64_t seed = 1000000;
+  int max_steps = 600;
+  DecomposeParams decompose;
+  RelayParams relay;
+  int threads = 0;
+  std::string json;
+  bool quiet = false;
+};
+
+struct Tally {
+  int rollouts = 0;
+  int successes = 0;
+  int subtasks = 0;
+  int completed = 0;
+
+  void add(const RolloutResult& r) {
+    ++rollouts;
+    successes += r.success ? 1 : 0;
+    subtasks += static_cast<int>(r.completion.size());
+    completed += r.completed;
+  }
+  double success() const { return rollouts ? static_cast<double>(successes) / rollouts : 0.0; }
+  double completion() const { return subtasks ? static_cast<double>(completed) / subtasks : 0.0; }
+};
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(q * (values.size() - 1))];
+}
+
+void run(const EvaluateConfig& config) {
+  const int threads = set_torch_threads(config.threads);
+  auto encoder = encode::make_encoder(config.encoder);
+  PolicyModel model = load_policy_model(config.model, *encoder);
+  const LabelMethod goals =
+      parse_label_method(config.goals.empty() ? model.card.labels : config.goals, "--goals");
+  validate(config.decompose);
+  const bool bars = !config.quiet && cli::stderr_is_terminal();
+  cli::ProgressBar loading("embed", bars, "demos", "demos/s");
+  const std::vector<Demo> demos = load_dataset(
+      config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
+  loading.finish();
+
+  sim::KitchenEnv env;
+  sim::Renderer renderer(env.model(), demos.front().width, demos.front().height);
+  std::map<std::string, Tally> by_order;
+  Tally all;
+  std::vector<double> policy_ms, step_ms;
+  nlohmann::json runs = nlohmann::json::array();
+  cli::ProgressBar progress("evaluate", bars, "rollouts", "rollouts/s");
+  const int total = static_cast<int>(demos.size()) * config.rollouts;
+  std::uint64_t seed = config.seed;
+  for (const Demo& demo : demos) {
+    if (demo.width != demos.front().width || demo.height != demos.front().height) {
+      throw std::invalid_argument(demo.folder + ": image size differs from the first demo's");
+    }
+    const std::vector<int> subgoals = demo_subgoals(demo, goals, config.decompose, seed);
+    const RelayGoals relay_goal = relay_goals(demo.embeddings, subgoals);
+    for (int k = 0; k < config.rollouts; ++k, ++seed) {
+      RolloutSpec spec;
+      spec.order = sim::parse_task_order(demo.order_text());
+      spec.seed = seed;
+      spec.max_steps = config.max_steps;
+      spec.relay = config.relay;
+      const RolloutResult r =
+          rollout_policy(env, renderer, *encoder, model.policy, relay_goal, spec);
+      by_order[demo.order_text()].add(r);
+      all.add(r);
+      policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
+      step_ms.insert(step_ms.end(), r.step_ms.begin(), r.step_ms.end());
+      runs.push_back({{"demo", demo.folder},
+                      {"task_order", demo.order_text()},
+                      {"seed", seed},
+                      {"subgoals", subgoals},
+                      {"steps", r.steps},
+                      {"completed", r.completed},
+                      {"success", r.success},
+                      {"goal_switches", r.goal_switches}});
+      progress.update(all.rollouts, total);
+    }
+  }
+  progress.finish();
+
+  std::printf(
+      "evaluate: model %s (labels %s), goals %s, %d rollouts from new initial states, "
+      "max %d steps, %d threads\n",
+      config.model.c_str(), model.card.labels.c_str(), goals.name().c_str(), all.rollouts,
+      config.max_steps, threads);
+  std::printf("  %-48s %8s %8s %10s\n", "task order", "rollouts", "success", "completion");
+  for (const auto& [order, t] : by_order) {
+    std::printf("  %-48s %8d %8.3f %10.3f\n", order.c_str(), t.rollouts, t.success(),
+                t.completion());
+  }
+  std::printf("  %-48s %8d %8.3f %10.3f\n", "all", all.rollouts, all.success(), all.completion());
+  std::printf(
+      "  per action: policy forward p50 %.2f ms, p99 %.2f ms; embed + relay + policy p50 "
+      "%.2f ms, p99 %.2f ms\n",
+      percentile(policy_ms, 0.5), percentile(policy_ms, 0.99), percentile(step_ms, 0.5),
+      percentile(step_ms, 0.99));
+  if (!config.json.empty()) {
+    const nlohmann::json j = {{"model", config.model},
+                              {"labels", model.card.labels},
+                              {"goals", goals.name()},
+                              {"encoder", encoder->name()},
+                              {"success", all.success()},
+                              {"completion", all.completion()},
+                              {"rollouts", all.rollouts},
+                              {"policy_ms_p50", percentile(policy_ms, 0.5)},
+                              {"policy_ms_p99", percentile(policy_ms, 0.99)},
+                              {"step_ms_p50", percentile(step_ms, 0.5)},
+                              {"step_ms_p99", percentile(step_ms, 0.99)},
+                              {"runs", runs}};
+    std::ofstream out(config.json);
+    out << j.dump(2) << "\n";
+    if (!out) throw std::invalid_argument("--json: cannot write '" + config.json + "'");
+  }
+}
+
+}  // namespace
+
+void add_evaluate_command(CLI::App& app) {
+  auto config = std::make_shared<EvaluateConfig>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate",
+      "Roll the policy out in the kitchen (in-process), conditioned on each demo of a dataset");
+  cmd->add_option("--model", config->model, "Model folder written by `train`")->required();
+  cmd->add_option("--data", config->data, "Dataset of conditioning demos (with index.json)")
+      ->required();
+  cmd->add_option("--goals", config->goals,
+                  "Subgoals to relay: final|uvd|uniform:W|random|oracle (default: the model's "
+                  "label method)");
+  cmd->add_option("--encoder", config->encoder, "Frozen encoder (must match the model's)")
+      ->capture_default_str();
+  cmd->add_option("--rollouts", config->rollouts, "Rollouts per conditioning demo")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--seed", config->seed, "Initial state of the first rollout (then +1 each)")
+      ->capture_default_str();
+  cmd->add_option("--max-steps", config->max_steps, "Step limit per rollout")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--epsilon", config->relay.epsilon, "Goal relay: normalised distance threshold")
+      ->capture_default_str();
+  cmd->add_option("--delta", config->relay.delta, "Goal relay: budget tolerance (steps)")
+      ->capture_default_str();
+  cmd->add_option("--threads", config->threads, "Torch threads (0 = one per core)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
+  cmd->add_option("--json", config->json, "Also write the result as JSON here");
+  cmd->add_flag("--quiet", config->quiet, "No progress bars");
+  cmd->callback([config] { run(*config); });
+}
+
+}  // namespace uvd::policy

@@ -1,0 +1,25 @@
+/// @file Entry point of `uvd-policy`, the learned goal-conditioned policy.
+
+#include <iostream>
+#include <stdexcept>
+
+#include "clients/policy/app/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"uvd-policy: goal-conditioned behaviour cloning on frozen embeddings (libtorch)"};
+  app.require_subcommand(1);
+  uvd::policy::add_train_command(app);
+  uvd::policy::add_evaluate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "uvd-policy: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "uvd-policy: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,49 @@
+#pragma once
+/// @file Demonstrations written by `uvd-sim generate`, read back and embedded with the frozen
+/// encoder: the training data of the policy.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "daemon/core/embeddings.h"
+#include "daemon/encode/encoder.h"
+
+namespace uvd::policy {
+
+/// Row-major float matrix (one row per frame), like the dataset's .npy files.
+using FrameMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// One embedded demonstration.
+struct Demo {
+  std::string folder;              ///< Episode folder it was read from.
+  std::vector<std::string> order;  ///< Task order (subtask names).
+  std::uint64_t seed = 0;          ///< Episode seed (initial state).
+  Embeddings embeddings;           ///< T x D frame embeddings.
+  FrameMatrix actions;             ///< T x A, the action taken after frame t.
+  FrameMatrix proprio;             ///< T x P.
+  std::vector<int> completions;    ///< Ground-truth completion frames (evaluation only).
+  int width = 0;                   ///< Camera image width.
+  int height = 0;                  ///< Camera image height.
+
+  /// Number of frames T.
+  int size() const { return static_cast<int>(embeddings.rows()); }
+  /// Order as "a,b,c".
+  std::string order_text() const;
+};
+
+/// Reads one episode folder (meta.json, actions.npy, proprio.npy and frames/ or video.mp4) and
+/// embeds its frames. Throws std::invalid_argument naming the file and the reason.
+Demo load_demo(const std::string& folder, encode::Encoder& encoder);
+
+/// Called after each demo is loaded with (loaded, total).
+using LoadProgress = std::function<void(int done, int total)>;
+
+/// Every episode listed in DIR/index.json (written by `uvd-sim generate`), in index order.
+/// Throws std::invalid_argument if the index is missing or an episode is bad.
+std::vector<Demo> load_dataset(const std::string& dir, encode::Encoder& encoder,
+                               const LoadProgress& progress = {});
+
+}  // namespace uvd::policy

@@ -1,0 +1,74 @@
+#include "clients/policy/rollout.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include "daemon/core/decompose.h"
+
+namespace uvd::policy {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+RelayGoals relay_goals(const Embeddings& demo_embeddings, const std::vector<int>& subgoals) {
+  if (subgoals.empty()) throw std::invalid_argument("relay goals: no subgoals");
+  RelayGoals goals;
+  goals.subgoals.resize(static_cast<int>(subgoals.size()), demo_embeddings.cols());
+  for (std::size_t k = 0; k < subgoals.size(); ++k) {
+    if (subgoals[k] < 0 || subgoals[k] >= demo_embeddings.rows()) {
+      throw std::invalid_argument("relay goals: subgoal frame " + std::to_string(subgoals[k]) +
+                                  " is outside the demonstration's " +
+                                  std::to_string(demo_embeddings.rows()) + " frames");
+    }
+    goals.subgoals.row(static_cast<int>(k)) = demo_embeddings.row(subgoals[k]);
+  }
+  goals.budgets = budgets(subgoals);
+  return goals;
+}
+
+RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
+                             encode::Encoder& encoder, Policy& policy, const RelayGoals& goals,
+                             const RolloutSpec& spec) {
+  if (spec.order.empty()) throw std::invalid_argument("rollout: empty task order");
+  GoalRelay relay(goals.subgoals, goals.budgets, spec.relay);
+  env.reset(spec.seed);
+  RolloutResult result;
+  const auto all_done = [&] {
+    const auto done = env.completed();
+    return std::all_of(spec.order.begin(), spec.order.end(),
+                       [&](sim::Subtask s) { return done[sim::subtask_index(s)]; });
+  };
+  while (result.steps < spec.max_steps && !all_done()) {
+    const cv::Mat frame = renderer.render(env.model(), env.data());
+    const auto start = Clock::now();
+    const Embedding observation = encoder.encode_one(frame);
+    const RelayStep relayed = relay.observe(observation);
+    result.goal_switches += relayed.switched ? 1 : 0;
+    const int goal = std::min(relayed.next_goal_index, relay.num_goals() - 1);
+    const Eigen::VectorXf proprio = env.proprio();
+    const auto policy_start = Clock::now();
+    const Eigen::VectorXf action =
+        policy.act(observation, goals.subgoals.row(goal).transpose(), proprio);
+    result.policy_ms.push_back(ms_since(policy_start));
+    result.step_ms.push_back(ms_since(start));
+    env.step(sim::Action::from_array(action.data()));
+    ++result.steps;
+  }
+  for (sim::Subtask s : spec.order) {
+    const auto& c = env.completion_steps()[sim::subtask_index(s)];
+    result.completion.push_back(c);
+    result.completed += c ? 1 : 0;
+  }
+  result.success = result.completed == static_cast<int>(spec.order.size());
+  return result;
+}
+
+}  // namespace uvd::policy

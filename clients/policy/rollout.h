@@ -1,0 +1,54 @@
+#pragma once
+/// @file In-process evaluation building block: the learned policy drives the kitchen, following a
+/// demonstration's subgoals by goal relaying. The policy sees only the camera frame's embedding,
+/// the proprioception and the goal embedding; completion is read by the evaluator only.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "clients/policy/policy.h"
+#include "daemon/core/goal_relay.h"
+#include "daemon/encode/encoder.h"
+#include "sim/kitchen_env.h"
+#include "sim/renderer.h"
+
+namespace uvd::policy {
+
+/// The goals a rollout is conditioned on: a demonstration's subgoal embeddings and budgets.
+struct RelayGoals {
+  Embeddings subgoals;       ///< K x D.
+  std::vector<int> budgets;  ///< K entries (core::budgets of the subgoal frames).
+};
+
+/// The subgoal frames `subgoals` of a demonstration with embeddings `demo_embeddings`.
+/// Throws std::invalid_argument for an empty list or a frame out of range.
+RelayGoals relay_goals(const Embeddings& demo_embeddings, const std::vector<int>& subgoals);
+
+/// One rollout.
+struct RolloutSpec {
+  std::vector<sim::Subtask> order;  ///< Subtasks that must complete (evaluation only).
+  std::uint64_t seed = 0;           ///< Initial state of the kitchen.
+  int max_steps = 600;              ///< Step limit.
+  RelayParams relay;                ///< Goal relay settings (the daemon's defaults).
+};
+
+/// What happened.
+struct RolloutResult {
+  int steps = 0;                               ///< Control steps taken.
+  std::vector<std::optional<int>> completion;  ///< Per subtask of the order, step it held.
+  int completed = 0;                           ///< Subtasks of the order completed.
+  bool success = false;                        ///< All of them.
+  int goal_switches = 0;                       ///< Relay switches to the next subgoal.
+  std::vector<double> policy_ms;               ///< Policy forward pass time per action.
+  std::vector<double> step_ms;  ///< Embedding + relay + policy per action (no physics/render).
+};
+
+/// Resets `env` with the spec's seed and runs the policy until every subtask of the order is
+/// complete or the step limit is reached. Each step: render, embed with `encoder`, relay,
+/// policy(embedding, proprioception, current subgoal), env.step.
+RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
+                             encode::Encoder& encoder, Policy& policy, const RelayGoals& goals,
+                             const RolloutSpec& spec);
+
+}  // namespace uvd::policy

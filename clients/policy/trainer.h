@@ -1,0 +1,42 @@
+#pragma once
+/// @file Goal-conditioned behaviour cloning of a Policy on embedded, goal-labeled demonstrations
+/// (AdamW, cosine decay, gradient-norm clipping; paper Appendix A, Table "IL training").
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "clients/policy/policy.h"
+#include "clients/policy/training_set.h"
+
+namespace uvd::policy {
+
+/// Optimisation settings (defaults: the paper's, except the number of steps).
+struct TrainOptions {
+  int steps = 3000;             ///< Optimiser steps; the cosine decay reaches 0 at the end.
+  int batch_size = 512;         ///< Samples per step (drawn uniformly with replacement).
+  double learning_rate = 3e-4;  ///< Initial AdamW learning rate.
+  double weight_decay = 0.01;   ///< AdamW weight decay.
+  double max_grad_norm = 1.0;   ///< Gradient norm clipping.
+  std::uint64_t seed = 0;       ///< Batch sampling.
+};
+
+/// Throws std::invalid_argument naming the offending field.
+void validate(const TrainOptions& options);
+
+/// Called after each step with (step, loss); 1-based step.
+using StepCallback = std::function<void(int step, double loss)>;
+
+/// What training produced.
+struct TrainResult {
+  std::vector<double> losses;  ///< Mean squared error of the normalised actions, per step.
+  double seconds = 0;          ///< Wall time of the optimisation.
+};
+
+/// Sets the policy's normalisation (proprioception mean/std, action scale = largest |action|
+/// per entry) from `data`, then minimises the mean squared error of the normalised actions.
+/// Throws std::invalid_argument if `data` does not match the policy's dims.
+TrainResult train_policy(Policy& policy, const TrainingSet& data, const TrainOptions& options,
+                         const StepCallback& on_step = {});
+
+}  // namespace uvd::policy
