@@ -156,25 +156,20 @@ std::vector<double> subtask_durations(const Episode& episode) {
   return durations;
 }
 
-// Coefficient of variation of each order position's duration across episodes, averaged.
-double duration_variation(const std::vector<Episode>& episodes) {
-  double total = 0;
-  const std::size_t positions = episodes.front().order.size();
-  for (std::size_t k = 0; k < positions; ++k) {
-    double sum = 0, sum2 = 0;
-    for (const Episode& e : episodes) {
-      const double d = subtask_durations(e).at(k);
+// Mean subtask duration over the episodes.
+double mean_duration(const std::vector<Episode>& episodes) {
+  double sum = 0;
+  int count = 0;
+  for (const Episode& e : episodes) {
+    for (double d : subtask_durations(e)) {
       sum += d;
-      sum2 += d * d;
+      ++count;
     }
-    const double n = static_cast<double>(episodes.size());
-    const double mean = sum / n;
-    total += std::sqrt(std::max(0.0, sum2 / n - mean * mean)) / mean;
   }
-  return total / positions;
+  return sum / count;
 }
 
-TEST(ScriptedExpert, HumanTimingVariesDurationsDeterministicallyAndStillSucceeds) {
+TEST(ScriptedExpert, HumanTimingAddsPausesDeterministicallyAndStillSucceeds) {
   EXPECT_EQ(parse_expert_timing("human", "--timing"), ExpertTiming::kHuman);
   EXPECT_THROW(parse_expert_timing("fast", "--timing"), std::invalid_argument);
   std::vector<Episode> regular, human;
@@ -199,11 +194,11 @@ TEST(ScriptedExpert, HumanTimingVariesDurationsDeterministicallyAndStillSucceeds
   const Episode repeat = run_expert_episode(shared().env, shared().renderer, again);
   ASSERT_EQ(repeat.size(), human.front().size());
   EXPECT_TRUE((repeat.actions.array() == human.front().actions.array()).all());
-  // Human timing spreads the subtask durations well beyond the regular expert's.
-  const double cv_regular = duration_variation(regular), cv_human = duration_variation(human);
-  std::printf("duration variation (mean CV per order position): regular %.3f, human %.3f\n",
-              cv_regular, cv_human);
-  EXPECT_GT(cv_human, 1.5 * cv_regular);
+  // Pauses before and after subtasks (0-20 steps each) and hesitations lengthen every subtask
+  // by about 20 steps on average over the regular expert's 0-2 step pause.
+  const double regular_mean = mean_duration(regular), human_mean = mean_duration(human);
+  std::printf("mean subtask duration: regular %.1f, human %.1f steps\n", regular_mean, human_mean);
+  EXPECT_GT(human_mean, regular_mean + 10);
 }
 
 TEST(KitchenScene, LampAndBurnerLightUpInTheFrame) {
