@@ -15,7 +15,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"uvd client example: record a demo, then follow it live"};
   std::string video, frames, stream = "example", task = "example-demo";
-  std::string url = uvd::kDefaultLcmUrl, prefix = uvd::kDefaultPrefix;
+  std::string url = uvd::proto::kBuiltinLcmUrl, prefix = uvd::proto::kDefaultPrefix;
   app.add_option("--video", video, "demo video");
   app.add_option("--frames", frames, "folder of demo images");
   app.add_option("--stream", stream, "stream id")->capture_default_str();

@@ -21,7 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "clients/lib/channels.h"
+#include "proto_lcm/channels.h"
+#include "proto_lcm/lcm_url.h"
 #include "uvd/control_t.hpp"
 #include "uvd/embedding_t.hpp"
 #include "uvd/error_t.hpp"
@@ -69,8 +70,8 @@ enum class RewardMode : std::int8_t {
 
 /// Where to find the daemon.
 struct ClientOptions {
-  std::string lcm_url = kDefaultLcmUrl;  ///< LCM URL (keep ttl=0 on one host).
-  std::string prefix = kDefaultPrefix;   ///< uvdd's --prefix.
+  std::string lcm_url = proto::kBuiltinLcmUrl;  ///< LCM URL (keep ttl=0 on one host).
+  std::string prefix = proto::kDefaultPrefix;   ///< uvdd's --prefix.
 };
 
 /// uvdd rejected something this client sent (the error_t is attached), or a wait timed out.
@@ -88,7 +89,7 @@ class Client {
   /// Opens its own LCM connection. Throws std::runtime_error if LCM cannot start.
   explicit Client(const ClientOptions& options = {});
   /// Uses an existing bus (e.g. one "memq://" bus shared with an in-process daemon).
-  explicit Client(bus::Bus& bus, const std::string& prefix = kDefaultPrefix);
+  explicit Client(bus::Bus& bus, const std::string& prefix = proto::kDefaultPrefix);
   ~Client();
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;
@@ -155,7 +156,7 @@ class Client {
   uvd::status_t wait_status(std::chrono::milliseconds timeout = std::chrono::seconds(3));
 
   /// The channel names in use.
-  const Channels& channels() const { return channels_; }
+  const proto::Channels& channels() const { return channels_; }
 
  private:
   struct Inbox;
@@ -166,7 +167,7 @@ class Client {
 
   std::unique_ptr<bus::Bus> owned_bus_;
   bus::Bus& bus_;
-  Channels channels_;
+  proto::Channels channels_;
   std::unique_ptr<Inbox> inbox_;
   bool embedding_subscribed_ = false;
 };

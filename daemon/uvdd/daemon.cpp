@@ -68,12 +68,12 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
       bus_(bus),
       encoder_(encoder),
       tasks_(tasks),
-      outputs_(bus, Channels(config.prefix)),
+      outputs_(bus, proto::Channels(config.prefix)),
       services_(make_services(config_, encoder, tasks, outputs_, demos_)),
       queue_(config.live_queue, config.demo_queue),
       started_(std::chrono::steady_clock::now()),
       last_status_(started_) {
-  const Channels& ch = outputs_.channels();
+  const proto::Channels& ch = outputs_.channels();
   bus_.set_fault_handler(
       [this](const bus::Received& w, const std::string& what) { on_fault(w, what); });
   bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue);

@@ -8,7 +8,8 @@
 
 namespace uvd::uvdd {
 
-Outputs::Outputs(bus::Bus& bus, Channels channels) : bus_(bus), channels_(std::move(channels)) {}
+Outputs::Outputs(bus::Bus& bus, proto::Channels channels)
+    : bus_(bus), channels_(std::move(channels)) {}
 
 template <typename Message>
 void Outputs::send(const std::string& channel, const Message& message) {

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <string>
 
-#include "clients/lib/channels.h"
 #include "daemon/bus/bus.h"
+#include "proto_lcm/channels.h"
 #include "uvd/embedding_t.hpp"
 #include "uvd/goal_t.hpp"
 #include "uvd/status_t.hpp"
@@ -28,7 +28,7 @@ struct ErrorContext {
 class Outputs {
  public:
   /// Publishes on `bus` with the channel names of `channels`.
-  Outputs(bus::Bus& bus, Channels channels);
+  Outputs(bus::Bus& bus, proto::Channels channels);
 
   /// One rejected input: logs it and publishes an error_t.
   void error(const ErrorContext& where, const std::string& code, const std::string& text);
@@ -46,14 +46,14 @@ class Outputs {
   /// Error messages published so far.
   std::int64_t errors() const { return errors_.load(); }
   /// The channel names.
-  const Channels& channels() const { return channels_; }
+  const proto::Channels& channels() const { return channels_; }
 
  private:
   template <typename Message>
   void send(const std::string& channel, const Message& message);
 
   bus::Bus& bus_;
-  Channels channels_;
+  proto::Channels channels_;
   std::atomic<std::int64_t> errors_{0};
 };
 

@@ -12,11 +12,11 @@
 
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
+#include "proto_lcm/channels.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
 #include "sim/episode.h"
 #include "sim/kitchen_env.h"
-#include "sim/sim_channels.h"
 #include "uvd/sim_action_t.hpp"
 #include "uvd/sim_observation_t.hpp"
 
@@ -78,7 +78,7 @@ class ExpertPolicy {
  private:
   bus::Bus& bus_;
   const SimConfig& config_;
-  SimChannels channels_;
+  proto::Channels channels_;
   KitchenEnv env_;
   std::optional<ScriptedExpert> expert_;
   std::string episode_;
@@ -90,7 +90,7 @@ void run(const SimConfig& config) {
   auto bus = bus::make_lcm_bus(config.lcm_url);
   client::Client client(*bus, config.prefix);
   ExpertPolicy policy(*bus, config);
-  bus->subscribe(SimChannels(config.prefix).observation, &ExpertPolicy::on_observation, &policy,
+  bus->subscribe(proto::Channels(config.prefix).observation, &ExpertPolicy::on_observation, &policy,
                  100);
   client.on_goal([&policy](const uvd::goal_t& goal) { policy.on_goal(goal); });
   std::signal(SIGINT, on_signal);

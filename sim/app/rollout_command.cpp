@@ -16,12 +16,12 @@
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
 #include "daemon/bus/image_data.h"
+#include "proto_lcm/channels.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
 #include "sim/demo_report.h"
 #include "sim/kitchen_env.h"
 #include "sim/renderer.h"
-#include "sim/sim_channels.h"
 #include "uvd/sim_action_t.hpp"
 #include "uvd/sim_observation_t.hpp"
 
@@ -107,7 +107,7 @@ void run(const SimConfig& config) {
   });
   ActionInbox inbox;
   inbox.episode = episode;
-  const SimChannels channels(config.prefix);
+  const proto::Channels channels(config.prefix);
   bus->subscribe(channels.action, &ActionInbox::on_action, &inbox, 100);
 
   std::cout << "rollout: waiting for uvdd ...\n" << std::flush;
