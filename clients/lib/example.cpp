@@ -11,11 +11,12 @@
 
 #include "clients/lib/uvd_client.h"
 #include "daemon/encode/frame_source.h"
+#include "proto_lcm/lcm_url.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"uvd client example: record a demo, then follow it live"};
   std::string video, frames, stream = "example", task = "example-demo";
-  std::string url = uvd::proto::kBuiltinLcmUrl, prefix = uvd::proto::kDefaultPrefix;
+  std::string url = uvd::proto::default_lcm_url(), prefix = uvd::proto::kDefaultPrefix;
   app.add_option("--video", video, "demo video");
   app.add_option("--frames", frames, "folder of demo images");
   app.add_option("--stream", stream, "stream id")->capture_default_str();

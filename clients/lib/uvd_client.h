@@ -70,8 +70,8 @@ enum class RewardMode : std::int8_t {
 
 /// Where to find the daemon.
 struct ClientOptions {
-  std::string lcm_url = proto::kBuiltinLcmUrl;  ///< LCM URL (keep ttl=0 on one host).
-  std::string prefix = proto::kDefaultPrefix;   ///< uvdd's --prefix.
+  std::string lcm_url = proto::default_lcm_url();  ///< LCM URL (keep ttl=0 on one host).
+  std::string prefix = proto::kDefaultPrefix;      ///< uvdd's --prefix.
 };
 
 /// uvdd rejected something this client sent (the error_t is attached), or a wait timed out.

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "daemon/uvdd/ids.h"
+#include "proto_lcm/lcm_url.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -96,7 +97,7 @@ OptionSpec bot_core_list() {
 std::vector<OptionSpec> build_table() {
   using C = Config;
   return {
-      text("lcm-url", &C::lcm_url, "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304", {},
+      text("lcm-url", &C::lcm_url, proto::default_lcm_url(), {},
            "LCM provider URL (ttl=0 keeps traffic on this host)"),
       text("prefix", &C::prefix, "UVD_", {},
            "prefix of every channel name, so deployments can share a network"),

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "proto_lcm/lcm_url.h"
+
 namespace uvd::sim {
 namespace {
 
@@ -94,8 +96,8 @@ const std::vector<SimOption>& sim_option_table() {
              "Decomposition: minimal frames between subgoals"),
       number("gamma", &C::gamma, 0.08, 1e-6, 100.0, "Decomposition: RBF bandwidth (1/frame^2)"),
       text("json", &C::json, "", "path|-", "Also write the result as JSON ('-' = stdout)"),
-      text("lcm-url", &C::lcm_url, "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304",
-           "LCM URL", "LCM provider URL (keep ttl=0 on one host)"),
+      text("lcm-url", &C::lcm_url, proto::default_lcm_url(), "LCM URL",
+           "LCM provider URL (keep ttl=0 on one host)"),
       text("prefix", &C::prefix, "UVD_", "channel prefix", "uvdd's channel prefix"),
       text("stream", &C::stream, "sim0", "stream id", "Stream id of the camera towards uvdd"),
       text("episode", &C::episode, "", "id",

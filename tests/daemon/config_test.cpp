@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "proto_lcm/lcm_url.h"
+
 namespace uvd::uvdd {
 namespace {
 
@@ -26,7 +28,7 @@ ParseOutcome parse(std::vector<std::string> args, std::string* out = nullptr,
 
 TEST(Config, DefaultsComeFromTheTable) {
   const Config c = default_config();
-  EXPECT_EQ(c.lcm_url, "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304");
+  EXPECT_EQ(c.lcm_url, proto::default_lcm_url());
   EXPECT_EQ(c.prefix, "UVD_");
   EXPECT_EQ(c.min_interval, 18);
   EXPECT_DOUBLE_EQ(c.gamma, 0.08);

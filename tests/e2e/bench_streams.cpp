@@ -16,12 +16,13 @@
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
 #include "daemon/bus/image_data.h"
+#include "proto_lcm/lcm_url.h"
 #include "tests/e2e/process.h"
 #include "tests/encode/test_media.h"
 
 namespace {
 
-constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+constexpr const char* kUrl = uvd::proto::kBuiltinLcmUrl;
 constexpr int kFrames = 120;
 constexpr double kRate = 30.0;
 

@@ -19,6 +19,7 @@
 #include "daemon/core/reward.h"
 #include "daemon/io/npy.h"
 #include "daemon/uvdd/task_store.h"
+#include "proto_lcm/lcm_url.h"
 #include "tests/e2e/process.h"
 #include "tests/encode/test_media.h"
 
@@ -28,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+constexpr const char* kUrl = proto::kBuiltinLcmUrl;
 constexpr int kStage = 40;
 
 cv::Mat scene(int t) { return encode::testing::scene_frame(t, kStage, 160, 120); }
