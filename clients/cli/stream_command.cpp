@@ -16,6 +16,7 @@
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
 #include "daemon/bus/image_data.h"
+#include "proto_lcm/error_code.h"
 
 namespace uvd::cli {
 namespace {
@@ -37,8 +38,14 @@ struct StreamOptions {
 };
 
 // Error codes after which a live run cannot produce anything.
-const std::set<std::string> kLiveFatalCodes = {"unknown_task", "encoder_mismatch", "bad_field",
-                                               "bad_stream", "too_many_streams"};
+const std::set<proto::ErrorCode> kLiveFatalCodes = {
+    proto::ErrorCode::kUnknownTask, proto::ErrorCode::kEncoderMismatch, proto::ErrorCode::kBadField,
+    proto::ErrorCode::kBadStream, proto::ErrorCode::kTooManyStreams};
+
+bool ends_live_run(const uvd::error_t& e) {
+  const auto code = proto::error_code_from_wire(e.code);
+  return code && kLiveFatalCodes.count(*code) != 0;
+}
 
 class JsonOut {
  public:
@@ -132,10 +139,10 @@ void run(const StreamOptions& o) {
   client->on_error([&](const uvd::error_t& e) {
     if (e.stream != o.stream) return;
     if (!demo && e.episode == episode && e.frame_index >= 0) ++answered;
-    if (e.frame_index >= 0 && !(demo && e.code == "demo_gap"))
+    if (e.frame_index >= 0 && !(demo && e.code == proto::wire_name(proto::ErrorCode::kDemoGap)))
       std::cerr << "uvd: uvdd rejected frame " << e.frame_index << ": " << e.code << ": " << e.text
                 << "\n";
-    if (!demo && e.frame_index < 0 && kLiveFatalCodes.count(e.code) != 0) fatal = e;
+    if (!demo && e.frame_index < 0 && ends_live_run(e)) fatal = e;
   });
   if (!demo) {
     client->on_goal([&](const uvd::goal_t& g) {

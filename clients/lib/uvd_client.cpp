@@ -9,6 +9,7 @@
 
 #include "daemon/bus/bus.h"
 #include "daemon/bus/image_data.h"
+#include "proto_lcm/error_code.h"
 
 namespace uvd::client {
 namespace {
@@ -16,9 +17,16 @@ namespace {
 // How many unclaimed goals and errors the inbox keeps for the wait_* helpers.
 constexpr std::size_t kInboxLimit = 1024;
 // Daemon error codes that end a demo before its subgoals exist.
-const std::set<std::string> kDemoFatalCodes = {"bad_task_id", "task_exists",     "demo_active",
-                                               "no_demo",     "empty_demo",      "demo_abandoned",
-                                               "bad_stream",  "too_many_streams"};
+const std::set<proto::ErrorCode> kDemoFatalCodes = {
+    proto::ErrorCode::kBadTaskId,  proto::ErrorCode::kTaskExists,
+    proto::ErrorCode::kDemoActive, proto::ErrorCode::kNoDemo,
+    proto::ErrorCode::kEmptyDemo,  proto::ErrorCode::kDemoAbandoned,
+    proto::ErrorCode::kBadStream,  proto::ErrorCode::kTooManyStreams};
+
+bool ends_demo(const uvd::error_t& e) {
+  const auto code = proto::error_code_from_wire(e.code);
+  return code && kDemoFatalCodes.count(*code) != 0;
+}
 
 template <typename T>
 void push_bounded(std::deque<T>& queue, const T& item) {
@@ -272,8 +280,7 @@ uvd::subgoals_t Client::wait_final_subgoals(const std::string& stream, const std
       [&] {
         if (inbox_->finals.count(key) != 0) return true;
         failure = inbox_->take_error([&](const uvd::error_t& e) {
-          return e.stream == stream && e.episode == episode && e.frame_index < 0 &&
-                 kDemoFatalCodes.count(e.code) != 0;
+          return e.stream == stream && e.episode == episode && e.frame_index < 0 && ends_demo(e);
         });
         return failure.has_value();
       },

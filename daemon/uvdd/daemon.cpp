@@ -107,19 +107,19 @@ void Daemon::worker_loop() {
 }
 
 void Daemon::on_fault(const bus::Received& where, const std::string& what) {
-  outputs_.error({"", "", -1, where.channel}, "malformed_message", what);
+  outputs_.error({"", "", -1, where.channel}, ErrorCode::kMalformedMessage, what);
 }
 
 StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorContext& where) {
   if (auto problem = stream_id_problem(stream)) {
-    outputs_.error(where, "bad_stream", "stream: " + *problem);
+    outputs_.error(where, ErrorCode::kBadStream, "stream: " + *problem);
     return nullptr;
   }
   auto it = streams_.find(stream);
   if (it != streams_.end()) return it->second.get();
   if (static_cast<int>(streams_.size()) >= config_.max_streams) {
     outputs_.error(
-        where, "too_many_streams",
+        where, ErrorCode::kTooManyStreams,
         fmt::format("stream: '{}' would exceed max-streams = {}", stream, config_.max_streams));
     return nullptr;
   }
@@ -138,7 +138,7 @@ void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
   if (frame.role != uvd::frame_t::ROLE_DEMO && frame.role != uvd::frame_t::ROLE_LIVE &&
       frame.role != uvd::frame_t::ROLE_EMBED_ONLY) {
     processor->count_rejected();
-    outputs_.error(context, "bad_field",
+    outputs_.error(context, ErrorCode::kBadField,
                    fmt::format("role: unknown value {}; expected 1 (demo), 2 (live) or 3 "
                                "(embed-only)",
                                int{frame.role}));
@@ -146,7 +146,7 @@ void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
   }
   if (frame.frame_index < 0) {
     processor->count_rejected();
-    outputs_.error(context, "bad_field",
+    outputs_.error(context, ErrorCode::kBadField,
                    fmt::format("frame_index: {} is negative", frame.frame_index));
     return;
   }
@@ -167,7 +167,8 @@ void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& ima
     frame.image = bus::from_bot_core(image);
   } catch (const std::exception& e) {
     processor->count_rejected();
-    outputs_.error({stream, "", frame.frame_index, where.channel}, "decode_failed", e.what());
+    outputs_.error({stream, "", frame.frame_index, where.channel}, ErrorCode::kDecodeFailed,
+                   e.what());
     return;
   }
   enqueue_frame(*processor, std::move(frame), where);
@@ -186,14 +187,14 @@ void Daemon::enqueue_frame(StreamProcessor& processor, uvd::frame_t frame,
       break;
     case PushResult::kRejectedFull:
       processor.count_dropped_demo(episode, index);
-      outputs_.error({processor.stream(), episode, index, where.channel}, "demo_overflow",
+      outputs_.error({processor.stream(), episode, index, where.channel}, ErrorCode::kDemoOverflow,
                      fmt::format("frame dropped: the demo queue of stream '{}' is full ({} frames "
                                  "waiting); it is reported missing in the subgoal list",
                                  processor.stream(), config_.demo_queue));
       break;
     case PushResult::kRejectedStopping:
       processor.count_rejected();
-      outputs_.error({processor.stream(), episode, index, where.channel}, "shutting_down",
+      outputs_.error({processor.stream(), episode, index, where.channel}, ErrorCode::kShuttingDown,
                      "frame refused: uvdd is shutting down");
       if (demo) processor.count_dropped_demo(episode, index);
       break;
@@ -208,17 +209,17 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
       return;
     case uvd::control_t::COMMAND_DELETE_TASK: {
       if (auto problem = task_id_problem(control.task_id)) {
-        outputs_.error(context, "bad_task_id", "task_id: " + *problem);
+        outputs_.error(context, ErrorCode::kBadTaskId, "task_id: " + *problem);
         return;
       }
       try {
         if (!tasks_.remove(control.task_id)) {
-          outputs_.error(context, "unknown_task",
+          outputs_.error(context, ErrorCode::kUnknownTask,
                          fmt::format("task_id: no task '{}' in the library", control.task_id));
           return;
         }
       } catch (const StorageError& e) {
-        outputs_.error(context, "storage_failed", e.what());
+        outputs_.error(context, ErrorCode::kStorageFailed, e.what());
         return;
       }
       spdlog::info("task '{}' deleted", control.task_id);
@@ -231,14 +232,14 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
     case uvd::control_t::COMMAND_RESET:
       break;
     default:
-      outputs_.error(context, "bad_command",
+      outputs_.error(context, ErrorCode::kBadCommand,
                      fmt::format("command: unknown value {}", int{control.command}));
       return;
   }
   StreamProcessor* processor = processor_for(control.stream, context);
   if (processor == nullptr) return;
   if (queue_.push(processor->lane(), ControlJob{control, where.channel}) != PushResult::kQueued)
-    outputs_.error(context, "shutting_down", "command refused: uvdd is shutting down");
+    outputs_.error(context, ErrorCode::kShuttingDown, "command refused: uvdd is shutting down");
 }
 
 void Daemon::publish_tasks() {

@@ -20,18 +20,18 @@ void Outputs::send(const std::string& channel, const Message& message) {
   }
 }
 
-void Outputs::error(const ErrorContext& where, const std::string& code, const std::string& text) {
+void Outputs::error(const ErrorContext& where, ErrorCode code, const std::string& text) {
   uvd::error_t message{};
   message.utime = bus::now_utime();
   message.stream = where.stream;
   message.episode = where.episode;
   message.frame_index = where.frame_index;
   message.channel = where.channel;
-  message.code = code;
+  message.code = std::string(proto::wire_name(code));
   message.text = text;
   ++errors_;
   spdlog::warn("rejected: stream '{}' episode '{}' frame {}: {}: {}", where.stream, where.episode,
-               where.frame_index, code, text);
+               where.frame_index, message.code, text);
   send(channels_.error, message);
 }
 

@@ -7,6 +7,7 @@
 
 #include "daemon/bus/bus.h"
 #include "proto_lcm/channels.h"
+#include "proto_lcm/error_code.h"
 #include "uvd/embedding_t.hpp"
 #include "uvd/goal_t.hpp"
 #include "uvd/status_t.hpp"
@@ -14,6 +15,9 @@
 #include "uvd/task_list_t.hpp"
 
 namespace uvd::uvdd {
+
+/// The codes of error_t, as uvdd reports them.
+using ErrorCode = proto::ErrorCode;
 
 /// Where an error belongs.
 struct ErrorContext {
@@ -30,8 +34,8 @@ class Outputs {
   /// Publishes on `bus` with the channel names of `channels`.
   Outputs(bus::Bus& bus, proto::Channels channels);
 
-  /// One rejected input: logs it and publishes an error_t.
-  void error(const ErrorContext& where, const std::string& code, const std::string& text);
+  /// One rejected input: logs it and publishes an error_t whose code is wire_name(code).
+  void error(const ErrorContext& where, ErrorCode code, const std::string& text);
   /// An embedding.
   void embedding(const uvd::embedding_t& message);
   /// A provisional or final subgoal list.

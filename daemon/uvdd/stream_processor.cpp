@@ -43,8 +43,7 @@ StreamProcessor::StreamProcessor(std::string stream, Services& services)
   lane_.processor = this;
 }
 
-void StreamProcessor::error(const ErrorContext& where, const std::string& code,
-                            const std::string& text) {
+void StreamProcessor::error(const ErrorContext& where, ErrorCode code, const std::string& text) {
   services_.outputs.error(where, code, text);
 }
 
@@ -59,7 +58,7 @@ void StreamProcessor::run(Job& job) noexcept {
     // Every expected failure is reported where it happens; this is the last line of defence.
     ++rejected_;
     try {
-      error({stream_, "", -1, ""}, "internal_error", e.what());
+      error({stream_, "", -1, ""}, ErrorCode::kInternalError, e.what());
     } catch (...) {
     }
   } catch (...) {
@@ -91,7 +90,7 @@ void StreamProcessor::run_frame(FrameJob& job) {
       std::lock_guard<std::mutex> lock(state_mutex_);
       if (demo_ && demo_->episode() == frame.episode) demo_->mark_missing(frame.frame_index, false);
     }
-    error(where, "decode_failed", e.what());
+    error(where, ErrorCode::kDecodeFailed, e.what());
     return;
   }
   ++decoded_;
@@ -127,7 +126,7 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
   std::lock_guard<std::mutex> lock(state_mutex_);
   if (!demo_ || demo_->episode() != frame.episode) {
     ++rejected_;
-    error(where, "no_demo",
+    error(where, ErrorCode::kNoDemo,
           demo_ ? fmt::format("episode: '{}' is not the demo being recorded on this stream ('{}')",
                               frame.episode, demo_->episode())
                 : fmt::format("episode: no demo '{}' was begun on this stream (send BEGIN_DEMO "
@@ -141,10 +140,11 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
                      bus::thumbnail(rgb, services_.thumbnail_size));
   } catch (const std::invalid_argument& e) {
     ++rejected_;
-    error(where, "demo_out_of_order", e.what());
+    error(where, ErrorCode::kDemoOutOfOrder, e.what());
     return;
   }
-  if (gap) error(where, "demo_gap", gap_text(*gap) + " before this frame; recorded as missing");
+  if (gap)
+    error(where, ErrorCode::kDemoGap, gap_text(*gap) + " before this frame; recorded as missing");
   const std::int64_t now = steady_ns();
   if (services_.provisional_interval_s > 0 &&
       now - last_provisional_ns_ >=
@@ -168,7 +168,7 @@ void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedd
   std::lock_guard<std::mutex> lock(state_mutex_);
   if (!follower_) {
     ++rejected_;
-    error({stream_, frame.episode, frame.frame_index, job.channel}, "no_task",
+    error({stream_, frame.episode, frame.frame_index, job.channel}, ErrorCode::kNoTask,
           "stream: follows no task; send SET_TASK first (the embedding was still published)");
     return;
   }
@@ -201,7 +201,7 @@ void StreamProcessor::run_control(const ControlJob& job) {
       std::lock_guard<std::mutex> lock(state_mutex_);
       if (follower_) follower_->reset();
       if (demo_) {
-        error({stream_, demo_->episode(), -1, job.channel}, "demo_abandoned",
+        error({stream_, demo_->episode(), -1, job.channel}, ErrorCode::kDemoAbandoned,
               "RESET: the demo being recorded was discarded, not stored");
         services_.demos.release(demo_->episode());
         demo_.reset();
@@ -210,7 +210,7 @@ void StreamProcessor::run_control(const ControlJob& job) {
       break;
     }
     default:
-      error({stream_, job.control.episode, -1, job.channel}, "bad_command",
+      error({stream_, job.control.episode, -1, job.channel}, ErrorCode::kBadCommand,
             fmt::format("command: {} is not a per-stream command", int{job.control.command}));
   }
 }
@@ -219,28 +219,28 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
   const std::string& episode = job.control.episode;
   const ErrorContext where{stream_, episode, -1, job.channel};
   if (auto problem = task_id_problem(episode)) {
-    error(where, "bad_task_id", "episode: " + *problem + " (it becomes the task id)");
+    error(where, ErrorCode::kBadTaskId, "episode: " + *problem + " (it becomes the task id)");
     return;
   }
   if (services_.tasks.contains(episode)) {
     error(
-        where, "task_exists",
+        where, ErrorCode::kTaskExists,
         fmt::format("episode: task '{}' already exists; delete it first or use a new id", episode));
     return;
   }
   std::lock_guard<std::mutex> lock(state_mutex_);
   if (demo_ && demo_->episode() == episode) {
-    error(where, "demo_active",
+    error(where, ErrorCode::kDemoActive,
           fmt::format("episode: demo '{}' is already being recorded", episode));
     return;
   }
   if (!services_.demos.claim(episode)) {
-    error(where, "demo_active",
+    error(where, ErrorCode::kDemoActive,
           fmt::format("episode: demo '{}' is being recorded on another stream", episode));
     return;
   }
   if (demo_) {
-    error({stream_, demo_->episode(), -1, job.channel}, "demo_abandoned",
+    error({stream_, demo_->episode(), -1, job.channel}, ErrorCode::kDemoAbandoned,
           fmt::format("BEGIN_DEMO '{}': the unfinished demo was discarded, not stored", episode));
     services_.demos.release(demo_->episode());
   }
@@ -259,7 +259,7 @@ void StreamProcessor::end_demo(const ControlJob& job) {
   const ErrorContext where{stream_, episode, -1, job.channel};
   std::lock_guard<std::mutex> lock(state_mutex_);
   if (!demo_ || demo_->episode() != episode) {
-    error(where, "no_demo",
+    error(where, ErrorCode::kNoDemo,
           fmt::format("episode: no demo '{}' is being recorded on this stream", episode));
     return;
   }
@@ -267,13 +267,14 @@ void StreamProcessor::end_demo(const ControlJob& job) {
   demo_.reset();
   services_.demos.release(episode);
   if (auto gap = demo.close(job.control.num_frames))
-    error(where, "demo_gap", gap_text(*gap) + " at the end of the demo; recorded as missing");
+    error(where, ErrorCode::kDemoGap,
+          gap_text(*gap) + " at the end of the demo; recorded as missing");
 
   uvd::subgoals_t list{};
   try {
     list = demo.subgoals(true);
   } catch (const std::invalid_argument& e) {
-    error(where, "empty_demo", e.what());
+    error(where, ErrorCode::kEmptyDemo, e.what());
     return;
   }
   list.stream = stream_;
@@ -281,10 +282,11 @@ void StreamProcessor::end_demo(const ControlJob& job) {
     services_.tasks.put(demo.task(list, list.utime));
     list.stored = true;
   } catch (const std::exception& e) {
-    error(where, "storage_failed", fmt::format("task '{}' not stored: {}", episode, e.what()));
+    error(where, ErrorCode::kStorageFailed,
+          fmt::format("task '{}' not stored: {}", episode, e.what()));
   }
   if (list.num_missing > 0)
-    error(where, "demo_incomplete",
+    error(where, ErrorCode::kDemoIncomplete,
           fmt::format("{} frame(s) missing ({} dropped on a full queue); the subgoals use the "
                       "{} frames received",
                       list.num_missing, list.num_dropped, list.num_frames));
@@ -311,22 +313,25 @@ void StreamProcessor::set_task(const ControlJob& job) {
                          : c.reward_mode;
   if (spec.goal_mode < uvd::control_t::GOAL_MODE_BUDGETED ||
       spec.goal_mode > uvd::control_t::GOAL_MODE_NEAREST) {
-    error(where, "bad_field", fmt::format("goal_mode: unknown value {}", int{c.goal_mode}));
+    error(where, ErrorCode::kBadField,
+          fmt::format("goal_mode: unknown value {}", int{c.goal_mode}));
     return;
   }
   if (spec.reward_mode != uvd::control_t::REWARD_MODE_UVD &&
       spec.reward_mode != uvd::control_t::REWARD_MODE_FINAL_GOAL) {
-    error(where, "bad_field", fmt::format("reward_mode: unknown value {}", int{c.reward_mode}));
+    error(where, ErrorCode::kBadField,
+          fmt::format("reward_mode: unknown value {}", int{c.reward_mode}));
     return;
   }
   if (!c.task_id.empty()) {
     spec.task = services_.tasks.get(c.task_id);
     if (!spec.task) {
-      error(where, "unknown_task", fmt::format("task_id: no task '{}' in the library", c.task_id));
+      error(where, ErrorCode::kUnknownTask,
+            fmt::format("task_id: no task '{}' in the library", c.task_id));
       return;
     }
     if (spec.task->record.encoder != services_.encoder.fingerprint()) {
-      error(where, "encoder_mismatch",
+      error(where, ErrorCode::kEncoderMismatch,
             fmt::format("task_id: task '{}' was embedded by encoder {}, this daemon runs {} ({}); "
                         "embeddings of different encoders are not comparable",
                         c.task_id, spec.task->record.encoder, services_.encoder.fingerprint(),
@@ -340,12 +345,12 @@ void StreamProcessor::set_task(const ControlJob& job) {
       spec.goal_frames.push_back(spec.task->record.frame_indices[row]);
   } else {
     if (c.num_subgoal_images < 1) {
-      error(where, "bad_field",
+      error(where, ErrorCode::kBadField,
             "task_id/subgoal_images: give a stored task id or at least one subgoal image");
       return;
     }
     if (spec.goal_mode != uvd::control_t::GOAL_MODE_DISTANCE) {
-      error(where, "bad_field",
+      error(where, ErrorCode::kBadField,
             "goal_mode: inline subgoal images have no budgets and no demo frames; use "
             "GOAL_MODE_DISTANCE");
       return;
@@ -357,7 +362,7 @@ void StreamProcessor::set_task(const ControlJob& job) {
             services_.encoder.encode_one(bus::decode(c.subgoal_images[k], services_.limits))
                 .transpose();
       } catch (const std::exception& e) {
-        error(where, "decode_failed", fmt::format("subgoal_images[{}]: {}", k, e.what()));
+        error(where, ErrorCode::kDecodeFailed, fmt::format("subgoal_images[{}]: {}", k, e.what()));
         return;
       }
       spec.goal_frames.push_back(-1);

@@ -94,7 +94,7 @@ class StreamProcessor {
   void on_demo_frame(const FrameJob& job, const cv::Mat& rgb, const Embedding& embedding);
   void on_live_frame(const FrameJob& job, const Embedding& embedding);
   void publish_provisional(std::int64_t now_ns);
-  void error(const ErrorContext& where, const std::string& code, const std::string& text);
+  void error(const ErrorContext& where, ErrorCode code, const std::string& text);
 
   std::string stream_;
   Services& services_;
