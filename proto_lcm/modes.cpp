@@ -43,17 +43,17 @@ std::string joined(const std::vector<std::string>& names) {
 
 std::int8_t from_name(const std::vector<Entry>& entries, const std::string& name,
                       std::int8_t default_value, const std::string& what) {
-  if (name == "default") return default_value;
+  if (name == kDefaultModeName) return default_value;
   for (const auto& [n, value] : entries) {
     if (n == name) return value;
   }
-  throw std::invalid_argument(what + ": '" + name + "' is not default|" +
+  throw std::invalid_argument(what + ": '" + name + "' is not " + kDefaultModeName + "|" +
                               joined(names_of(entries)));
 }
 
 std::string to_name(const std::vector<Entry>& entries, std::int8_t value, std::int8_t default_value,
                     const std::string& what) {
-  if (value == default_value) return "default";
+  if (value == default_value) return kDefaultModeName;
   for (const auto& [name, v] : entries) {
     if (v == value) return name;
   }

@@ -7,6 +7,9 @@
 
 namespace uvd::proto {
 
+/// The name that selects the daemon's default mode (control_t's *_MODE_DEFAULT).
+inline constexpr const char* kDefaultModeName = "default";
+
 /// The names of the goal modes a stream can follow, in order: budgeted, distance, nearest.
 const std::vector<std::string>& goal_mode_names();
 /// The names of the rewards: uvd, final-goal.

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "clients/cli/bus_options.h"
 #include "clients/cli/commands.h"
@@ -17,6 +18,7 @@
 #include "daemon/bus/bus.h"
 #include "daemon/bus/image_data.h"
 #include "proto_lcm/error_code.h"
+#include "proto_lcm/modes.h"
 
 namespace uvd::cli {
 namespace {
@@ -30,8 +32,8 @@ struct StreamOptions {
   std::string episode = "live";
   double fps = 0;
   std::string encoding = "jpeg";
-  std::string goal_mode = "default";
-  std::string reward_mode = "default";
+  std::string goal_mode = proto::kDefaultModeName;
+  std::string reward_mode = proto::kDefaultModeName;
   bool wait = false;
   std::string json_path;
   BusOptions bus;
@@ -106,17 +108,11 @@ nlohmann::json subgoals_json(const uvd::subgoals_t& s, double fps, double stream
   return json;
 }
 
-client::GoalMode goal_mode_of(const std::string& name) {
-  if (name == "budgeted") return client::GoalMode::kBudgeted;
-  if (name == "distance") return client::GoalMode::kDistance;
-  if (name == "nearest") return client::GoalMode::kNearest;
-  return client::GoalMode::kDefault;
-}
-
-client::RewardMode reward_mode_of(const std::string& name) {
-  if (name == "uvd") return client::RewardMode::kUvd;
-  if (name == "final-goal") return client::RewardMode::kFinalGoal;
-  return client::RewardMode::kDefault;
+// The accepted names of a mode option: "default" (the daemon's choice) and every mode.
+std::vector<std::string> or_default(const std::vector<std::string>& names) {
+  std::vector<std::string> out{proto::kDefaultModeName};
+  out.insert(out.end(), names.begin(), names.end());
+  return out;
 }
 
 void run(const StreamOptions& o) {
@@ -150,7 +146,9 @@ void run(const StreamOptions& o) {
       ++answered;
       out.stream() << goal_json(g).dump() << "\n" << std::flush;
     });
-    client->follow_task(o.stream, o.live, goal_mode_of(o.goal_mode), reward_mode_of(o.reward_mode));
+    client->follow_task(
+        o.stream, o.live, static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
+        static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)));
   } else {
     client->begin_demo(o.stream, episode);
   }
@@ -226,10 +224,10 @@ void add_stream_command(CLI::App& app) {
       ->check(CLI::IsMember({"jpeg", "png", "raw"}));
   command->add_option("--goal-mode", o->goal_mode, "Live: goal mode")
       ->capture_default_str()
-      ->check(CLI::IsMember({"default", "budgeted", "distance", "nearest"}));
+      ->check(CLI::IsMember(or_default(proto::goal_mode_names())));
   command->add_option("--reward-mode", o->reward_mode, "Live: reward")
       ->capture_default_str()
-      ->check(CLI::IsMember({"default", "uvd", "final-goal"}));
+      ->check(CLI::IsMember(or_default(proto::reward_mode_names())));
   command->add_flag("--wait", o->wait, "Demo: wait for the final subgoals and print them as JSON");
   command->add_option("--json", o->json_path, "Where JSON goes ('-' or unset: stdout)");
   add_bus_options(command, o->bus);

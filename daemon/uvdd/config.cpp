@@ -12,6 +12,7 @@
 
 #include "daemon/uvdd/ids.h"
 #include "proto_lcm/lcm_url.h"
+#include "proto_lcm/modes.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -125,9 +126,9 @@ std::vector<OptionSpec> build_table() {
       number("window", &C::window, 0, 0, 1000000, "decomposition: look-back window W (0 = none)"),
       flag("normalize", &C::normalize, false,
            "decomposition: divide each distance curve by its segment-start value"),
-      text("goal-mode", &C::goal_mode, "budgeted", {"budgeted", "distance", "nearest"},
+      text("goal-mode", &C::goal_mode, "budgeted", proto::goal_mode_names(),
            "default goal mode of live streams"),
-      text("reward-mode", &C::reward_mode, "uvd", {"uvd", "final-goal"},
+      text("reward-mode", &C::reward_mode, "uvd", proto::reward_mode_names(),
            "default reward of live streams"),
       number("epsilon", &C::epsilon, 0.2, 1e-9, 10.0,
              "relay and reward: normalised distance under which a goal is reached"),

@@ -7,6 +7,7 @@
 
 #include "daemon/bus/image_data.h"
 #include "daemon/uvdd/ids.h"
+#include "proto_lcm/modes.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -15,19 +16,6 @@ namespace {
 constexpr int kFrameChannelQueue = 10000;
 constexpr int kControlChannelQueue = 1000;
 constexpr int kBotCoreChannelQueue = 100;
-
-std::int8_t goal_mode_of(const std::string& name) {
-  if (name == "budgeted") return uvd::control_t::GOAL_MODE_BUDGETED;
-  if (name == "distance") return uvd::control_t::GOAL_MODE_DISTANCE;
-  if (name == "nearest") return uvd::control_t::GOAL_MODE_NEAREST;
-  throw std::invalid_argument("goal-mode: '" + name + "' is not budgeted|distance|nearest");
-}
-
-std::int8_t reward_mode_of(const std::string& name) {
-  if (name == "uvd") return uvd::control_t::REWARD_MODE_UVD;
-  if (name == "final-goal") return uvd::control_t::REWARD_MODE_FINAL_GOAL;
-  throw std::invalid_argument("reward-mode: '" + name + "' is not uvd|final-goal");
-}
 
 Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tasks,
                        Outputs& outputs, ActiveDemos& demos) {
@@ -55,8 +43,8 @@ Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tas
                   decompose,
                   relay,
                   reward,
-                  goal_mode_of(c.goal_mode),
-                  reward_mode_of(c.reward_mode),
+                  proto::goal_mode_from_name(c.goal_mode),
+                  proto::reward_mode_from_name(c.reward_mode),
                   c.provisional_interval,
                   c.thumbnail_size};
 }
