@@ -64,3 +64,13 @@ endif()
 add_library(uvd_proto channels.h lcm_url.cpp error_code.cpp modes.cpp)
 target_include_directories(uvd_proto PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uvd_proto PUBLIC uvd_lcm_types)
+
+# uvd_image_codec: the wire-image codec, uvd.image_data_t / bot_core.image_t <-> OpenCV RGB
+# images (JPEG, PNG, raw with row stride), caps checked before any pixel is decoded. Needs only
+# the generated types and OpenCV core/imgproc/imgcodecs, so the client library stays light.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(fmt REQUIRED)
+add_library(uvd_image_codec image_decode.cpp image_codec.cpp)
+target_include_directories(uvd_image_codec PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uvd_image_codec
+  PUBLIC uvd_lcm_types opencv_core opencv_imgproc opencv_imgcodecs PRIVATE fmt::fmt)

@@ -32,14 +32,14 @@ bool has_frame_input(const FrameInputOptions& options) {
 }
 
 std::unique_ptr<encode::FrameSource> open_frame_input(const FrameInputOptions& options) {
-  encode::DecodeLimits limits;
+  proto::DecodeLimits limits;
   limits.max_pixels = options.max_pixels;
   try {
     if (!options.video.empty()) return encode::open_video(options.video, limits);
     std::optional<double> fps;
     if (options.fps > 0) fps = options.fps;
     return encode::open_frames_dir(options.frames, fps, limits);
-  } catch (const encode::DecodeError& e) {
+  } catch (const proto::DecodeError& e) {
     throw InputError(std::string(options.video.empty() ? "--frames: " : "--video: ") + e.what());
   }
 }
@@ -107,7 +107,7 @@ encode::EncodedFrames encode_input(const FrameInputOptions& input, encode::Frame
     encode::EncodedFrames encoded = encode::encode_source(source, encoder, options);
     bar.finish();
     return encoded;
-  } catch (const encode::DecodeError& e) {
+  } catch (const proto::DecodeError& e) {
     bar.finish();
     throw InputError(std::string(input.video.empty() ? "--frames: " : "--video: ") + e.what());
   }

@@ -14,10 +14,10 @@ namespace uvd::cli {
 
 /// Where frames come from: exactly one of video / frames.
 struct FrameInputOptions {
-  std::string video;   ///< --video FILE
-  std::string frames;  ///< --frames DIR
-  double fps = 0;      ///< --fps for --frames (0 = unknown)
-  std::int64_t max_pixels = encode::DecodeLimits{}.max_pixels;  ///< --max-pixels
+  std::string video;                                           ///< --video FILE
+  std::string frames;                                          ///< --frames DIR
+  double fps = 0;                                              ///< --fps for --frames (0 = unknown)
+  std::int64_t max_pixels = proto::DecodeLimits{}.max_pixels;  ///< --max-pixels
 };
 
 /// Registers --video, --frames, --fps and --max-pixels on `command`.

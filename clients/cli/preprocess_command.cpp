@@ -52,7 +52,7 @@ void run(const PreprocessOptions& options) {
       data.insert(data.end(), blob.ptr<float>(), blob.ptr<float>() + blob.total());
       ++frames;
     }
-  } catch (const encode::DecodeError& e) {
+  } catch (const proto::DecodeError& e) {
     throw InputError(std::string(options.input.video.empty() ? "--frames: " : "--video: ") +
                      e.what());
   }

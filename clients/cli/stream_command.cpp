@@ -16,8 +16,8 @@
 #include "clients/cli/subgoal_method.h"
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
-#include "daemon/bus/image_data.h"
 #include "proto_lcm/error_code.h"
+#include "proto_lcm/image_codec.h"
 #include "proto_lcm/modes.h"
 
 namespace uvd::cli {
@@ -123,7 +123,7 @@ void run(const StreamOptions& o) {
   input.frames = o.frames;
   auto source = open_frame_input(input);
   const double fps = o.fps > 0 ? o.fps : source->fps().value_or(30.0);
-  const auto encoding = static_cast<client::Encoding>(bus::encoding_from_name(o.encoding));
+  const auto encoding = static_cast<client::Encoding>(proto::encoding_from_name(o.encoding));
   const bool demo = !o.demo.empty();
   const std::string episode = demo ? o.demo : o.episode;
   auto client = connect(o.bus);
@@ -171,7 +171,7 @@ void run(const StreamOptions& o) {
       ++sent;
       client->handle(0);
     }
-  } catch (const encode::DecodeError& e) {
+  } catch (const proto::DecodeError& e) {
     throw InputError(std::string(o.video.empty() ? "--frames: " : "--video: ") + e.what());
   }
   const double stream_ms =

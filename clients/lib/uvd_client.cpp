@@ -8,8 +8,8 @@
 #include <tuple>
 
 #include "daemon/bus/bus.h"
-#include "daemon/bus/image_data.h"
 #include "proto_lcm/error_code.h"
+#include "proto_lcm/image_codec.h"
 
 namespace uvd::client {
 namespace {
@@ -149,7 +149,7 @@ std::int64_t Client::send_frame(const std::string& stream, const std::string& ep
   frame.episode = episode;
   frame.frame_index = frame_index;
   frame.role = static_cast<std::int8_t>(role);
-  frame.image = bus::encode(rgb, static_cast<std::int8_t>(encoding));
+  frame.image = proto::encode(rgb, static_cast<std::int8_t>(encoding));
   send_frame(frame);
   return frame.utime;
 }
@@ -181,7 +181,7 @@ void Client::follow_images(const std::string& stream, const std::vector<cv::Mat>
   c.goal_mode = uvd::control_t::GOAL_MODE_DISTANCE;
   c.reward_mode = static_cast<std::int8_t>(reward_mode);
   for (const cv::Mat& rgb : rgb_subgoals)
-    c.subgoal_images.push_back(bus::encode(rgb, uvd::image_data_t::ENCODING_PNG));
+    c.subgoal_images.push_back(proto::encode(rgb, uvd::image_data_t::ENCODING_PNG));
   send_control(std::move(c));
 }
 

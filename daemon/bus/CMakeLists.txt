@@ -2,7 +2,3 @@
 add_library(uvd_bus bus.cpp lcm_bus.cpp)
 target_include_directories(uvd_bus PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uvd_bus PUBLIC uvd_lcm_types PRIVATE spdlog::spdlog)
-
-# uvd_image_data: uvd.image_data_t / bot_core.image_t <-> OpenCV images.
-add_library(uvd_image_data image_data.cpp)
-target_link_libraries(uvd_image_data PUBLIC uvd_lcm_types uvd_encode PRIVATE fmt::fmt)

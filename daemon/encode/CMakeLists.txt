@@ -1,14 +1,15 @@
-# uvd_encode: image decoding, preprocessing presets and frozen visual encoders (OpenCV).
+# uvd_encode: image files and videos, preprocessing presets and frozen visual encoders (OpenCV);
+# the wire decoder itself is proto_lcm's uvd_image_codec.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)
 find_package(OpenSSL REQUIRED)
 find_package(fmt REQUIRED)
 
 add_library(uvd_encode
-  decode.cpp
   encoder.cpp
   encoder_factory.cpp
   frame_source.cpp
   hash.cpp
+  image_file.cpp
   onnx_encoder.cpp
   pipeline.cpp
   pixel_encoder.cpp
@@ -18,5 +19,5 @@ add_library(uvd_encode
 )
 target_include_directories(uvd_encode PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_encode
-  PUBLIC ${OpenCV_LIBS} Eigen3::Eigen
+  PUBLIC uvd_image_codec ${OpenCV_LIBS} Eigen3::Eigen
   PRIVATE OpenSSL::Crypto fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)

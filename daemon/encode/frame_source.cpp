@@ -11,21 +11,24 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "daemon/encode/image_file.h"
+
 namespace uvd::encode {
 namespace {
 
 class VideoSource : public FrameSource {
  public:
-  VideoSource(const std::string& path, const DecodeLimits& limits) : description_(path) {
+  VideoSource(const std::string& path, const proto::DecodeLimits& limits) : description_(path) {
     if (!std::filesystem::is_regular_file(path))
-      throw DecodeError(fmt::format("video {}: file not found", path));
+      throw proto::DecodeError(fmt::format("video {}: file not found", path));
     if (!capture_.open(path, cv::CAP_FFMPEG))
-      throw DecodeError(fmt::format("video {}: not a video the FFmpeg backend can read", path));
+      throw proto::DecodeError(
+          fmt::format("video {}: not a video the FFmpeg backend can read", path));
     const auto width = static_cast<std::int64_t>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
     const auto height = static_cast<std::int64_t>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
     if (width * height > limits.max_pixels)
-      throw DecodeError(fmt::format("video {}: {}x{} frames exceed the cap of {} pixels", path,
-                                    width, height, limits.max_pixels));
+      throw proto::DecodeError(fmt::format("video {}: {}x{} frames exceed the cap of {} pixels",
+                                           path, width, height, limits.max_pixels));
     const double fps = capture_.get(cv::CAP_PROP_FPS);
     if (std::isfinite(fps) && fps > 0) fps_ = fps;
     const double count = capture_.get(cv::CAP_PROP_FRAME_COUNT);
@@ -65,10 +68,11 @@ class VideoSource : public FrameSource {
 
 class FramesDirSource : public FrameSource {
  public:
-  FramesDirSource(const std::string& path, std::optional<double> fps, const DecodeLimits& limits)
+  FramesDirSource(const std::string& path, std::optional<double> fps,
+                  const proto::DecodeLimits& limits)
       : description_(path), fps_(fps), limits_(limits) {
     if (!std::filesystem::is_directory(path))
-      throw DecodeError(fmt::format("frames {}: not a directory", path));
+      throw proto::DecodeError(fmt::format("frames {}: not a directory", path));
     for (const auto& entry : std::filesystem::directory_iterator(path)) {
       if (!entry.is_regular_file()) continue;
       std::string ext = entry.path().extension().string();
@@ -76,7 +80,8 @@ class FramesDirSource : public FrameSource {
                      [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
       if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") files_.push_back(entry.path().string());
     }
-    if (files_.empty()) throw DecodeError(fmt::format("frames {}: no .png/.jpg/.jpeg files", path));
+    if (files_.empty())
+      throw proto::DecodeError(fmt::format("frames {}: no .png/.jpg/.jpeg files", path));
     std::sort(files_.begin(), files_.end(), natural_less);
   }
 
@@ -97,21 +102,22 @@ class FramesDirSource : public FrameSource {
  private:
   std::string description_;
   std::optional<double> fps_;
-  DecodeLimits limits_;
+  proto::DecodeLimits limits_;
   std::vector<std::string> files_;
   std::size_t index_ = 0;
 };
 
 }  // namespace
 
-std::unique_ptr<FrameSource> open_video(const std::string& path, const DecodeLimits& limits) {
+std::unique_ptr<FrameSource> open_video(const std::string& path,
+                                        const proto::DecodeLimits& limits) {
   return std::make_unique<VideoSource>(path, limits);
 }
 
 std::unique_ptr<FrameSource> open_frames_dir(const std::string& path, std::optional<double> fps,
-                                             const DecodeLimits& limits) {
+                                             const proto::DecodeLimits& limits) {
   if (fps && !(std::isfinite(*fps) && *fps > 0))
-    throw DecodeError(fmt::format("fps: must be positive, got {}", *fps));
+    throw proto::DecodeError(fmt::format("fps: must be positive, got {}", *fps));
   return std::make_unique<FramesDirSource>(path, fps, limits);
 }
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/encode/decode.h"
+#include "proto_lcm/image_decode.h"
 
 namespace uvd::encode {
 
@@ -22,7 +22,7 @@ struct Frame {
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
-  /// The next frame, or nullopt at the end. Throws DecodeError naming the frame on bad data.
+  /// The next frame, or nullopt at the end. Throws proto::DecodeError naming the frame on bad data.
   virtual std::optional<Frame> next() = 0;
   /// Frames per second when known.
   virtual std::optional<double> fps() const = 0;
@@ -32,16 +32,17 @@ class FrameSource {
   virtual const std::string& description() const = 0;
 };
 
-/// Opens a video with OpenCV's FFmpeg backend. Throws DecodeError if the file is missing, not
-/// a video OpenCV can read, or its frames exceed the pixel cap.
-std::unique_ptr<FrameSource> open_video(const std::string& path, const DecodeLimits& limits = {});
+/// Opens a video with OpenCV's FFmpeg backend. Throws proto::DecodeError if the file is missing,
+/// not a video OpenCV can read, or its frames exceed the pixel cap.
+std::unique_ptr<FrameSource> open_video(const std::string& path,
+                                        const proto::DecodeLimits& limits = {});
 
 /// Opens a folder of JPEG/PNG files (extensions .jpg .jpeg .png, any case), read in natural
 /// order (frame2.png before frame10.png); `fps` is attached to the frames if given. Throws
-/// DecodeError if the folder is missing or holds no image file.
+/// proto::DecodeError if the folder is missing or holds no image file.
 std::unique_ptr<FrameSource> open_frames_dir(const std::string& path,
                                              std::optional<double> fps = std::nullopt,
-                                             const DecodeLimits& limits = {});
+                                             const proto::DecodeLimits& limits = {});
 
 /// Natural order: digit runs compare by value, everything else byte-wise; ties by length.
 bool natural_less(const std::string& a, const std::string& b);

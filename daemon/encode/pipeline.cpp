@@ -144,7 +144,7 @@ EncodedFrames encode_source(FrameSource& source, Encoder& encoder, const Pipelin
   reader.join();
   if (consumer_error) std::rethrow_exception(consumer_error);
   if (auto error = queue.error()) std::rethrow_exception(error);
-  if (done == 0) throw DecodeError(fmt::format("{}: no frames", source.description()));
+  if (done == 0) throw proto::DecodeError(fmt::format("{}: no frames", source.description()));
 
   result.embeddings.resize(done, encoder.dim());
   Eigen::Index row = 0;

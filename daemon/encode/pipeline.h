@@ -32,8 +32,8 @@ struct PipelineOptions {
 
 /// Reads every frame of `source`, embeds it with `encoder`. A reader thread decodes and
 /// preprocesses batch k+1 while the calling thread runs inference on batch k. Errors from
-/// either side (DecodeError, std::invalid_argument) are rethrown here; an empty source throws
-/// DecodeError.
+/// either side (proto::DecodeError, std::invalid_argument) are rethrown here; an empty source
+/// throws proto::DecodeError.
 EncodedFrames encode_source(FrameSource& source, Encoder& encoder,
                             const PipelineOptions& options = {});
 

@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "daemon/bus/image_data.h"
 #include "daemon/uvdd/ids.h"
+#include "proto_lcm/image_codec.h"
 #include "proto_lcm/modes.h"
 
 namespace uvd::uvdd {
@@ -19,7 +19,7 @@ constexpr int kBotCoreChannelQueue = 100;
 
 Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tasks,
                        Outputs& outputs, ActiveDemos& demos) {
-  encode::DecodeLimits limits;
+  proto::DecodeLimits limits;
   limits.max_pixels = c.max_pixels;
   DecomposeParams decompose;
   decompose.min_interval = c.min_interval;
@@ -152,7 +152,7 @@ void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& ima
   frame.frame_index = processor->next_auto_index();
   frame.role = uvd::frame_t::ROLE_LIVE;
   try {
-    frame.image = bus::from_bot_core(image);
+    frame.image = proto::from_bot_core(image);
   } catch (const std::exception& e) {
     processor->count_rejected();
     outputs_.error({stream, "", frame.frame_index, where.channel}, ErrorCode::kDecodeFailed,

@@ -8,8 +8,8 @@
 #include <chrono>
 #include <exception>
 
-#include "daemon/bus/image_data.h"
 #include "daemon/uvdd/ids.h"
+#include "proto_lcm/image_codec.h"
 #include "uvd/control_t.hpp"
 
 namespace uvd::uvdd {
@@ -82,7 +82,7 @@ void StreamProcessor::run_frame(FrameJob& job) {
   cv::Mat rgb;
   Embedding embedding;
   try {
-    rgb = bus::decode(frame.image, services_.limits);
+    rgb = proto::decode(frame.image, services_.limits);
     embedding = services_.encoder.encode_one(rgb);
   } catch (const std::exception& e) {
     ++rejected_;
@@ -137,7 +137,7 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
   std::optional<FrameGap> gap;
   try {
     gap = demo_->add(frame.frame_index, embedding.data(),
-                     bus::thumbnail(rgb, services_.thumbnail_size));
+                     proto::thumbnail(rgb, services_.thumbnail_size));
   } catch (const std::invalid_argument& e) {
     ++rejected_;
     error(where, ErrorCode::kDemoOutOfOrder, e.what());
@@ -359,7 +359,7 @@ void StreamProcessor::set_task(const ControlJob& job) {
     for (int k = 0; k < c.num_subgoal_images; ++k) {
       try {
         spec.subgoals.row(k) =
-            services_.encoder.encode_one(bus::decode(c.subgoal_images[k], services_.limits))
+            services_.encoder.encode_one(proto::decode(c.subgoal_images[k], services_.limits))
                 .transpose();
       } catch (const std::exception& e) {
         error(where, ErrorCode::kDecodeFailed, fmt::format("subgoal_images[{}]: {}", k, e.what()));

@@ -14,7 +14,6 @@
 #include "daemon/core/decompose.h"
 #include "daemon/core/goal_relay.h"
 #include "daemon/core/reward.h"
-#include "daemon/encode/decode.h"
 #include "daemon/encode/encoder.h"
 #include "daemon/uvdd/demo_recorder.h"
 #include "daemon/uvdd/latency_stats.h"
@@ -22,6 +21,7 @@
 #include "daemon/uvdd/outputs.h"
 #include "daemon/uvdd/task_store.h"
 #include "daemon/uvdd/work_queue.h"
+#include "proto_lcm/image_decode.h"
 #include "uvd/stream_status_t.hpp"
 
 namespace uvd::uvdd {
@@ -42,7 +42,7 @@ class ActiveDemos {
 /// What every stream shares.
 struct Services {
   encode::Encoder& encoder;         ///< The frozen encoder.
-  encode::DecodeLimits limits;      ///< Decoder caps.
+  proto::DecodeLimits limits;       ///< Decoder caps.
   TaskStore& tasks;                 ///< The task library.
   Outputs& outputs;                 ///< Publishing.
   ActiveDemos& demos;               ///< Demo ids in progress.

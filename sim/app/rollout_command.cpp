@@ -15,8 +15,8 @@
 
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
-#include "daemon/bus/image_data.h"
 #include "proto_lcm/channels.h"
+#include "proto_lcm/image_codec.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
 #include "sim/demo_report.h"
@@ -69,7 +69,7 @@ uvd::sim_observation_t observation(const KitchenEnv& env, const SimConfig& confi
   obs.stream = config.stream;
   obs.episode = episode;
   obs.step = step;
-  obs.image = bus::encode(rgb, uvd::image_data_t::ENCODING_JPEG);
+  obs.image = proto::encode(rgb, uvd::image_data_t::ENCODING_JPEG);
   const Eigen::VectorXf proprio = env.proprio();
   obs.proprio.assign(proprio.data(), proprio.data() + proprio.size());
   obs.num_proprio = static_cast<int>(obs.proprio.size());

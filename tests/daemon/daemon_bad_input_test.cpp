@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "daemon/bus/image_data.h"
+#include "proto_lcm/image_codec.h"
 #include "tests/daemon/daemon_harness.h"
 #include "tests/encode/test_media.h"
 
@@ -44,7 +44,7 @@ TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
   ASSERT_TRUE(h.client->wait_final_subgoals("cam0", "task").stored);
   h.client->follow_task("good", "task");
 
-  const uvd::image_data_t jpeg = bus::encode(scene(5), uvd::image_data_t::ENCODING_JPEG);
+  const uvd::image_data_t jpeg = proto::encode(scene(5), uvd::image_data_t::ENCODING_JPEG);
   auto with = [&](auto change) {
     uvd::image_data_t image = jpeg;
     change(image);
@@ -71,7 +71,7 @@ TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
        }},
       {"decode_failed", "",
        [&](Harness& x) {
-         uvd::image_data_t raw = bus::encode(scene(1), uvd::image_data_t::ENCODING_RGB8);
+         uvd::image_data_t raw = proto::encode(scene(1), uvd::image_data_t::ENCODING_RGB8);
          raw.width = 1000;  // declared size does not match the bytes
          x.client->send_frame(live_frame("bad4", 0, raw));
        }},

@@ -6,10 +6,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "daemon/bus/image_data.h"
 #include "daemon/core/decompose.h"
 #include "daemon/core/goal_relay.h"
 #include "daemon/core/reward.h"
+#include "proto_lcm/image_codec.h"
 #include "tests/daemon/daemon_harness.h"
 #include "tests/encode/test_media.h"
 
@@ -26,7 +26,7 @@ Embeddings embed_scene(encode::Encoder& encoder, const std::vector<int>& ts) {
   std::vector<cv::Mat> images;
   for (int t : ts) {
     // What the daemon decodes: the PNG the client sends, decoded again.
-    images.push_back(bus::decode(bus::encode(scene(t), uvd::image_data_t::ENCODING_PNG)));
+    images.push_back(proto::decode(proto::encode(scene(t), uvd::image_data_t::ENCODING_PNG)));
   }
   return encoder.encode(images);
 }
@@ -65,7 +65,7 @@ TEST(Daemon, DemoSubgoalsEqualTheOfflineDecompositionAndTheTaskPersists) {
   EXPECT_TRUE(s.is_final);
   EXPECT_EQ(s.encoder, h.encoder->fingerprint());
   ASSERT_EQ(s.thumbnails.size(), expected.size());
-  const cv::Mat thumb = bus::decode(s.thumbnails[0]);
+  const cv::Mat thumb = proto::decode(s.thumbnails[0]);
   EXPECT_EQ(std::max(thumb.cols, thumb.rows), h.config.thumbnail_size);
   for (std::size_t k = 0; k < expected.size(); ++k)
     for (int j = 0; j < offline.cols(); ++j)
@@ -181,7 +181,7 @@ TEST(Daemon, BotCoreJpegStreamIsServedLikeNativeFrames) {
     if (g.stream == "botcam") bot_goals.push_back(g);
   });
   for (int t = 0; t < 3 * kStage; t += 5) {
-    const uvd::image_data_t jpeg = bus::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
+    const uvd::image_data_t jpeg = proto::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
     bot_core::image_t image{};
     image.utime = bus::now_utime();
     image.width = jpeg.width;

@@ -15,7 +15,7 @@
 
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
-#include "daemon/bus/image_data.h"
+#include "proto_lcm/image_codec.h"
 #include "proto_lcm/lcm_url.h"
 #include "tests/e2e/process.h"
 #include "tests/encode/test_media.h"
@@ -34,8 +34,8 @@ double seconds_per_run() {
 std::vector<uvd::image_data_t> jpeg_frames() {
   std::vector<uvd::image_data_t> frames;
   for (int t = 0; t < kFrames; ++t)
-    frames.push_back(uvd::bus::encode(uvd::encode::testing::scene_frame(t, kFrames / 3, 224, 224),
-                                      uvd::image_data_t::ENCODING_JPEG));
+    frames.push_back(uvd::proto::encode(uvd::encode::testing::scene_frame(t, kFrames / 3, 224, 224),
+                                        uvd::image_data_t::ENCODING_JPEG));
   return frames;
 }
 

@@ -14,11 +14,11 @@
 
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
-#include "daemon/bus/image_data.h"
 #include "daemon/core/goal_relay.h"
 #include "daemon/core/reward.h"
 #include "daemon/io/npy.h"
 #include "daemon/uvdd/task_store.h"
+#include "proto_lcm/image_codec.h"
 #include "proto_lcm/lcm_url.h"
 #include "tests/e2e/process.h"
 #include "tests/encode/test_media.h"
@@ -271,7 +271,7 @@ TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
   });
   const int frames = 3 * kStage;
   for (int t = 0; t < frames; ++t) {
-    const uvd::image_data_t jpeg = bus::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
+    const uvd::image_data_t jpeg = proto::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
     bot_core::image_t image{};
     image.utime = bus::now_utime();
     image.width = jpeg.width;
@@ -307,7 +307,7 @@ TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
   client.on_goal([&](const uvd::goal_t& g) { good_goals += g.stream == "good"; });
   client.follow_task("good", "t");
 
-  const uvd::image_data_t jpeg = bus::encode(scene(10), uvd::image_data_t::ENCODING_JPEG);
+  const uvd::image_data_t jpeg = proto::encode(scene(10), uvd::image_data_t::ENCODING_JPEG);
   const std::vector<std::pair<std::string, std::function<void(int)>>> bad = {
       {"decode_failed",
        [&](int i) {

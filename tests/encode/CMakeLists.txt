@@ -5,7 +5,7 @@ target_link_libraries(uvd_test_media PUBLIC uvd_encode)
 add_executable(make_test_media make_test_media.cpp)
 target_link_libraries(make_test_media PRIVATE uvd_test_media)
 
-foreach(name decode preset encoder frame_source)
+foreach(name image_file preset encoder frame_source)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE uvd_test_media GTest::gtest_main)
   target_compile_options(${name}_test PRIVATE -Werror)

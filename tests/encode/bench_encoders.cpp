@@ -25,9 +25,9 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/encode/decode.h"
 #include "daemon/encode/encoder.h"
 #include "daemon/encode/preset.h"
+#include "proto_lcm/image_decode.h"
 #include "tests/encode/test_media.h"
 
 namespace {
@@ -88,8 +88,8 @@ void bench_decode_jpeg(benchmark::State& state) {
   std::vector<std::uint8_t> bytes;
   cv::imencode(".jpg", bgr, bytes);
   for (auto _ : state)
-    benchmark::DoNotOptimize(uvd::encode::decode_image(uvd::encode::PixelFormat::kJpeg, 0, 0, 0,
-                                                       bytes.data(), bytes.size()));
+    benchmark::DoNotOptimize(uvd::proto::decode_image(uvd::proto::PixelFormat::kJpeg, 0, 0, 0,
+                                                      bytes.data(), bytes.size()));
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }

@@ -29,7 +29,7 @@ fs::path temp(const std::string& name) {
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const DecodeError& e) {
+  } catch (const proto::DecodeError& e) {
     return e.what();
   }
   return "";
@@ -117,10 +117,10 @@ TEST(Video, MissingCorruptAndHugeVideosAreErrors) {
     int n = 0;
     while (source->next()) ++n;
     EXPECT_LT(n, 30);
-  } catch (const DecodeError& e) {
+  } catch (const proto::DecodeError& e) {
     EXPECT_NE(std::string(e.what()).find("half.avi"), std::string::npos);
   }
-  DecodeLimits small;
+  proto::DecodeLimits small;
   small.max_pixels = 1000;
   EXPECT_NE(error_of([&] { open_video(full.string(), small); }).find("exceed the cap"),
             std::string::npos);

@@ -5,6 +5,12 @@ target_link_libraries(lcm_types_test PRIVATE uvd_lcm_types GTest::gtest_main)
 target_compile_options(lcm_types_test PRIVATE -Werror -Wno-maybe-uninitialized)
 gtest_discover_tests(lcm_types_test DISCOVERY_TIMEOUT 30)
 
+# The wire-image codec, on real JPEG/PNG bytes written by OpenCV (test media from tests/encode).
+add_executable(image_decode_test image_decode_test.cpp)
+target_link_libraries(image_decode_test PRIVATE uvd_image_codec uvd_test_media GTest::gtest_main)
+target_compile_options(image_decode_test PRIVATE -Werror)
+gtest_discover_tests(image_decode_test DISCOVERY_TIMEOUT 30)
+
 if(UVD_LCM_JAR)
   # The jar holds every type, and Java computes the same bot_core.image_t fingerprint.
   add_test(NAME lcm_jar_has_every_type

@@ -1,17 +1,15 @@
 /// @file Image decoding with OpenCV, with header checks before any pixel is decoded.
 
-#include "daemon/encode/decode.h"
+#include "proto_lcm/image_decode.h"
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <iterator>
+#include <algorithm>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
-#include <vector>
 
-namespace uvd::encode {
+namespace uvd::proto {
 namespace {
 
 struct Size2 {
@@ -199,30 +197,10 @@ cv::Mat decode_image(std::string_view format, int width, int height, int stride,
   return decode_image(parse_pixel_format(format), width, height, stride, data, size, limits);
 }
 
-cv::Mat read_image_file(const std::string& path, const DecodeLimits& limits) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DecodeError(fmt::format("{}: cannot open file", path));
-  in.seekg(0, std::ios::end);
-  const auto length = static_cast<std::size_t>(in.tellg());
-  if (length > limits.max_bytes)
-    throw DecodeError(
-        fmt::format("{}: {} bytes exceeds the cap of {} bytes", path, length, limits.max_bytes));
-  in.seekg(0);
-  std::vector<std::uint8_t> bytes(length);
-  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(length));
-  if (!in) throw DecodeError(fmt::format("{}: read error", path));
-  if (length == 0) throw DecodeError(fmt::format("{}: empty file", path));
-  PixelFormat format = PixelFormat::kPng;
-  if (is_jpeg(bytes.data(), bytes.size())) {
-    format = PixelFormat::kJpeg;
-  } else if (!is_png(bytes.data(), bytes.size())) {
-    throw DecodeError(fmt::format("{}: not a JPEG or PNG file", path));
-  }
-  try {
-    return decode_image(format, 0, 0, 0, bytes.data(), bytes.size(), limits);
-  } catch (const DecodeError& e) {
-    throw DecodeError(fmt::format("{}: {}", path, e.what()));
-  }
+std::optional<PixelFormat> compressed_format_of(const std::uint8_t* data, std::size_t size) {
+  if (is_jpeg(data, size)) return PixelFormat::kJpeg;
+  if (is_png(data, size)) return PixelFormat::kPng;
+  return std::nullopt;
 }
 
-}  // namespace uvd::encode
+}  // namespace uvd::proto

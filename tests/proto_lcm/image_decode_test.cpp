@@ -1,12 +1,9 @@
-/// @file Image decoding: real PNG/JPEG bytes written by OpenCV, raw buffers, hostile inputs.
+/// @file The wire decoder: real PNG/JPEG bytes written by OpenCV, raw buffers, hostile inputs.
 
-#include "daemon/encode/decode.h"
+#include "proto_lcm/image_decode.h"
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -15,7 +12,7 @@
 
 #include "tests/encode/test_media.h"
 
-namespace uvd::encode {
+namespace uvd::proto {
 namespace {
 
 std::vector<std::uint8_t> encode_file(const cv::Mat& rgb, const std::string& ext) {
@@ -37,7 +34,7 @@ std::string error_of(PixelFormat format, int w, int h, int stride,
 }
 
 TEST(Decode, PngIsLosslessAndRgbOrdered) {
-  cv::Mat rgb = testing::textured_image(64, 48, 3);
+  cv::Mat rgb = encode::testing::textured_image(64, 48, 3);
   rgb.at<cv::Vec3b>(0, 0) = {255, 0, 0};  // pure red in RGB
   const auto bytes = encode_file(rgb, ".png");
   const cv::Mat out = decode_image(PixelFormat::kPng, 0, 0, 0, bytes.data(), bytes.size());
@@ -50,7 +47,7 @@ TEST(Decode, PngIsLosslessAndRgbOrdered) {
 }
 
 TEST(Decode, JpegIsCloseToTheOriginal) {
-  const cv::Mat rgb = testing::scene_frame(10, 20, 160, 120);
+  const cv::Mat rgb = encode::testing::scene_frame(10, 20, 160, 120);
   const auto bytes = encode_file(rgb, ".jpg");
   const cv::Mat out = decode_image(PixelFormat::kJpeg, 160, 120, 0, bytes.data(), bytes.size());
   ASSERT_EQ(out.size(), rgb.size());
@@ -61,7 +58,7 @@ TEST(Decode, JpegIsCloseToTheOriginal) {
 }
 
 TEST(Decode, DeclaredSizeMismatchIsAnError) {
-  const auto bytes = encode_file(testing::textured_image(32, 16, 1), ".png");
+  const auto bytes = encode_file(encode::testing::textured_image(32, 16, 1), ".png");
   EXPECT_NE(error_of(PixelFormat::kPng, 16, 32, 0, bytes).find("does not match"),
             std::string::npos);
 }
@@ -72,14 +69,14 @@ TEST(Decode, EmptyCorruptAndTruncatedInputsAreNamedErrors) {
   EXPECT_NE(error_of(PixelFormat::kPng, 0, 0, 0, garbage).find("signature"), std::string::npos);
   EXPECT_NE(error_of(PixelFormat::kJpeg, 0, 0, 0, garbage).find("signature"), std::string::npos);
 
-  const auto jpeg = encode_file(testing::textured_image(200, 150, 2), ".jpg");
+  const auto jpeg = encode_file(encode::testing::textured_image(200, 150, 2), ".jpg");
   const std::vector<std::uint8_t> half_jpeg(jpeg.begin(), jpeg.begin() + jpeg.size() / 2);
   EXPECT_NE(error_of(PixelFormat::kJpeg, 0, 0, 0, half_jpeg).find("truncated"), std::string::npos);
   const std::vector<std::uint8_t> header_only(jpeg.begin(), jpeg.begin() + 40);
   EXPECT_NE(error_of(PixelFormat::kJpeg, 0, 0, 0, header_only).find("truncated"),
             std::string::npos);
 
-  const auto png = encode_file(testing::textured_image(200, 150, 2), ".png");
+  const auto png = encode_file(encode::testing::textured_image(200, 150, 2), ".png");
   const std::vector<std::uint8_t> half_png(png.begin(), png.begin() + png.size() / 2);
   EXPECT_NE(error_of(PixelFormat::kPng, 0, 0, 0, half_png), "");
   const std::vector<std::uint8_t> tiny_png(png.begin(), png.begin() + 20);
@@ -88,13 +85,13 @@ TEST(Decode, EmptyCorruptAndTruncatedInputsAreNamedErrors) {
 
 TEST(Decode, HugeDeclaredOrHeaderSizesAreRefusedBeforeDecoding) {
   // A real PNG whose IHDR claims 60000 x 60000: refused from the header alone.
-  auto png = encode_file(testing::textured_image(8, 8, 4), ".png");
+  auto png = encode_file(encode::testing::textured_image(8, 8, 4), ".png");
   const std::uint8_t big[4] = {0x00, 0x00, 0xEA, 0x60};  // 60000
   std::copy(big, big + 4, png.begin() + 16);
   std::copy(big, big + 4, png.begin() + 20);
   EXPECT_NE(error_of(PixelFormat::kPng, 0, 0, 0, png).find("exceeds the cap"), std::string::npos);
   // A JPEG over a small configured cap.
-  const auto jpeg = encode_file(testing::textured_image(100, 100, 4), ".jpg");
+  const auto jpeg = encode_file(encode::testing::textured_image(100, 100, 4), ".jpg");
   DecodeLimits small;
   small.max_pixels = 5000;
   EXPECT_NE(error_of(PixelFormat::kJpeg, 0, 0, 0, jpeg, small).find("exceeds the cap"),
@@ -152,7 +149,7 @@ TEST(Decode, UnknownFormatName) {
 TEST(Decode, MutatedFilesNeverCrash) {
   std::mt19937 rng(7);
   for (const char* ext : {".jpg", ".png"}) {
-    const auto original = encode_file(testing::textured_image(96, 64, 9), ext);
+    const auto original = encode_file(encode::testing::textured_image(96, 64, 9), ext);
     const PixelFormat format = ext[1] == 'j' ? PixelFormat::kJpeg : PixelFormat::kPng;
     int errors = 0;
     for (int trial = 0; trial < 150; ++trial) {
@@ -174,29 +171,5 @@ TEST(Decode, MutatedFilesNeverCrash) {
   }
 }
 
-TEST(Decode, ReadImageFile) {
-  const std::string dir = ::testing::TempDir() + "/uvd_decode_files";
-  std::filesystem::create_directories(dir);
-  const cv::Mat rgb = testing::textured_image(40, 30, 5);
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  cv::imwrite(dir + "/ok.png", bgr);
-  EXPECT_EQ(cv::norm(read_image_file(dir + "/ok.png"), rgb, cv::NORM_INF), 0.0);
-  std::ofstream(dir + "/empty.png").close();
-  std::ofstream(dir + "/text.png") << "not an image";
-  for (const auto& [name, reason] :
-       std::vector<std::pair<std::string, std::string>>{{"missing.png", "cannot open"},
-                                                        {"empty.png", "empty file"},
-                                                        {"text.png", "not a JPEG or PNG"}}) {
-    try {
-      read_image_file(dir + "/" + name);
-      ADD_FAILURE() << name;
-    } catch (const DecodeError& e) {
-      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-    }
-  }
-}
-
 }  // namespace
-}  // namespace uvd::encode
+}  // namespace uvd::proto

@@ -1,6 +1,6 @@
 /// @file image_data_t conversions.
 
-#include "daemon/bus/image_data.h"
+#include "proto_lcm/image_codec.h"
 
 #include <fmt/format.h>
 
@@ -9,22 +9,22 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-namespace uvd::bus {
+namespace uvd::proto {
 
-encode::PixelFormat pixel_format_of(std::int8_t encoding) {
+PixelFormat pixel_format_of(std::int8_t encoding) {
   switch (encoding) {
     case uvd::image_data_t::ENCODING_JPEG:
-      return encode::PixelFormat::kJpeg;
+      return PixelFormat::kJpeg;
     case uvd::image_data_t::ENCODING_PNG:
-      return encode::PixelFormat::kPng;
+      return PixelFormat::kPng;
     case uvd::image_data_t::ENCODING_RGB8:
-      return encode::PixelFormat::kRgb8;
+      return PixelFormat::kRgb8;
     case uvd::image_data_t::ENCODING_BGR8:
-      return encode::PixelFormat::kBgr8;
+      return PixelFormat::kBgr8;
     case uvd::image_data_t::ENCODING_MONO8:
-      return encode::PixelFormat::kMono8;
+      return PixelFormat::kMono8;
     default:
-      throw encode::DecodeError(fmt::format(
+      throw DecodeError(fmt::format(
           "image.encoding: unknown value {}; expected 1 (jpeg), 2 (png), 3 (rgb8), 4 (bgr8) or "
           "5 (mono8)",
           static_cast<int>(encoding)));
@@ -41,11 +41,11 @@ std::int8_t encoding_from_name(const std::string& name) {
       fmt::format("encoding '{}': expected jpeg, png, raw (rgb8), bgr8 or mono8", name));
 }
 
-cv::Mat decode(const uvd::image_data_t& image, const encode::DecodeLimits& limits) {
+cv::Mat decode(const uvd::image_data_t& image, const DecodeLimits& limits) {
   if (image.size != static_cast<int>(image.data.size()))
-    throw encode::DecodeError("image.size: differs from the number of data bytes");
-  return encode::decode_image(pixel_format_of(image.encoding), image.width, image.height,
-                              image.row_stride, image.data.data(), image.data.size(), limits);
+    throw DecodeError("image.size: differs from the number of data bytes");
+  return decode_image(pixel_format_of(image.encoding), image.width, image.height, image.row_stride,
+                      image.data.data(), image.data.size(), limits);
 }
 
 uvd::image_data_t encode(const cv::Mat& rgb, std::int8_t encoding, int jpeg_quality) {
@@ -122,16 +122,16 @@ uvd::image_data_t from_bot_core(const bot_core::image_t& image) {
       out.encoding = uvd::image_data_t::ENCODING_MONO8;
       break;
     default:
-      throw encode::DecodeError(fmt::format(
+      throw DecodeError(fmt::format(
           "pixelformat: {} is not supported; expected MJPEG (1196444237), RGB (859981650), "
           "BGR (861030210) or GRAY (1497715271)",
           image.pixelformat));
   }
   if (image.size != static_cast<int>(image.data.size()))
-    throw encode::DecodeError("size: differs from the number of data bytes");
+    throw DecodeError("size: differs from the number of data bytes");
   out.data = image.data;
   out.size = image.size;
   return out;
 }
 
-}  // namespace uvd::bus
+}  // namespace uvd::proto

@@ -1,14 +1,16 @@
 #pragma once
-/// @file Image decoding: JPEG/PNG bytes and raw rgb8/bgr8/mono8 buffers to RGB uint8.
+/// @file Image decoding for the wire: JPEG/PNG bytes and raw rgb8/bgr8/mono8 buffers to RGB uint8,
+/// with caps checked before any pixel is decoded. Needs OpenCV core/imgproc/imgcodecs only.
 
 #include <cstddef>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 
-namespace uvd::encode {
+namespace uvd::proto {
 
 /// How the bytes of an image are laid out.
 enum class PixelFormat {
@@ -53,8 +55,7 @@ cv::Mat decode_image(PixelFormat format, int width, int height, int stride,
 cv::Mat decode_image(std::string_view format, int width, int height, int stride,
                      const std::uint8_t* data, std::size_t size, const DecodeLimits& limits = {});
 
-/// Reads and decodes an image file (JPEG or PNG, detected from its bytes) to RGB uint8.
-/// Throws DecodeError naming the path and the reason.
-cv::Mat read_image_file(const std::string& path, const DecodeLimits& limits = {});
+/// kJpeg or kPng if `data` starts with a JPEG or PNG signature, else nullopt.
+std::optional<PixelFormat> compressed_format_of(const std::uint8_t* data, std::size_t size);
 
-}  // namespace uvd::encode
+}  // namespace uvd::proto

@@ -1,25 +1,25 @@
 #pragma once
-/// @file Conversions between uvd.image_data_t / bot_core.image_t and OpenCV RGB images.
+/// @file The wire-image codec: uvd.image_data_t / bot_core.image_t <-> OpenCV RGB images.
 
 #include <opencv2/core.hpp>
 #include <string>
 
 #include "bot_core/image_t.hpp"
-#include "daemon/encode/decode.h"
+#include "proto_lcm/image_decode.h"
 #include "uvd/image_data_t.hpp"
 
-namespace uvd::bus {
+namespace uvd::proto {
 
-/// The decoder's pixel format for an image_data_t encoding; throws encode::DecodeError naming
+/// The decoder's pixel format for an image_data_t encoding; throws DecodeError naming
 /// the field for an unknown value.
-encode::PixelFormat pixel_format_of(std::int8_t encoding);
+PixelFormat pixel_format_of(std::int8_t encoding);
 
 /// The image_data_t encoding for a wire name: jpeg | png | rgb8 | bgr8 | mono8 (raw aliases
 /// "raw" = rgb8). Throws std::invalid_argument.
 std::int8_t encoding_from_name(const std::string& name);
 
-/// Decodes an image_data_t to RGB uint8 (CV_8UC3). Throws encode::DecodeError.
-cv::Mat decode(const uvd::image_data_t& image, const encode::DecodeLimits& limits = {});
+/// Decodes an image_data_t to RGB uint8 (CV_8UC3). Throws DecodeError.
+cv::Mat decode(const uvd::image_data_t& image, const DecodeLimits& limits = {});
 
 /// Encodes an RGB uint8 image as `encoding` (JPEG at `jpeg_quality`, PNG, or raw).
 uvd::image_data_t encode(const cv::Mat& rgb, std::int8_t encoding, int jpeg_quality = 90);
@@ -28,7 +28,7 @@ uvd::image_data_t encode(const cv::Mat& rgb, std::int8_t encoding, int jpeg_qual
 uvd::image_data_t thumbnail(const cv::Mat& rgb, int size);
 
 /// The image of a bot_core.image_t as an image_data_t: MJPEG, RGB, BGR and GRAY are
-/// supported; throws encode::DecodeError naming the pixel format otherwise.
+/// supported; throws DecodeError naming the pixel format otherwise.
 uvd::image_data_t from_bot_core(const bot_core::image_t& image);
 
-}  // namespace uvd::bus
+}  // namespace uvd::proto
