@@ -1,9 +1,16 @@
 # Tests of the generated LCM types and the lcm-spy jar.
 add_executable(lcm_types_test lcm_types_test.cpp)
 target_link_libraries(lcm_types_test PRIVATE uvd_lcm_types GTest::gtest_main)
+target_compile_definitions(lcm_types_test PRIVATE UVD_PROTO_LCM_DIR="${PROJECT_SOURCE_DIR}/proto_lcm")
 # lcm-gen's decode() reads its hash through a pointer GCC cannot follow once inlined here.
 target_compile_options(lcm_types_test PRIVATE -Werror -Wno-maybe-uninitialized)
 gtest_discover_tests(lcm_types_test DISCOVERY_TIMEOUT 30)
+
+# uvd_proto: error codes, default URL, mode names, channels.
+add_executable(proto_test error_code_test.cpp lcm_url_test.cpp modes_test.cpp channels_test.cpp)
+target_link_libraries(proto_test PRIVATE uvd_proto GTest::gtest_main)
+target_compile_options(proto_test PRIVATE -Werror)
+gtest_discover_tests(proto_test DISCOVERY_TIMEOUT 30)
 
 # The wire-image codec, on real JPEG/PNG bytes written by OpenCV (test media from tests/encode).
 add_executable(image_decode_test image_decode_test.cpp)
@@ -19,3 +26,13 @@ if(UVD_LCM_JAR)
   # ctest runs tests, it does not build them: make sure a plain build makes the jar.
   add_dependencies(lcm_types_test uvd_lcm_jar)
 endif()
+
+# Every program defaults to $LCM_DEFAULT_URL when it is set (a value no built-in default has).
+set(url_from_env "memq://from-lcm-default-url")
+add_test(NAME lcm_default_url_uvdd COMMAND uvdd --print-config)
+add_test(NAME lcm_default_url_uvd COMMAND uvd stream --help)
+add_test(NAME lcm_default_url_uvd_sim COMMAND uvd-sim rollout --print-config)
+add_test(NAME lcm_default_url_client_example COMMAND uvd_client_example --help)
+set_tests_properties(lcm_default_url_uvdd lcm_default_url_uvd lcm_default_url_uvd_sim
+                     lcm_default_url_client_example PROPERTIES
+  ENVIRONMENT LCM_DEFAULT_URL=${url_from_env} PASS_REGULAR_EXPRESSION ${url_from_env})
