@@ -8,21 +8,26 @@
 #include <stdexcept>
 
 #include "daemon/bus/bus.h"
+#include "proto_lcm/error_code.h"
 
 namespace uvd::uvdd {
 
 DemoRecorder::DemoRecorder(std::string episode, std::string encoder, int dim,
                            DecomposeParams params)
-    : episode_(std::move(episode)), encoder_(std::move(encoder)), dim_(dim), params_(params) {}
+    : episode_(std::move(episode)), encoder_(std::move(encoder)), dim_(dim), params_(params) {
+  validate(params_);
+}
 
 std::optional<FrameGap> DemoRecorder::add(int frame_index, const float* embedding,
                                           uvd::image_data_t thumbnail) {
   if (!frame_indices_.empty() && frame_index <= frame_indices_.back())
-    throw std::invalid_argument(
+    throw proto::ProtocolError(
+        proto::ErrorCode::kDemoOutOfOrder,
         fmt::format("frame_index: {} is not after the previous frame {} of the demo", frame_index,
                     frame_indices_.back()));
   if (missing_.count(frame_index) != 0)
-    throw std::invalid_argument(
+    throw proto::ProtocolError(
+        proto::ErrorCode::kDemoOutOfOrder,
         fmt::format("frame_index: {} was already reported missing", frame_index));
   std::optional<FrameGap> gap;
   for (int i = next_index_; i < frame_index; ++i) {
@@ -55,10 +60,18 @@ std::optional<FrameGap> DemoRecorder::close(int num_frames) {
 }
 
 uvd::subgoals_t DemoRecorder::subgoals(bool final) const {
-  if (frame_indices_.empty()) throw std::invalid_argument("demo: no frame was embedded");
+  if (frame_indices_.empty())
+    throw proto::ProtocolError(proto::ErrorCode::kEmptyDemo, "demo: no frame was embedded");
   const Eigen::Map<const Embeddings> matrix(embeddings_.data(), num_frames(), dim_);
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<int> rows = decompose(matrix, params_);
+  std::vector<int> rows;
+  try {
+    rows = decompose(matrix, params_);
+  } catch (const std::invalid_argument& e) {
+    // The parameters were validated on construction and there are frames, so what the core
+    // rejects is the embeddings themselves (a non-finite or too large value).
+    throw proto::ProtocolError(proto::ErrorCode::kBadEmbedding, e.what());
+  }
   const std::vector<int> row_budgets = budgets(rows);
   const double elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

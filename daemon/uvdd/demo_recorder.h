@@ -24,12 +24,14 @@ struct FrameGap {
 /// Accumulates one demo episode of one stream. Not thread-safe (one worker at a time).
 class DemoRecorder {
  public:
-  /// Records `episode` with the encoder of fingerprint `encoder` and dimension `dim`.
+  /// Records `episode` with the encoder of fingerprint `encoder` and dimension `dim`. Throws
+  /// std::invalid_argument naming the field if `params` is out of bounds.
   DemoRecorder(std::string episode, std::string encoder, int dim, DecomposeParams params);
 
   /// Adds the embedding of frame `frame_index` with its thumbnail. Returns the frames skipped
   /// since the previous one that were not already known missing (a gap). Throws
-  /// std::invalid_argument if `frame_index` is not after the previous frame.
+  /// proto::ProtocolError (kDemoOutOfOrder) if `frame_index` is not after the previous frame
+  /// or was reported missing.
   std::optional<FrameGap> add(int frame_index, const float* embedding, uvd::image_data_t thumbnail);
   /// Marks a frame that will never be added: dropped on a full queue or rejected.
   void mark_missing(int frame_index, bool dropped);
@@ -37,7 +39,8 @@ class DemoRecorder {
   std::optional<FrameGap> close(int num_frames);
 
   /// Decomposes what was recorded; `final` marks the list of a finished demo.
-  /// Throws std::invalid_argument if there are no frames or the decomposition rejects them.
+  /// Throws proto::ProtocolError: kEmptyDemo if there are no frames, kBadEmbedding if the
+  /// decomposition rejects them (a NaN or Inf value).
   uvd::subgoals_t subgoals(bool final) const;
   /// The task record of the finished demo, from a final subgoal list.
   uvd::task_t task(const uvd::subgoals_t& final_subgoals, std::int64_t created_utime) const;

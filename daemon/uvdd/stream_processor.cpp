@@ -10,6 +10,7 @@
 
 #include "daemon/bus/image_data.h"
 #include "daemon/uvdd/ids.h"
+#include "proto_lcm/error_code.h"
 #include "uvd/control_t.hpp"
 
 namespace uvd::uvdd {
@@ -139,9 +140,9 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
   try {
     gap = demo_->add(frame.frame_index, embedding.data(),
                      bus::thumbnail(rgb, services_.thumbnail_size));
-  } catch (const std::invalid_argument& e) {
+  } catch (const proto::ProtocolError& e) {
     ++rejected_;
-    error(where, "demo_out_of_order", e.what());
+    error(where, std::string(proto::wire_name(e.code())), e.what());
     return;
   }
   if (gap) error(where, "demo_gap", gap_text(*gap) + " before this frame; recorded as missing");
@@ -158,7 +159,7 @@ void StreamProcessor::publish_provisional(std::int64_t now_ns) {
     uvd::subgoals_t list = demo_->subgoals(false);
     list.stream = stream_;
     services_.outputs.subgoals(list);
-  } catch (const std::invalid_argument& e) {
+  } catch (const proto::ProtocolError& e) {
     spdlog::debug("stream {}: no provisional subgoals: {}", stream_, e.what());
   }
 }
@@ -272,8 +273,8 @@ void StreamProcessor::end_demo(const ControlJob& job) {
   uvd::subgoals_t list{};
   try {
     list = demo.subgoals(true);
-  } catch (const std::invalid_argument& e) {
-    error(where, "empty_demo", e.what());
+  } catch (const proto::ProtocolError& e) {
+    error(where, std::string(proto::wire_name(e.code())), e.what());
     return;
   }
   list.stream = stream_;

@@ -4,12 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 
 #include "daemon/bus/image_data.h"
 #include "daemon/core/decompose.h"
 #include "daemon/core/goal_relay.h"
 #include "daemon/core/reward.h"
+#include "daemon/encode/pixel_encoder.h"
 #include "tests/daemon/daemon_harness.h"
 #include "tests/encode/test_media.h"
 
@@ -258,6 +260,62 @@ TEST(Daemon, DemoQueueOverflowIsReportedNeverSilent) {
     EXPECT_EQ(std::count(s.missing_frames.begin(), s.missing_frames.end(), f), 0);
   EXPECT_TRUE(h.wait_error("demo_incomplete") != nullptr);
   EXPECT_TRUE(s.stored);
+}
+
+// The pixel encoder, except that an image whose top-left pixel is pure red embeds to NaN. Neither
+// encoder built here makes a NaN (the pixel encoder turns a flat image into zeros); an ONNX model
+// with a broken weight would.
+class NanOnRedEncoder : public encode::Encoder {
+ public:
+  NanOnRedEncoder() : Encoder(16) {}
+  const std::string& name() const override { return pixel_.name(); }
+  int dim() const override { return pixel_.dim(); }
+  const std::string& fingerprint() const override { return pixel_.fingerprint(); }
+  cv::Mat preprocess(const cv::Mat& rgb) const override {
+    if (rgb.at<cv::Vec3b>(0, 0) == cv::Vec3b(255, 0, 0))
+      return cv::Mat(1, dim(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+    return pixel_.preprocess(rgb);
+  }
+
+ private:
+  Embeddings embed_locked(const std::vector<cv::Mat>& inputs) override {
+    return pixel_.embed(inputs);
+  }
+
+  encode::PixelEncoder pixel_;
+};
+
+TEST(Daemon, DemoWithANaNEmbeddingIsABadEmbeddingNotAnEmptyDemo) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("uvd_daemon_nan_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  Config config = default_config();
+  config.data_dir = dir.string();
+  config.log_level = "warn";
+  const auto bus = bus::make_lcm_bus("memq://");
+  NanOnRedEncoder encoder;
+  TaskStore store(dir);
+  Daemon daemon(config, *bus, encoder, store);
+  client::Client client(*bus, config.prefix);
+  std::vector<uvd::error_t> errors;
+  client.on_error([&](const uvd::error_t& e) { errors.push_back(e); });
+
+  const int frames = 3 * kStage;
+  client.begin_demo("cam0", "nan");
+  for (int t = 0; t < frames; ++t) {
+    cv::Mat image = scene(t);
+    if (t == 50) image.at<cv::Vec3b>(0, 0) = cv::Vec3b(255, 0, 0);
+    client.send_frame("cam0", "nan", t, client::Role::kDemo, image, client::Encoding::kPng);
+  }
+  client.end_demo("cam0", "nan", frames);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (errors.empty() && std::chrono::steady_clock::now() < deadline) daemon.poll(5);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].code, "bad_embedding") << errors[0].text;
+  EXPECT_EQ(errors[0].episode, "nan");
+  EXPECT_NE(errors[0].text.find("frame 50"), std::string::npos) << errors[0].text;
+  EXPECT_FALSE(store.contains("nan"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Daemon, ShutdownFinishesQueuedWork) {

@@ -4,10 +4,29 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <optional>
+#include <string>
+
 #include "daemon/core/synthetic.h"
+#include "proto_lcm/error_code.h"
 
 namespace uvd::uvdd {
 namespace {
+
+using proto::ErrorCode;
+
+// The code of the ProtocolError `f` throws (fails the test if it throws none).
+template <typename F>
+std::optional<ErrorCode> code_thrown(F f) {
+  try {
+    f();
+  } catch (const proto::ProtocolError& e) {
+    return e.code();
+  }
+  ADD_FAILURE() << "no ProtocolError was thrown";
+  return std::nullopt;
+}
 
 TEST(DemoRecorder, SubgoalsAreTheCoreDecompositionOfTheRecordedRows) {
   SyntheticDemoParams params;
@@ -39,8 +58,8 @@ TEST(DemoRecorder, GapsDropsAndTailAreReportedOnce) {
   ASSERT_TRUE(gap);  // 1 and 3 never arrived; 2 was already known
   EXPECT_EQ(gap->first, 1);
   EXPECT_EQ(gap->last, 3);
-  EXPECT_THROW(recorder.add(4, e, {}), std::invalid_argument);
-  EXPECT_THROW(recorder.add(2, e, {}), std::invalid_argument);
+  EXPECT_EQ(code_thrown([&] { recorder.add(4, e, {}); }), ErrorCode::kDemoOutOfOrder);
+  EXPECT_EQ(code_thrown([&] { recorder.add(2, e, {}); }), ErrorCode::kDemoOutOfOrder);
   const auto tail = recorder.close(8);
   ASSERT_TRUE(tail);
   EXPECT_EQ(tail->first, 5);
@@ -54,7 +73,30 @@ TEST(DemoRecorder, GapsDropsAndTailAreReportedOnce) {
 
 TEST(DemoRecorder, EmptyDemoHasNoSubgoals) {
   DemoRecorder recorder("d", "fp", 2, DecomposeParams{});
-  EXPECT_THROW(recorder.subgoals(true), std::invalid_argument);
+  EXPECT_EQ(code_thrown([&] { recorder.subgoals(true); }), ErrorCode::kEmptyDemo);
+}
+
+TEST(DemoRecorder, NonFiniteEmbeddingIsABadEmbeddingNotAnEmptyDemo) {
+  for (const float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    DemoRecorder recorder("d", "fp", 2, DecomposeParams{});
+    const float good[2] = {1, 2};
+    const float broken[2] = {0, bad};
+    for (int t = 0; t < 40; ++t) recorder.add(t, t == 25 ? broken : good, {});
+    try {
+      recorder.subgoals(true);
+      ADD_FAILURE() << "frame 25 holds " << bad << " and was decomposed";
+    } catch (const proto::ProtocolError& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kBadEmbedding) << e.what();
+      EXPECT_NE(std::string(e.what()).find("frame 25"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(DemoRecorder, BadParametersAreRefusedWhenRecordingStarts) {
+  DecomposeParams params;
+  params.gamma = 0;
+  EXPECT_THROW(DemoRecorder("d", "fp", 2, params), std::invalid_argument);
 }
 
 }  // namespace
