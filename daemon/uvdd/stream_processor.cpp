@@ -71,11 +71,20 @@ void StreamProcessor::run(Job& job) noexcept {
 void StreamProcessor::count_dropped_demo(const std::string& episode, int frame_index) {
   ++dropped_;
   std::lock_guard<std::mutex> lock(state_mutex_);
-  if (demo_ && demo_->episode() == episode) {
-    demo_->mark_missing(frame_index, true);
-  } else {
-    early_drops_[episode].push_back(frame_index);
+  dropped_demo_frames_[episode].push_back(frame_index);
+}
+
+void StreamProcessor::take_dropped_demo_frames() {
+  if (!demo_) return;
+  std::vector<int> dropped;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const auto it = dropped_demo_frames_.find(demo_->episode());
+    if (it == dropped_demo_frames_.end()) return;
+    dropped = std::move(it->second);
+    dropped_demo_frames_.erase(it);
   }
+  for (const int index : dropped) demo_->mark_missing(index, true);
 }
 
 void StreamProcessor::run_frame(FrameJob& job) {
@@ -88,10 +97,8 @@ void StreamProcessor::run_frame(FrameJob& job) {
     embedding = services_.encoder.encode_one(rgb);
   } catch (const std::exception& e) {
     ++rejected_;
-    if (frame.role == uvd::frame_t::ROLE_DEMO) {
-      std::lock_guard<std::mutex> lock(state_mutex_);
-      if (demo_ && demo_->episode() == frame.episode) demo_->mark_missing(frame.frame_index, false);
-    }
+    if (frame.role == uvd::frame_t::ROLE_DEMO && demo_ && demo_->episode() == frame.episode)
+      demo_->mark_missing(frame.frame_index, false);
     error(where, "decode_failed", e.what());
     return;
   }
@@ -125,7 +132,6 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
                                     const Embedding& embedding) {
   const uvd::frame_t& frame = job.frame;
   const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (!demo_ || demo_->episode() != frame.episode) {
     ++rejected_;
     error(where, "no_demo",
@@ -136,6 +142,7 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
                               frame.episode));
     return;
   }
+  take_dropped_demo_frames();
   std::optional<FrameGap> gap;
   try {
     gap = demo_->add(frame.frame_index, embedding.data(),
@@ -166,7 +173,6 @@ void StreamProcessor::publish_provisional(std::int64_t now_ns) {
 
 void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedding) {
   const uvd::frame_t& frame = job.frame;
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (!follower_) {
     ++rejected_;
     error({stream_, frame.episode, frame.frame_index, job.channel}, "no_task",
@@ -181,6 +187,7 @@ void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedd
   goal.frame_index = frame.frame_index;
   goal.latency_us = (steady_ns() - job.recv_ns) / 1000;
   services_.outputs.goal(goal);
+  std::lock_guard<std::mutex> lock(state_mutex_);
   goal_index_ = goal.next_goal_index;
   num_goals_ = goal.num_goals;
   normalized_distance_ = goal.normalized_distance;
@@ -199,7 +206,6 @@ void StreamProcessor::run_control(const ControlJob& job) {
       set_task(job);
       break;
     case uvd::control_t::COMMAND_RESET: {
-      std::lock_guard<std::mutex> lock(state_mutex_);
       if (follower_) follower_->reset();
       if (demo_) {
         error({stream_, demo_->episode(), -1, job.channel}, "demo_abandoned",
@@ -229,7 +235,6 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
         fmt::format("episode: task '{}' already exists; delete it first or use a new id", episode));
     return;
   }
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (demo_ && demo_->episode() == episode) {
     error(where, "demo_active",
           fmt::format("episode: demo '{}' is already being recorded", episode));
@@ -247,10 +252,7 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
   }
   demo_.emplace(episode, services_.encoder.fingerprint(), services_.encoder.dim(),
                 services_.decompose);
-  if (auto it = early_drops_.find(episode); it != early_drops_.end()) {
-    for (const int index : it->second) demo_->mark_missing(index, true);
-    early_drops_.erase(it);
-  }
+  take_dropped_demo_frames();
   last_provisional_ns_ = steady_ns();
   spdlog::info("stream {}: recording demo '{}'", stream_, episode);
 }
@@ -258,12 +260,12 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
 void StreamProcessor::end_demo(const ControlJob& job) {
   const std::string& episode = job.control.episode;
   const ErrorContext where{stream_, episode, -1, job.channel};
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (!demo_ || demo_->episode() != episode) {
     error(where, "no_demo",
           fmt::format("episode: no demo '{}' is being recorded on this stream", episode));
     return;
   }
+  take_dropped_demo_frames();
   DemoRecorder demo = std::move(*demo_);
   demo_.reset();
   services_.demos.release(episode);
@@ -364,17 +366,19 @@ void StreamProcessor::set_task(const ControlJob& job) {
       spec.goal_frames.push_back(-1);
     }
   }
-  std::lock_guard<std::mutex> lock(state_mutex_);
   follower_.emplace(std::move(spec), services_.relay, services_.reward);
-  goal_index_ = 0;
-  num_goals_ = 0;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    task_id_ = follower_->task_id();
+    goal_index_ = 0;
+    num_goals_ = 0;
+  }
   spdlog::info("stream {}: following {}", stream_,
                c.task_id.empty() ? fmt::format("{} inline subgoals", c.num_subgoal_images)
                                  : "task '" + c.task_id + "'");
 }
 
 void StreamProcessor::abandon_demo(const std::string& why) {
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (!demo_) return;
   spdlog::warn("stream {}: demo '{}' with {} frames not stored: {}", stream_, demo_->episode(),
                demo_->num_frames(), why);
@@ -397,8 +401,8 @@ uvd::stream_status_t StreamProcessor::status(int queue_depth, double period_s) {
   std::lock_guard<std::mutex> lock(state_mutex_);
   s.role = role_;
   s.episode = episode_;
-  s.task_id = follower_ ? follower_->task_id() : "";
-  s.goal_index = follower_ ? goal_index_ : -1;
+  s.task_id = task_id_;
+  s.goal_index = goal_index_;
   s.num_goals = num_goals_;
   s.normalized_distance = normalized_distance_;
   s.reward = reward_;

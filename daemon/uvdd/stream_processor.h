@@ -56,7 +56,8 @@ struct Services {
 };
 
 /// One stream: its queue lane, counters and state. run() is called by one worker at a time;
-/// the counters may be read from any thread.
+/// the counters, status() and count_dropped_demo() may be called from any thread and never wait
+/// for a job's slow work.
 class StreamProcessor {
  public:
   /// The processor of stream `stream`.
@@ -94,6 +95,9 @@ class StreamProcessor {
   void on_demo_frame(const FrameJob& job, const cv::Mat& rgb, const Embedding& embedding);
   void on_live_frame(const FrameJob& job, const Embedding& embedding);
   void publish_provisional(std::int64_t now_ns);
+  // Marks the frames the bus thread refused (count_dropped_demo) missing in the demo being
+  // recorded, if they are its frames.
+  void take_dropped_demo_frames();
   void error(const ErrorContext& where, const std::string& code, const std::string& text);
 
   std::string stream_;
@@ -108,17 +112,24 @@ class StreamProcessor {
   std::int64_t decoded_at_last_status_ = 0;
   int auto_index_ = 0;
 
-  std::mutex state_mutex_;  // guards what status() reads and the demo's drop notes
+  // Worker state: used only by run() (one worker at a time per stream) and by abandon_demo()
+  // once the workers have stopped, so the slow work on it (decomposing, storing, publishing)
+  // holds no lock.
   std::optional<DemoRecorder> demo_;
-  std::map<std::string, std::vector<int>> early_drops_;  // dropped before BEGIN_DEMO ran
   std::optional<LiveFollower> follower_;
+  std::int64_t last_provisional_ns_ = 0;
+
+  // Shared with the bus thread (status(), count_dropped_demo()). Held only to copy or assign
+  // these fields, never across slow work, so intake and the heartbeat never wait for a demo.
+  std::mutex state_mutex_;
+  std::map<std::string, std::vector<int>> dropped_demo_frames_;  // by episode, not yet applied
   std::int8_t role_ = 0;
   std::string episode_;
-  int goal_index_ = -1;
+  std::string task_id_;
+  int goal_index_ = -1;  // -1 until a task is followed
   int num_goals_ = 0;
   double normalized_distance_ = 0;
   double reward_ = 0;
-  std::int64_t last_provisional_ns_ = 0;
 };
 
 }  // namespace uvd::uvdd
