@@ -307,65 +307,10 @@ void StreamProcessor::set_task(const ControlJob& job) {
   const uvd::control_t& c = job.control;
   const ErrorContext where{stream_, c.episode, -1, job.channel};
   FollowSpec spec;
-  spec.goal_mode =
-      c.goal_mode == uvd::control_t::GOAL_MODE_DEFAULT ? services_.default_goal_mode : c.goal_mode;
-  spec.reward_mode = c.reward_mode == uvd::control_t::REWARD_MODE_DEFAULT
-                         ? services_.default_reward_mode
-                         : c.reward_mode;
-  if (spec.goal_mode < uvd::control_t::GOAL_MODE_BUDGETED ||
-      spec.goal_mode > uvd::control_t::GOAL_MODE_NEAREST) {
-    error(where, "bad_field", fmt::format("goal_mode: unknown value {}", int{c.goal_mode}));
-    return;
-  }
-  if (spec.reward_mode != uvd::control_t::REWARD_MODE_UVD &&
-      spec.reward_mode != uvd::control_t::REWARD_MODE_FINAL_GOAL) {
-    error(where, "bad_field", fmt::format("reward_mode: unknown value {}", int{c.reward_mode}));
-    return;
-  }
-  if (!c.task_id.empty()) {
-    spec.task = services_.tasks.get(c.task_id);
-    if (!spec.task) {
-      error(where, "unknown_task", fmt::format("task_id: no task '{}' in the library", c.task_id));
-      return;
-    }
-    if (spec.task->record.encoder != services_.encoder.fingerprint()) {
-      error(where, "encoder_mismatch",
-            fmt::format("task_id: task '{}' was embedded by encoder {}, this daemon runs {} ({}); "
-                        "embeddings of different encoders are not comparable",
-                        c.task_id, spec.task->record.encoder, services_.encoder.fingerprint(),
-                        services_.encoder.name()));
-      return;
-    }
-    spec.task_id = c.task_id;
-    spec.subgoals = spec.task->subgoals;
-    spec.budgets = spec.task->budgets;
-    for (const int row : spec.task->record.subgoals)
-      spec.goal_frames.push_back(spec.task->record.frame_indices[row]);
-  } else {
-    if (c.num_subgoal_images < 1) {
-      error(where, "bad_field",
-            "task_id/subgoal_images: give a stored task id or at least one subgoal image");
-      return;
-    }
-    if (spec.goal_mode != uvd::control_t::GOAL_MODE_DISTANCE) {
-      error(where, "bad_field",
-            "goal_mode: inline subgoal images have no budgets and no demo frames; use "
-            "GOAL_MODE_DISTANCE");
-      return;
-    }
-    spec.subgoals.resize(c.num_subgoal_images, services_.encoder.dim());
-    for (int k = 0; k < c.num_subgoal_images; ++k) {
-      try {
-        spec.subgoals.row(k) =
-            services_.encoder.encode_one(bus::decode(c.subgoal_images[k], services_.limits))
-                .transpose();
-      } catch (const std::exception& e) {
-        error(where, "decode_failed", fmt::format("subgoal_images[{}]: {}", k, e.what()));
-        return;
-      }
-      spec.goal_frames.push_back(-1);
-    }
-  }
+  if (!resolve_modes(c, where, spec)) return;
+  const bool resolved = c.task_id.empty() ? encode_inline_subgoals(c, where, spec)
+                                          : resolve_stored_task(c, where, spec);
+  if (!resolved) return;
   follower_.emplace(std::move(spec), services_.relay, services_.reward);
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
@@ -376,6 +321,77 @@ void StreamProcessor::set_task(const ControlJob& job) {
   spdlog::info("stream {}: following {}", stream_,
                c.task_id.empty() ? fmt::format("{} inline subgoals", c.num_subgoal_images)
                                  : "task '" + c.task_id + "'");
+}
+
+bool StreamProcessor::resolve_modes(const uvd::control_t& c, const ErrorContext& where,
+                                    FollowSpec& spec) {
+  spec.goal_mode =
+      c.goal_mode == uvd::control_t::GOAL_MODE_DEFAULT ? services_.default_goal_mode : c.goal_mode;
+  spec.reward_mode = c.reward_mode == uvd::control_t::REWARD_MODE_DEFAULT
+                         ? services_.default_reward_mode
+                         : c.reward_mode;
+  if (spec.goal_mode < uvd::control_t::GOAL_MODE_BUDGETED ||
+      spec.goal_mode > uvd::control_t::GOAL_MODE_NEAREST) {
+    error(where, "bad_field", fmt::format("goal_mode: unknown value {}", int{c.goal_mode}));
+    return false;
+  }
+  if (spec.reward_mode != uvd::control_t::REWARD_MODE_UVD &&
+      spec.reward_mode != uvd::control_t::REWARD_MODE_FINAL_GOAL) {
+    error(where, "bad_field", fmt::format("reward_mode: unknown value {}", int{c.reward_mode}));
+    return false;
+  }
+  return true;
+}
+
+bool StreamProcessor::resolve_stored_task(const uvd::control_t& c, const ErrorContext& where,
+                                          FollowSpec& spec) {
+  spec.task = services_.tasks.get(c.task_id);
+  if (!spec.task) {
+    error(where, "unknown_task", fmt::format("task_id: no task '{}' in the library", c.task_id));
+    return false;
+  }
+  if (spec.task->record.encoder != services_.encoder.fingerprint()) {
+    error(where, "encoder_mismatch",
+          fmt::format("task_id: task '{}' was embedded by encoder {}, this daemon runs {} ({}); "
+                      "embeddings of different encoders are not comparable",
+                      c.task_id, spec.task->record.encoder, services_.encoder.fingerprint(),
+                      services_.encoder.name()));
+    return false;
+  }
+  spec.task_id = c.task_id;
+  spec.subgoals = spec.task->subgoals;
+  spec.budgets = spec.task->budgets;
+  for (const int row : spec.task->record.subgoals)
+    spec.goal_frames.push_back(spec.task->record.frame_indices[row]);
+  return true;
+}
+
+bool StreamProcessor::encode_inline_subgoals(const uvd::control_t& c, const ErrorContext& where,
+                                             FollowSpec& spec) {
+  if (c.num_subgoal_images < 1) {
+    error(where, "bad_field",
+          "task_id/subgoal_images: give a stored task id or at least one subgoal image");
+    return false;
+  }
+  if (spec.goal_mode != uvd::control_t::GOAL_MODE_DISTANCE) {
+    error(where, "bad_field",
+          "goal_mode: inline subgoal images have no budgets and no demo frames; use "
+          "GOAL_MODE_DISTANCE");
+    return false;
+  }
+  spec.subgoals.resize(c.num_subgoal_images, services_.encoder.dim());
+  for (int k = 0; k < c.num_subgoal_images; ++k) {
+    try {
+      spec.subgoals.row(k) =
+          services_.encoder.encode_one(bus::decode(c.subgoal_images[k], services_.limits))
+              .transpose();
+    } catch (const std::exception& e) {
+      error(where, "decode_failed", fmt::format("subgoal_images[{}]: {}", k, e.what()));
+      return false;
+    }
+    spec.goal_frames.push_back(-1);
+  }
+  return true;
 }
 
 void StreamProcessor::abandon_demo(const std::string& why) {

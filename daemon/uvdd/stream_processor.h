@@ -92,6 +92,10 @@ class StreamProcessor {
   void begin_demo(const ControlJob& job);
   void end_demo(const ControlJob& job);
   void set_task(const ControlJob& job);
+  // The parts of set_task(); each reports its own error and returns false on one.
+  bool resolve_modes(const uvd::control_t& c, const ErrorContext& where, FollowSpec& spec);
+  bool resolve_stored_task(const uvd::control_t& c, const ErrorContext& where, FollowSpec& spec);
+  bool encode_inline_subgoals(const uvd::control_t& c, const ErrorContext& where, FollowSpec& spec);
   void on_demo_frame(const FrameJob& job, const cv::Mat& rgb, const Embedding& embedding);
   void on_live_frame(const FrameJob& job, const Embedding& embedding);
   void publish_provisional(std::int64_t now_ns);
