@@ -16,9 +16,9 @@ namespace {
 // How many unclaimed goals and errors the inbox keeps for the wait_* helpers.
 constexpr std::size_t kInboxLimit = 1024;
 // Daemon error codes that end a demo before its subgoals exist.
-const std::set<std::string> kDemoFatalCodes = {"bad_task_id", "task_exists",     "demo_active",
-                                               "no_demo",     "empty_demo",      "demo_abandoned",
-                                               "bad_stream",  "too_many_streams"};
+const std::set<std::string> kDemoFatalCodes = {"bad_task_id",    "task_exists", "demo_active",
+                                               "no_demo",        "empty_demo",  "bad_embedding",
+                                               "demo_abandoned", "bad_stream",  "too_many_streams"};
 
 template <typename T>
 void push_bounded(std::deque<T>& queue, const T& item) {

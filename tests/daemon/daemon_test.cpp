@@ -308,8 +308,13 @@ TEST(Daemon, DemoWithANaNEmbeddingIsABadEmbeddingNotAnEmptyDemo) {
     client.send_frame("cam0", "nan", t, client::Role::kDemo, image, client::Encoding::kPng);
   }
   client.end_demo("cam0", "nan", frames);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (errors.empty() && std::chrono::steady_clock::now() < deadline) daemon.poll(5);
+  // The client's wait ends on the error (a timeout would carry no error_t).
+  try {
+    client.wait_final_subgoals("cam0", "nan", std::chrono::seconds(20));
+    ADD_FAILURE() << "a demo with a NaN embedding was decomposed";
+  } catch (const client::ClientError& e) {
+    ASSERT_TRUE(e.error.has_value()) << e.what();
+  }
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_EQ(errors[0].code, "bad_embedding") << errors[0].text;
   EXPECT_EQ(errors[0].episode, "nan");
