@@ -20,7 +20,7 @@ constexpr std::size_t kInboxLimit = 1024;
 const std::set<proto::ErrorCode> kDemoFatalCodes = {
     proto::ErrorCode::kBadTaskId,  proto::ErrorCode::kTaskExists,
     proto::ErrorCode::kDemoActive, proto::ErrorCode::kNoDemo,
-    proto::ErrorCode::kEmptyDemo,  proto::ErrorCode::kDemoAbandoned,
+    proto::ErrorCode::kEmptyDemo,  proto::ErrorCode::kBadEmbedding, proto::ErrorCode::kDemoAbandoned,
     proto::ErrorCode::kBadStream,  proto::ErrorCode::kTooManyStreams};
 
 bool ends_demo(const uvd::error_t& e) {

@@ -10,6 +10,7 @@
 
 #include "daemon/uvdd/ids.h"
 #include "proto_lcm/image_codec.h"
+#include "proto_lcm/error_code.h"
 #include "uvd/control_t.hpp"
 
 namespace uvd::uvdd {
@@ -69,11 +70,20 @@ void StreamProcessor::run(Job& job) noexcept {
 void StreamProcessor::count_dropped_demo(const std::string& episode, int frame_index) {
   ++dropped_;
   std::lock_guard<std::mutex> lock(state_mutex_);
-  if (demo_ && demo_->episode() == episode) {
-    demo_->mark_missing(frame_index, true);
-  } else {
-    early_drops_[episode].push_back(frame_index);
+  dropped_demo_frames_[episode].push_back(frame_index);
+}
+
+void StreamProcessor::take_dropped_demo_frames() {
+  if (!demo_) return;
+  std::vector<int> dropped;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const auto it = dropped_demo_frames_.find(demo_->episode());
+    if (it == dropped_demo_frames_.end()) return;
+    dropped = std::move(it->second);
+    dropped_demo_frames_.erase(it);
   }
+  for (const int index : dropped) demo_->mark_missing(index, true);
 }
 
 void StreamProcessor::run_frame(FrameJob& job) {
@@ -86,10 +96,8 @@ void StreamProcessor::run_frame(FrameJob& job) {
     embedding = services_.encoder.encode_one(rgb);
   } catch (const std::exception& e) {
     ++rejected_;
-    if (frame.role == uvd::frame_t::ROLE_DEMO) {
-      std::lock_guard<std::mutex> lock(state_mutex_);
-      if (demo_ && demo_->episode() == frame.episode) demo_->mark_missing(frame.frame_index, false);
-    }
+    if (frame.role == uvd::frame_t::ROLE_DEMO && demo_ && demo_->episode() == frame.episode)
+      demo_->mark_missing(frame.frame_index, false);
     error(where, ErrorCode::kDecodeFailed, e.what());
     return;
   }
@@ -123,7 +131,6 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
                                     const Embedding& embedding) {
   const uvd::frame_t& frame = job.frame;
   const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (!demo_ || demo_->episode() != frame.episode) {
     ++rejected_;
     error(where, ErrorCode::kNoDemo,
@@ -134,13 +141,14 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
                               frame.episode));
     return;
   }
+  take_dropped_demo_frames();
   std::optional<FrameGap> gap;
   try {
     gap = demo_->add(frame.frame_index, embedding.data(),
                      proto::thumbnail(rgb, services_.thumbnail_size));
-  } catch (const std::invalid_argument& e) {
+  } catch (const proto::ProtocolError& e) {
     ++rejected_;
-    error(where, ErrorCode::kDemoOutOfOrder, e.what());
+    error(where, e.code(), e.what());
     return;
   }
   if (gap)
@@ -158,14 +166,13 @@ void StreamProcessor::publish_provisional(std::int64_t now_ns) {
     uvd::subgoals_t list = demo_->subgoals(false);
     list.stream = stream_;
     services_.outputs.subgoals(list);
-  } catch (const std::invalid_argument& e) {
+  } catch (const proto::ProtocolError& e) {
     spdlog::debug("stream {}: no provisional subgoals: {}", stream_, e.what());
   }
 }
 
 void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedding) {
   const uvd::frame_t& frame = job.frame;
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (!follower_) {
     ++rejected_;
     error({stream_, frame.episode, frame.frame_index, job.channel}, ErrorCode::kNoTask,
@@ -180,6 +187,7 @@ void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedd
   goal.frame_index = frame.frame_index;
   goal.latency_us = (steady_ns() - job.recv_ns) / 1000;
   services_.outputs.goal(goal);
+  std::lock_guard<std::mutex> lock(state_mutex_);
   goal_index_ = goal.next_goal_index;
   num_goals_ = goal.num_goals;
   normalized_distance_ = goal.normalized_distance;
@@ -198,7 +206,6 @@ void StreamProcessor::run_control(const ControlJob& job) {
       set_task(job);
       break;
     case uvd::control_t::COMMAND_RESET: {
-      std::lock_guard<std::mutex> lock(state_mutex_);
       if (follower_) follower_->reset();
       if (demo_) {
         error({stream_, demo_->episode(), -1, job.channel}, ErrorCode::kDemoAbandoned,
@@ -228,7 +235,6 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
         fmt::format("episode: task '{}' already exists; delete it first or use a new id", episode));
     return;
   }
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (demo_ && demo_->episode() == episode) {
     error(where, ErrorCode::kDemoActive,
           fmt::format("episode: demo '{}' is already being recorded", episode));
@@ -246,10 +252,7 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
   }
   demo_.emplace(episode, services_.encoder.fingerprint(), services_.encoder.dim(),
                 services_.decompose);
-  if (auto it = early_drops_.find(episode); it != early_drops_.end()) {
-    for (const int index : it->second) demo_->mark_missing(index, true);
-    early_drops_.erase(it);
-  }
+  take_dropped_demo_frames();
   last_provisional_ns_ = steady_ns();
   spdlog::info("stream {}: recording demo '{}'", stream_, episode);
 }
@@ -257,12 +260,12 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
 void StreamProcessor::end_demo(const ControlJob& job) {
   const std::string& episode = job.control.episode;
   const ErrorContext where{stream_, episode, -1, job.channel};
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (!demo_ || demo_->episode() != episode) {
     error(where, ErrorCode::kNoDemo,
           fmt::format("episode: no demo '{}' is being recorded on this stream", episode));
     return;
   }
+  take_dropped_demo_frames();
   DemoRecorder demo = std::move(*demo_);
   demo_.reset();
   services_.demos.release(episode);
@@ -273,8 +276,8 @@ void StreamProcessor::end_demo(const ControlJob& job) {
   uvd::subgoals_t list{};
   try {
     list = demo.subgoals(true);
-  } catch (const std::invalid_argument& e) {
-    error(where, ErrorCode::kEmptyDemo, e.what());
+  } catch (const proto::ProtocolError& e) {
+    error(where, e.code(), e.what());
     return;
   }
   list.stream = stream_;
@@ -306,6 +309,24 @@ void StreamProcessor::set_task(const ControlJob& job) {
   const uvd::control_t& c = job.control;
   const ErrorContext where{stream_, c.episode, -1, job.channel};
   FollowSpec spec;
+  if (!resolve_modes(c, where, spec)) return;
+  const bool resolved = c.task_id.empty() ? encode_inline_subgoals(c, where, spec)
+                                          : resolve_stored_task(c, where, spec);
+  if (!resolved) return;
+  follower_.emplace(std::move(spec), services_.relay, services_.reward);
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    task_id_ = follower_->task_id();
+    goal_index_ = 0;
+    num_goals_ = 0;
+  }
+  spdlog::info("stream {}: following {}", stream_,
+               c.task_id.empty() ? fmt::format("{} inline subgoals", c.num_subgoal_images)
+                                 : "task '" + c.task_id + "'");
+}
+
+bool StreamProcessor::resolve_modes(const uvd::control_t& c, const ErrorContext& where,
+                                    FollowSpec& spec) {
   spec.goal_mode =
       c.goal_mode == uvd::control_t::GOAL_MODE_DEFAULT ? services_.default_goal_mode : c.goal_mode;
   spec.reward_mode = c.reward_mode == uvd::control_t::REWARD_MODE_DEFAULT
@@ -313,72 +334,69 @@ void StreamProcessor::set_task(const ControlJob& job) {
                          : c.reward_mode;
   if (spec.goal_mode < uvd::control_t::GOAL_MODE_BUDGETED ||
       spec.goal_mode > uvd::control_t::GOAL_MODE_NEAREST) {
-    error(where, ErrorCode::kBadField,
-          fmt::format("goal_mode: unknown value {}", int{c.goal_mode}));
-    return;
+    error(where, ErrorCode::kBadField, fmt::format("goal_mode: unknown value {}", int{c.goal_mode}));
+    return false;
   }
   if (spec.reward_mode != uvd::control_t::REWARD_MODE_UVD &&
       spec.reward_mode != uvd::control_t::REWARD_MODE_FINAL_GOAL) {
+    error(where, ErrorCode::kBadField, fmt::format("reward_mode: unknown value {}", int{c.reward_mode}));
+    return false;
+  }
+  return true;
+}
+
+bool StreamProcessor::resolve_stored_task(const uvd::control_t& c, const ErrorContext& where,
+                                          FollowSpec& spec) {
+  spec.task = services_.tasks.get(c.task_id);
+  if (!spec.task) {
+    error(where, ErrorCode::kUnknownTask, fmt::format("task_id: no task '{}' in the library", c.task_id));
+    return false;
+  }
+  if (spec.task->record.encoder != services_.encoder.fingerprint()) {
+    error(where, ErrorCode::kEncoderMismatch,
+          fmt::format("task_id: task '{}' was embedded by encoder {}, this daemon runs {} ({}); "
+                      "embeddings of different encoders are not comparable",
+                      c.task_id, spec.task->record.encoder, services_.encoder.fingerprint(),
+                      services_.encoder.name()));
+    return false;
+  }
+  spec.task_id = c.task_id;
+  spec.subgoals = spec.task->subgoals;
+  spec.budgets = spec.task->budgets;
+  for (const int row : spec.task->record.subgoals)
+    spec.goal_frames.push_back(spec.task->record.frame_indices[row]);
+  return true;
+}
+
+bool StreamProcessor::encode_inline_subgoals(const uvd::control_t& c, const ErrorContext& where,
+                                             FollowSpec& spec) {
+  if (c.num_subgoal_images < 1) {
     error(where, ErrorCode::kBadField,
-          fmt::format("reward_mode: unknown value {}", int{c.reward_mode}));
-    return;
+          "task_id/subgoal_images: give a stored task id or at least one subgoal image");
+    return false;
   }
-  if (!c.task_id.empty()) {
-    spec.task = services_.tasks.get(c.task_id);
-    if (!spec.task) {
-      error(where, ErrorCode::kUnknownTask,
-            fmt::format("task_id: no task '{}' in the library", c.task_id));
-      return;
-    }
-    if (spec.task->record.encoder != services_.encoder.fingerprint()) {
-      error(where, ErrorCode::kEncoderMismatch,
-            fmt::format("task_id: task '{}' was embedded by encoder {}, this daemon runs {} ({}); "
-                        "embeddings of different encoders are not comparable",
-                        c.task_id, spec.task->record.encoder, services_.encoder.fingerprint(),
-                        services_.encoder.name()));
-      return;
-    }
-    spec.task_id = c.task_id;
-    spec.subgoals = spec.task->subgoals;
-    spec.budgets = spec.task->budgets;
-    for (const int row : spec.task->record.subgoals)
-      spec.goal_frames.push_back(spec.task->record.frame_indices[row]);
-  } else {
-    if (c.num_subgoal_images < 1) {
-      error(where, ErrorCode::kBadField,
-            "task_id/subgoal_images: give a stored task id or at least one subgoal image");
-      return;
-    }
-    if (spec.goal_mode != uvd::control_t::GOAL_MODE_DISTANCE) {
-      error(where, ErrorCode::kBadField,
-            "goal_mode: inline subgoal images have no budgets and no demo frames; use "
-            "GOAL_MODE_DISTANCE");
-      return;
-    }
-    spec.subgoals.resize(c.num_subgoal_images, services_.encoder.dim());
-    for (int k = 0; k < c.num_subgoal_images; ++k) {
-      try {
-        spec.subgoals.row(k) =
-            services_.encoder.encode_one(proto::decode(c.subgoal_images[k], services_.limits))
-                .transpose();
-      } catch (const std::exception& e) {
-        error(where, ErrorCode::kDecodeFailed, fmt::format("subgoal_images[{}]: {}", k, e.what()));
-        return;
-      }
-      spec.goal_frames.push_back(-1);
-    }
+  if (spec.goal_mode != uvd::control_t::GOAL_MODE_DISTANCE) {
+    error(where, ErrorCode::kBadField,
+          "goal_mode: inline subgoal images have no budgets and no demo frames; use "
+          "GOAL_MODE_DISTANCE");
+    return false;
   }
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  follower_.emplace(std::move(spec), services_.relay, services_.reward);
-  goal_index_ = 0;
-  num_goals_ = 0;
-  spdlog::info("stream {}: following {}", stream_,
-               c.task_id.empty() ? fmt::format("{} inline subgoals", c.num_subgoal_images)
-                                 : "task '" + c.task_id + "'");
+  spec.subgoals.resize(c.num_subgoal_images, services_.encoder.dim());
+  for (int k = 0; k < c.num_subgoal_images; ++k) {
+    try {
+      spec.subgoals.row(k) =
+          services_.encoder.encode_one(proto::decode(c.subgoal_images[k], services_.limits))
+              .transpose();
+    } catch (const std::exception& e) {
+      error(where, ErrorCode::kDecodeFailed, fmt::format("subgoal_images[{}]: {}", k, e.what()));
+      return false;
+    }
+    spec.goal_frames.push_back(-1);
+  }
+  return true;
 }
 
 void StreamProcessor::abandon_demo(const std::string& why) {
-  std::lock_guard<std::mutex> lock(state_mutex_);
   if (!demo_) return;
   spdlog::warn("stream {}: demo '{}' with {} frames not stored: {}", stream_, demo_->episode(),
                demo_->num_frames(), why);
@@ -401,8 +419,8 @@ uvd::stream_status_t StreamProcessor::status(int queue_depth, double period_s) {
   std::lock_guard<std::mutex> lock(state_mutex_);
   s.role = role_;
   s.episode = episode_;
-  s.task_id = follower_ ? follower_->task_id() : "";
-  s.goal_index = follower_ ? goal_index_ : -1;
+  s.task_id = task_id_;
+  s.goal_index = goal_index_;
   s.num_goals = num_goals_;
   s.normalized_distance = normalized_distance_;
   s.reward = reward_;
