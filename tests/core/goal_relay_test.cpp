@@ -78,12 +78,32 @@ TEST(GoalRelay, RejectsMismatchedInput) {
 }
 
 TEST(GoalRelay, ZeroReferenceDistanceCountsAsOne) {
+  // Budgeted: starting exactly on g_0 (reference 0) is too early to switch, so the next
+  // observations on g_0 are normalised by the fallback reference of 1.
+  GoalRelay budgeted(line_subgoals(), {10, 5, 5}, RelayParams{});
+  RelayStep s = budgeted.observe(at(1.0f));
+  EXPECT_DOUBLE_EQ(s.normalized_distance, 0.0);
+  EXPECT_FALSE(s.switched);
+  s = budgeted.observe(at(1.5f));
+  EXPECT_DOUBLE_EQ(s.distance, 0.5);
+  EXPECT_DOUBLE_EQ(s.normalized_distance, 0.5);
+  s = budgeted.observe(at(-1.0f));
+  EXPECT_DOUBLE_EQ(s.normalized_distance, 2.0);
+
+  // Distance mode: each subgoal reached on its first observation (reference 0); once done,
+  // the last subgoal's distance is normalised by the same fallback.
   RelayParams params;
   params.mode = RelayMode::kDistance;
   GoalRelay relay(line_subgoals(), {}, params);
-  const RelayStep s = relay.observe(at(1.0f));  // exactly on g_0
-  EXPECT_DOUBLE_EQ(s.normalized_distance, 0.0);
-  EXPECT_TRUE(s.switched);
+  for (float x : {1.0f, 2.0f, 3.0f}) {
+    s = relay.observe(at(x));  // exactly on the current subgoal
+    EXPECT_DOUBLE_EQ(s.normalized_distance, 0.0) << x;
+    EXPECT_TRUE(s.switched) << x;
+  }
+  ASSERT_TRUE(relay.done());
+  s = relay.observe(at(3.25f));
+  EXPECT_TRUE(s.done);
+  EXPECT_DOUBLE_EQ(s.normalized_distance, 0.25);
 }
 
 }  // namespace
