@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace uvd::uvdd {
 namespace {
@@ -41,10 +43,24 @@ TEST(WorkQueue, DemoFramesAreRefusedWhenFullNeverReplaced) {
   EXPECT_EQ(queue.push(lane, frame(0, uvd::frame_t::ROLE_DEMO)), PushResult::kQueued);
   EXPECT_EQ(queue.push(lane, frame(1, uvd::frame_t::ROLE_DEMO)), PushResult::kQueued);
   EXPECT_EQ(queue.push(lane, frame(2, uvd::frame_t::ROLE_DEMO)), PushResult::kRejectedFull);
-  // Controls are never refused and live frames do not displace demo frames.
+  // Controls are never refused and live frames do not displace demo frames or controls: a
+  // second live frame (the live queue holds one) drops the waiting live frame only.
   EXPECT_EQ(queue.push(lane, ControlJob{}), PushResult::kQueued);
   EXPECT_EQ(queue.push(lane, frame(9, uvd::frame_t::ROLE_LIVE)), PushResult::kQueued);
+  EXPECT_EQ(queue.push(lane, frame(10, uvd::frame_t::ROLE_LIVE)), PushResult::kQueuedDroppedOldest);
   EXPECT_EQ(queue.depth(lane), 4);
+  std::vector<std::string> order;
+  Lane* taken = nullptr;
+  Job job;
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_TRUE(queue.take(taken, job));
+    order.push_back(std::holds_alternative<ControlJob>(job) ? "control"
+                                                            : std::to_string(index_of(job)));
+    queue.finished(*taken);
+  }
+  EXPECT_EQ(order, (std::vector<std::string>{"0", "1", "control", "10"}));
+  // The demo queue has room again.
+  EXPECT_EQ(queue.push(lane, frame(2, uvd::frame_t::ROLE_DEMO)), PushResult::kQueued);
 }
 
 TEST(WorkQueue, OneStreamRunsInOrderOnOneWorkerAtATimeAndStopDrains) {
