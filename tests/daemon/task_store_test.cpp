@@ -2,10 +2,16 @@
 
 #include "daemon/uvdd/task_store.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "daemon/uvdd/ids.h"
 
@@ -123,12 +129,66 @@ TEST(TaskStore, CorruptFilesAreSkippedAndLeftoverTemporariesRemoved) {
   EXPECT_THROW(TaskStore::read_file(tasks / "cut.task"), StorageError);
 }
 
+std::vector<char> read_all(int fd) {
+  std::vector<char> bytes;
+  char buffer[1 << 16];
+  ssize_t n;
+  while ((n = ::pread(fd, buffer, sizeof buffer, static_cast<off_t>(bytes.size()))) > 0)
+    bytes.insert(bytes.end(), buffer, buffer + n);
+  return bytes;
+}
+
+// Atomic means whoever reads the task file finds one version of the task, whole: the old one
+// or the new one, never a mix, a truncated file or no file.
 TEST(TaskStore, ReplacingATaskIsAtomic) {
   TempDir dir;
   TaskStore store(dir.path);
   store.put(make_task("t", 40));
+  const fs::path file = dir.path / "tasks" / "t.task";
+
+  // A reader that opened the file before the replacement still reads the old task, whole: the
+  // new version arrives under the name in one step instead of being written over the old bytes.
+  const int before = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(before, 0);
   store.put(make_task("t", 60));
+  const std::vector<char> old_bytes = read_all(before);
+  ::close(before);
+  uvd::task_t old_task{};
+  ASSERT_EQ(old_task.decode(old_bytes.data(), 0, static_cast<int>(old_bytes.size())),
+            static_cast<int>(old_bytes.size()));
+  EXPECT_EQ(old_task.num_frames, 40);
   EXPECT_EQ(TaskStore(dir.path).get("t")->record.num_frames, 60);
+
+  // A reader racing many replacements of a large task (megabytes, so a write takes a while)
+  // always finds one of the two versions, whole.
+  const uvd::task_t small = make_task("t", 8000, 64);
+  const uvd::task_t large = make_task("t", 9000, 64);
+  std::atomic<bool> writing{true};
+  int whole = 0;
+  int broken = 0;
+  std::string first_problem;
+  std::thread reader([&] {
+    while (writing) {
+      try {
+        const int frames = TaskStore::read_file(file).num_frames;
+        if (frames == 8000 || frames == 9000 || frames == 60) {
+          ++whole;
+        } else {
+          ++broken;
+          if (first_problem.empty()) first_problem = "num_frames " + std::to_string(frames);
+        }
+      } catch (const StorageError& e) {
+        if (broken++ == 0) first_problem = e.what();
+      }
+    }
+  });
+  for (int k = 0; k < 12; ++k) store.put(k % 2 == 0 ? small : large);
+  writing = false;
+  reader.join();
+  EXPECT_EQ(broken, 0) << "first: " << first_problem;
+  EXPECT_GT(whole, 0);
+
+  EXPECT_EQ(TaskStore(dir.path).get("t")->record.num_frames, 9000);
   int files = 0;
   for (const auto& entry : fs::directory_iterator(dir.path / "tasks")) {
     (void)entry;
