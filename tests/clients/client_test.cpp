@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "clients/lib/uvd_client.h"
 #include "tests/daemon/daemon_harness.h"
 #include "tests/encode/test_media.h"
@@ -44,14 +46,31 @@ TEST(Client, RecordsFollowsAndGetsAGoalPerFrame) {
 
 TEST(Client, InlineSubgoalImagesAreFollowed) {
   Harness h("client_inline");
+  // Subgoals: the end of the first stage (the block has slid, frames 36..40) and the end of the
+  // scene (the ball is up, frames 116..119).
   h.client->follow_images("arm", {scene(40), scene(119)});
-  const uvd::goal_t first = [&] {
-    h.client->send_frame("arm", "r", 0, Role::kLive, scene(0));
-    return h.client->wait_goal("arm", "r", 0);
-  }();
-  EXPECT_EQ(first.num_goals, 2);
-  EXPECT_EQ(first.goal_frame, -1);
-  EXPECT_TRUE(first.task_id.empty());
+  std::vector<uvd::goal_t> goals;
+  std::vector<int> switches;
+  for (int t = 0; t < 120; ++t) {
+    h.client->send_frame("arm", "r", t, Role::kLive, scene(t));
+    goals.push_back(h.client->wait_goal("arm", "r", t));
+    if (goals.back().switched) switches.push_back(t);
+  }
+  EXPECT_EQ(goals.front().num_goals, 2);
+  EXPECT_EQ(goals.front().goal_frame, -1);
+  EXPECT_TRUE(goals.front().task_id.empty());
+  // The goal advances twice: to the second image as the first stage ends, and past it (done)
+  // only as the scene ends, not before.
+  ASSERT_EQ(switches.size(), 2u);
+  EXPECT_GT(switches[0], 20);
+  EXPECT_LE(switches[0], 40);
+  EXPECT_GE(switches[1], 100);
+  for (int t = 0; t < 120; ++t) {
+    EXPECT_EQ(goals[t].goal_index, t <= switches[0] ? 0 : 1) << t;
+    EXPECT_EQ(goals[t].done, t >= switches[1]) << t;
+  }
+  EXPECT_EQ(goals[switches[0]].next_goal_index, 1);
+  EXPECT_EQ(goals[switches[1]].next_goal_index, 2);
 }
 
 TEST(Client, RefusalsCarryTheDaemonsError) {
