@@ -52,7 +52,7 @@ TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
     return image;
   };
   const std::vector<BadInput> cases = {
-      {"decode_failed", "jpeg",
+      {"decode_failed", "jpeg: corrupt",
        [&](Harness& x) {
          x.client->follow_task("bad1", "task");
          x.client->send_frame(live_frame("bad1", 0, with([](auto& i) {
@@ -61,37 +61,38 @@ TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
                                            i.data.resize(i.data.size() / 2);
                                          })));
        }},
-      {"decode_failed", "",
+      {"decode_failed", "empty image data",
        [&](Harness& x) {
          x.client->send_frame(live_frame("bad2", 0, with([](auto& i) { i.data.clear(); })));
        }},
-      {"decode_failed", "encoding",
+      {"decode_failed", "image.encoding: unknown value 42",
        [&](Harness& x) {
          x.client->send_frame(live_frame("bad3", 0, with([](auto& i) { i.encoding = 42; })));
        }},
-      {"decode_failed", "",
+      {"decode_failed", "but 1000x120 with stride",
        [&](Harness& x) {
          uvd::image_data_t raw = bus::encode(scene(1), uvd::image_data_t::ENCODING_RGB8);
          raw.width = 1000;  // declared size does not match the bytes
          x.client->send_frame(live_frame("bad4", 0, raw));
        }},
-      {"decode_failed", "",
+      // Over the configured --max-pixels, under the default cap: refused by the configured one.
+      {"decode_failed", "2000000 pixels exceeds the cap of 1000000",
        [&](Harness& x) {
          uvd::image_data_t raw{};
          raw.encoding = uvd::image_data_t::ENCODING_MONO8;
-         raw.width = 20000;
-         raw.height = 20000;  // over --max-pixels
+         raw.width = 2000;
+         raw.height = 1000;
          raw.data.assign(16, 0);
          raw.size = 16;
          x.client->send_frame(live_frame("bad5", 0, raw));
        }},
-      {"bad_field", "role",
+      {"bad_field", "role: unknown value 9",
        [&](Harness& x) {
          uvd::frame_t f = live_frame("bad6", 0, jpeg);
          f.role = 9;
          x.client->send_frame(f);
        }},
-      {"bad_field", "frame_index",
+      {"bad_field", "frame_index: -4 is negative",
        [&](Harness& x) { x.client->send_frame(live_frame("bad7", -4, jpeg)); }},
       {"bad_stream", "stream",
        [&](Harness& x) { x.client->send_frame(live_frame("has space", 0, jpeg)); }},
@@ -129,7 +130,7 @@ TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
          uvd::error_t not_a_frame{};
          x.bus->publish(x.client->channels().frame, not_a_frame);
        }},
-      {"bad_command", "command",
+      {"bad_command", "command: unknown value 77",
        [&](Harness& x) {
          uvd::control_t c{};
          c.stream = "bad17";
@@ -176,14 +177,17 @@ TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
       ++good_frames;
     }
     const uvd::error_t* found = nullptr;
-    ASSERT_TRUE(h.pump_until([&] {
+    const bool answered = h.pump_until([&] {
       for (std::size_t i = before; i < h.errors.size(); ++i)
         if (h.errors[i].code == bad.code && h.errors[i].text.find(bad.mention) != std::string::npos)
           found = &h.errors[i];
       return found != nullptr;
-    })) << "no '"
-        << bad.code << "' error mentioning '" << bad.mention << "'";
-    EXPECT_FALSE(found->text.empty());
+    });
+    std::string seen;
+    for (std::size_t i = before; i < h.errors.size(); ++i)
+      seen += "\n  " + h.errors[i].code + ": " + h.errors[i].text;
+    ASSERT_TRUE(answered) << "no '" << bad.code << "' error mentioning '" << bad.mention
+                          << "'; got:" << seen;
   }
   EXPECT_EQ(good_answers, good_frames);
   for (const auto& e : h.errors) EXPECT_NE(e.stream, "good") << e.code << ": " << e.text;
@@ -200,16 +204,19 @@ TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
   // Counters in the heartbeat.
   h.daemon->publish_status();
   const uvd::status_t status = h.client->wait_status();
-  for (const auto& st : status.streams) {
-    if (st.stream == "good") {
-      EXPECT_EQ(st.received, good_frames);
-      EXPECT_EQ(st.rejected, 0);
-      EXPECT_EQ(st.dropped, 0);
-    }
-    if (st.stream == "bad1") {
-      EXPECT_EQ(st.rejected, 1);
-    }
-  }
+  const auto stream_status = [&](const std::string& name) -> const uvd::stream_status_t* {
+    for (const auto& st : status.streams)
+      if (st.stream == name) return &st;
+    return nullptr;
+  };
+  const uvd::stream_status_t* good = stream_status("good");
+  ASSERT_NE(good, nullptr) << "no status for the good stream";
+  EXPECT_EQ(good->received, good_frames);
+  EXPECT_EQ(good->rejected, 0);
+  EXPECT_EQ(good->dropped, 0);
+  const uvd::stream_status_t* bad1 = stream_status("bad1");
+  ASSERT_NE(bad1, nullptr) << "no status for stream bad1";
+  EXPECT_EQ(bad1->rejected, 1);
   EXPECT_GE(status.errors, static_cast<std::int64_t>(cases.size()));
 }
 
