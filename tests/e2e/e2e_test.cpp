@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -307,8 +309,15 @@ TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
   client.follow_task("good", "t");
 
   const uvd::image_data_t jpeg = bus::encode(scene(10), uvd::image_data_t::ENCODING_JPEG);
-  const std::vector<std::pair<std::string, std::function<void(int)>>> bad = {
-      {"decode_failed",
+  // Each bad input with the error it must get: code, stream and a piece of the reason.
+  struct BadInput {
+    std::string code;
+    std::string stream;
+    std::string mention;
+    std::function<void(int)> send;
+  };
+  const std::vector<BadInput> bad = {
+      {"decode_failed", "bad", "jpeg: truncated",
        [&](int i) {
          uvd::frame_t f{};
          f.stream = "bad";
@@ -320,11 +329,15 @@ TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
          f.image.size = static_cast<int>(f.image.data.size());
          client.send_frame(f);
        }},
-      {"malformed_message", [&](int) { raw->publish(client.channels().frame, uvd::error_t{}); }},
-      {"unknown_task", [&](int) { client.follow_task("bad2", "missing"); }},
-      {"bad_stream", [&](int i) { client.send_frame("", "x", i, client::Role::kLive, scene(1)); }},
-      {"bad_task_id", [&](int) { client.begin_demo("bad3", "../../etc/passwd"); }},
-      {"no_demo",
+      {"malformed_message", "", "cannot decode a frame_t",
+       [&](int) { raw->publish(client.channels().frame, uvd::error_t{}); }},
+      {"unknown_task", "bad2", "no task 'missing'",
+       [&](int) { client.follow_task("bad2", "missing"); }},
+      {"bad_stream", "", "stream: is empty",
+       [&](int i) { client.send_frame("", "x", i, client::Role::kLive, scene(1)); }},
+      {"bad_task_id", "bad3",
+       "episode: ", [&](int) { client.begin_demo("bad3", "../../etc/passwd"); }},
+      {"no_demo", "bad4", "BEGIN_DEMO",
        [&](int i) { client.send_frame("bad4", "nodemo", i, client::Role::kDemo, scene(1)); }},
   };
   // 3 s of the good stream at 30 Hz with a bad input every 5th frame.
@@ -334,25 +347,31 @@ TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
     const auto due = start + std::chrono::microseconds(33333) * i;
     while (std::chrono::steady_clock::now() < due) client.handle(1);
     client.send_frame("good", "g", i, client::Role::kLive, scene(i % (3 * kStage)));
-    if (i % 5 == 0) bad[(i / 5) % bad.size()].second(i);
+    if (i % 5 == 0) bad[(i / 5) % bad.size()].send(i);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (good_goals < frames && std::chrono::steady_clock::now() < deadline) client.handle(50);
   EXPECT_EQ(good_goals, frames);
-  for (const auto& [code, send] : bad) {
-    const bool seen = std::any_of(errors.begin(), errors.end(),
-                                  [&](const uvd::error_t& e) { return e.code == code; });
-    EXPECT_TRUE(seen) << "no " << code << " error";
+  for (const BadInput& b : bad) {
+    const bool seen = std::any_of(errors.begin(), errors.end(), [&](const uvd::error_t& e) {
+      return e.code == b.code && e.stream == b.stream &&
+             e.text.find(b.mention) != std::string::npos;
+    });
+    std::string got;
+    for (const auto& e : errors)
+      if (e.code == b.code) got += "\n  stream '" + e.stream + "': " + e.text;
+    EXPECT_TRUE(seen) << "no " << b.code << " error on stream '" << b.stream << "' mentioning '"
+                      << b.mention << "'; " << b.code << " errors:" << got;
   }
   for (const auto& e : errors) EXPECT_NE(e.stream, "good") << e.code << ": " << e.text;
   const uvd::status_t status = client.wait_status();
-  for (const auto& s : status.streams) {
-    if (s.stream != "good") continue;
-    EXPECT_EQ(s.received, frames);
-    EXPECT_EQ(s.dropped, 0);
-    EXPECT_EQ(s.rejected, 0);
-    EXPECT_GT(s.latency_p99_ms, 0.0);
-  }
+  const auto good = std::find_if(status.streams.begin(), status.streams.end(),
+                                 [](const uvd::stream_status_t& s) { return s.stream == "good"; });
+  ASSERT_TRUE(good != status.streams.end()) << "no status for the good stream";
+  EXPECT_EQ(good->received, frames);
+  EXPECT_EQ(good->dropped, 0);
+  EXPECT_EQ(good->rejected, 0);
+  EXPECT_GT(good->latency_p99_ms, 0.0);
 }
 
 TEST_F(E2e, SigtermFinishesQueuedWorkAndExitsZero) {
