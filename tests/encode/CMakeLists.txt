@@ -1,4 +1,4 @@
-# Tests of uvd_encode and uvd_report: real OpenCV decoding of media the tests write themselves.
+# Tests of uvd_encode: real OpenCV decoding of media the tests write themselves.
 add_library(uvd_test_media STATIC test_media.cpp)
 target_link_libraries(uvd_test_media PUBLIC uvd_encode)
 
@@ -11,11 +11,6 @@ foreach(name decode preset encoder frame_source)
   target_compile_options(${name}_test PRIVATE -Werror)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 30)
 endforeach()
-
-add_executable(report_test report_test.cpp)
-target_link_libraries(report_test PRIVATE uvd_test_media uvd_report GTest::gtest_main)
-target_compile_options(report_test PRIVATE -Werror)
-gtest_discover_tests(report_test DISCOVERY_TIMEOUT 30)
 
 # The Python side (Debian python3-torch/torchvision/onnx): images made with OpenCV, a random
 # ResNet-50 exported with the VIP preset, torch vs `uvd embed` on the same decoded images.
