@@ -5,11 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "daemon/encode/pixel_encoder.h"
 #include "tests/encode/test_media.h"
@@ -79,17 +83,50 @@ TEST_F(OnnxEncoderTest, BatchSizeDoesNotChangeEmbeddings) {
 }
 
 TEST_F(OnnxEncoderTest, ConcurrentCallersGetTheSameResults) {
-  const cv::Mat a = testing::textured_image(320, 240, 11);
-  const cv::Mat b = testing::textured_image(240, 320, 12);
-  const Embedding ea = encoder_->encode_one(a);
-  const Embedding eb = encoder_->encode_one(b);
-  Embedding ra, rb;
-  std::thread t1([&] { ra = encoder_->encode_one(a); });
-  std::thread t2([&] { rb = encoder_->encode_one(b); });
-  t1.join();
-  t2.join();
-  EXPECT_LT((ra - ea).norm(), 1e-5 * ea.norm());
-  EXPECT_LT((rb - eb).norm(), 1e-5 * eb.norm());
+  // Several threads embed at once, round after round, single images and batches of two of
+  // different sizes; every result must equal the serial one.
+  constexpr int kThreads = 4;
+  constexpr int kRounds = 3;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < kThreads; ++i)
+    images.push_back(testing::textured_image(200 + 40 * i, 260 - 30 * i, 20 + i));
+  const Embeddings serial = encoder_->encode(images);
+
+  const auto relative_error = [](const Embedding& got, const Embedding& want) -> double {
+    return (got - want).norm() / want.norm();
+  };
+  std::atomic<int> waiting{kThreads};
+  std::vector<double> worst(kThreads, 0.0);
+  std::vector<std::string> failures(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      --waiting;
+      while (waiting > 0) std::this_thread::yield();  // start together
+      try {
+        for (int round = 0; round < kRounds; ++round) {
+          const int a = (t + round) % kThreads;
+          const int b = (t + round + 1) % kThreads;
+          if ((t + round) % 2 == 0) {
+            const Embedding one = encoder_->encode_one(images[a]);
+            worst[t] = std::max(worst[t], relative_error(one, serial.row(a).transpose()));
+          } else {
+            const Embeddings two = encoder_->encode({images[a], images[b]});
+            worst[t] = std::max(
+                {worst[t], relative_error(two.row(0).transpose(), serial.row(a).transpose()),
+                 relative_error(two.row(1).transpose(), serial.row(b).transpose())});
+          }
+        }
+      } catch (const std::exception& e) {
+        failures[t] = e.what();
+      }
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  for (int t = 0; t < kThreads; ++t) {
+    EXPECT_EQ(failures[t], "") << "thread " << t;
+    EXPECT_LT(worst[t], 1e-5) << "thread " << t;
+  }
 }
 
 TEST(OnnxEncoderFingerprint, DependsOnModelBytesAndPreprocessingOnly) {
