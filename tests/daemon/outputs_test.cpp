@@ -7,7 +7,6 @@
 
 #include <map>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -16,16 +15,13 @@
 namespace uvd::uvdd {
 namespace {
 
-// The channel set Outputs is built with.
-using OutputChannels = std::decay_t<decltype(std::declval<const Outputs&>().channels())>;
-
 // Every message published on the output channels, decoded as the type each channel carries.
 struct Recorder {
   std::map<std::string, std::vector<std::string>> streams_by_channel;  // the `stream` fields
   std::vector<uvd::error_t> errors;
   std::vector<std::string> faults;  // messages that did not decode as their channel's type
 
-  Recorder(bus::Bus& bus, const OutputChannels& channels) {
+  Recorder(bus::Bus& bus, const proto::Channels& channels) {
     bus.set_fault_handler([this](const bus::Received& where, const std::string& what) {
       faults.push_back(where.channel + ": " + what);
     });
@@ -64,7 +60,7 @@ void pump(bus::Bus& bus) {
 
 TEST(Outputs, EachOutputGoesOutOnItsOwnChannel) {
   auto bus = bus::make_lcm_bus("memq://");
-  Outputs outputs(*bus, OutputChannels("T_"));
+  Outputs outputs(*bus, proto::Channels("T_"));
   EXPECT_EQ(outputs.channels().goal, "T_GOAL");
   Recorder recorder(*bus, outputs.channels());
 
@@ -96,13 +92,13 @@ TEST(Outputs, EachOutputGoesOutOnItsOwnChannel) {
 
 TEST(Outputs, ErrorsAreCountedAndPublishedWithTheirFields) {
   auto bus = bus::make_lcm_bus("memq://");
-  Outputs outputs(*bus, OutputChannels("T_"));
+  Outputs outputs(*bus, proto::Channels("T_"));
   Recorder recorder(*bus, outputs.channels());
 
   const std::int64_t before = bus::now_utime();
-  outputs.error({"cam0", "ep1", 7, "T_FRAME"}, "decode_failed", "jpeg: corrupt");
-  outputs.error({"cam1", "", -1, "T_CONTROL"}, "unknown_task", "task_id: no task 'x'");
-  outputs.error({"", "", -1, "T_FRAME"}, "malformed_message", "cannot decode a frame_t");
+  outputs.error({"cam0", "ep1", 7, "T_FRAME"}, ErrorCode::kDecodeFailed, "jpeg: corrupt");
+  outputs.error({"cam1", "", -1, "T_CONTROL"}, ErrorCode::kUnknownTask, "task_id: no task 'x'");
+  outputs.error({"", "", -1, "T_FRAME"}, ErrorCode::kMalformedMessage, "cannot decode a frame_t");
   const std::int64_t after = bus::now_utime();
   EXPECT_EQ(outputs.errors(), 3);
   pump(*bus);
