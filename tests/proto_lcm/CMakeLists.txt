@@ -17,6 +17,10 @@ add_executable(image_decode_test image_decode_test.cpp)
 target_link_libraries(image_decode_test PRIVATE uvd_image_codec uvd_test_media GTest::gtest_main)
 target_compile_options(image_decode_test PRIVATE -Werror)
 gtest_discover_tests(image_decode_test DISCOVERY_TIMEOUT 30)
+add_executable(image_codec_test image_codec_test.cpp)
+target_link_libraries(image_codec_test PRIVATE uvd_image_codec GTest::gtest_main)
+target_compile_options(image_codec_test PRIVATE -Werror)
+gtest_discover_tests(image_codec_test DISCOVERY_TIMEOUT 30)
 
 if(UVD_LCM_JAR)
   # The jar holds every type, and Java computes the same bot_core.image_t fingerprint.
