@@ -164,6 +164,7 @@ TEST(TaskStore, ReplacingATaskIsAtomic) {
   const uvd::task_t small = make_task("t", 8000, 64);
   const uvd::task_t large = make_task("t", 9000, 64);
   std::atomic<bool> writing{true};
+  std::atomic<int> reads{0};
   int whole = 0;
   int broken = 0;
   std::string first_problem;
@@ -180,9 +181,13 @@ TEST(TaskStore, ReplacingATaskIsAtomic) {
       } catch (const StorageError& e) {
         if (broken++ == 0) first_problem = e.what();
       }
+      ++reads;
     }
   });
-  for (int k = 0; k < 12; ++k) store.put(k % 2 == 0 ? small : large);
+  // At least twelve replacements, and on until the reader has read twelve times (however the
+  // two threads get scheduled); the last one writes the large version.
+  int puts = 0;
+  while (puts < 12 || reads < 12 || puts % 2 != 0) store.put(puts++ % 2 == 0 ? small : large);
   writing = false;
   reader.join();
   EXPECT_EQ(broken, 0) << "first: " << first_problem;
