@@ -101,11 +101,11 @@ Client::~Client() = default;
 
 void Client::subscribe_outputs() {
   Inbox* in = inbox_.get();
-  bus_.subscribe(channels_.goal, &Inbox::goal, in, 1000);
-  bus_.subscribe(channels_.subgoals, &Inbox::subgoals, in, 100);
-  bus_.subscribe(channels_.error, &Inbox::error, in, 1000);
-  bus_.subscribe(channels_.status, &Inbox::status_msg, in, 10);
-  bus_.subscribe(channels_.tasks, &Inbox::task_list, in, 10);
+  subscriptions_.push_back(bus_.subscribe(channels_.goal, &Inbox::goal, in, 1000));
+  subscriptions_.push_back(bus_.subscribe(channels_.subgoals, &Inbox::subgoals, in, 100));
+  subscriptions_.push_back(bus_.subscribe(channels_.error, &Inbox::error, in, 1000));
+  subscriptions_.push_back(bus_.subscribe(channels_.status, &Inbox::status_msg, in, 10));
+  subscriptions_.push_back(bus_.subscribe(channels_.tasks, &Inbox::task_list, in, 10));
 }
 
 void Client::send_control(uvd::control_t control) {
@@ -218,7 +218,8 @@ void Client::on_tasks(std::function<void(const uvd::task_list_t&)> cb) {
 void Client::on_embedding(std::function<void(const uvd::embedding_t&)> cb) {
   inbox_->embedding_cb = std::move(cb);
   if (!embedding_subscribed_) {
-    bus_.subscribe(channels_.embedding, &Inbox::embedding, inbox_.get(), 1000);
+    subscriptions_.push_back(
+        bus_.subscribe(channels_.embedding, &Inbox::embedding, inbox_.get(), 1000));
     embedding_subscribed_ = true;
   }
 }

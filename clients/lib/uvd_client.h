@@ -34,7 +34,8 @@
 
 namespace uvd::bus {
 class Bus;
-}
+class Subscription;
+}  // namespace uvd::bus
 
 namespace uvd::client {
 
@@ -169,6 +170,7 @@ class Client {
   Channels channels_;
   std::unique_ptr<Inbox> inbox_;
   bool embedding_subscribed_ = false;
+  std::vector<bus::Subscription> subscriptions_;  // last: dropped before the inbox they feed
 };
 
 }  // namespace uvd::client

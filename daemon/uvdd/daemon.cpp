@@ -74,20 +74,22 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
       started_(std::chrono::steady_clock::now()),
       last_status_(started_) {
   const Channels& ch = outputs_.channels();
-  bus_.set_fault_handler(
-      [this](const bus::Received& w, const std::string& what) { on_fault(w, what); });
-  bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue);
-  bus_.subscribe(ch.control, &Daemon::on_control, this, kControlChannelQueue);
+  subscriptions_.push_back(bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue));
+  subscriptions_.push_back(
+      bus_.subscribe(ch.control, &Daemon::on_control, this, kControlChannelQueue));
   for (const auto& entry : config_.bot_core) {
     const BotCoreMapping mapping = parse_bot_core_mapping(entry);
-    bus_.subscribe<bot_core::image_t>(
+    subscriptions_.push_back(bus_.subscribe<bot_core::image_t>(
         mapping.channel,
         [this, stream = mapping.stream](const bot_core::image_t& image, const bus::Received& w) {
           on_bot_core(stream, image, w);
         },
-        kBotCoreChannelQueue);
+        kBotCoreChannelQueue));
     spdlog::info("serving bot_core.image_t on {} as stream '{}'", mapping.channel, mapping.stream);
   }
+  // After the last check of the config, so that a refused config leaves no handler behind.
+  bus_.set_fault_handler(
+      [this](const bus::Received& w, const std::string& what) { on_fault(w, what); });
   for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
   spdlog::info("uvdd: encoder {} (fingerprint {}, dim {}), {} workers, {} tasks, channels {}*",
                encoder_.name(), encoder_.fingerprint(), encoder_.dim(), config_.workers,
@@ -95,7 +97,10 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
   publish_tasks();
 }
 
-Daemon::~Daemon() { shutdown(); }
+Daemon::~Daemon() {
+  shutdown();
+  bus_.set_fault_handler({});  // the bus may outlive this daemon
+}
 
 void Daemon::worker_loop() {
   Lane* lane = nullptr;

@@ -68,6 +68,7 @@ class Daemon {
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_status_;
   bool shut_down_ = false;
+  std::vector<bus::Subscription> subscriptions_;  // last: dropped before what handlers use
 };
 
 }  // namespace uvd::uvdd

@@ -90,8 +90,8 @@ void run(const SimConfig& config) {
   auto bus = bus::make_lcm_bus(config.lcm_url);
   client::Client client(*bus, config.prefix);
   ExpertPolicy policy(*bus, config);
-  bus->subscribe(SimChannels(config.prefix).observation, &ExpertPolicy::on_observation, &policy,
-                 100);
+  const bus::Subscription observations = bus->subscribe(
+      SimChannels(config.prefix).observation, &ExpertPolicy::on_observation, &policy, 100);
   client.on_goal([&policy](const uvd::goal_t& goal) { policy.on_goal(goal); });
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -108,7 +108,8 @@ void run(const SimConfig& config) {
   ActionInbox inbox;
   inbox.episode = episode;
   const SimChannels channels(config.prefix);
-  bus->subscribe(channels.action, &ActionInbox::on_action, &inbox, 100);
+  const bus::Subscription actions =
+      bus->subscribe(channels.action, &ActionInbox::on_action, &inbox, 100);
 
   std::cout << "rollout: waiting for uvdd ...\n" << std::flush;
   client.wait_status(std::chrono::milliseconds(config.goal_timeout_ms + 2000));

@@ -94,5 +94,23 @@ TEST(Client, WaitingForNothingTimesOut) {
   EXPECT_THROW(client.wait_status(std::chrono::milliseconds(50)), ClientError);
 }
 
+TEST(Client, DestroyedBeforeTheSharedBusHandlesItsGoalHearsNothing) {
+  auto bus = bus::make_lcm_bus("memq://");
+  Client survivor(*bus);
+  int dropped_calls = 0;
+  uvd::goal_t goal{};
+  goal.stream = "arm";
+  goal.episode = "r";
+  goal.frame_index = 3;
+  {
+    Client dropped(*bus);
+    dropped.on_goal([&](const uvd::goal_t&) { ++dropped_calls; });
+    bus->publish(dropped.channels().goal, goal);
+  }
+  // The survivor's answer proves the bus handled the goal the dropped client was waiting for.
+  EXPECT_EQ(survivor.wait_goal("arm", "r", 3).frame_index, 3);
+  EXPECT_EQ(dropped_calls, 0);
+}
+
 }  // namespace
 }  // namespace uvd::client
