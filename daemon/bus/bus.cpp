@@ -1,4 +1,4 @@
-/// @file Bus: fault reporting shared by every transport.
+/// @file Bus: subscription handles and fault reporting shared by every transport.
 
 #include "daemon/bus/bus.h"
 
@@ -6,8 +6,27 @@
 
 #include <chrono>
 #include <exception>
+#include <utility>
 
 namespace uvd::bus {
+
+Subscription::Subscription(Subscription&& other) noexcept
+    : bus_(std::move(other.bus_)), id_(std::exchange(other.id_, 0)) {}
+
+Subscription& Subscription::operator=(Subscription&& other) noexcept {
+  Subscription taken(std::move(other));
+  std::swap(bus_, taken.bus_);
+  std::swap(id_, taken.id_);
+  return *this;  // `taken` now holds the old registration and drops it
+}
+
+void Subscription::reset() noexcept {
+  // Empty this handle before unsubscribing: freeing the handler may destroy this very handle
+  // (when the handler's state owns it), so nothing below may touch a member.
+  const std::shared_ptr<Bus*> bus = std::exchange(bus_, {}).lock();
+  const std::uint64_t id = std::exchange(id_, 0);
+  if (bus) (*bus)->unsubscribe_bytes(id);
+}
 
 void Bus::dispatch(const BytesHandler& handler, const std::uint8_t* data, std::size_t size,
                    const Received& where) noexcept {

@@ -1,5 +1,5 @@
 # Tests of uvdd: unit tests of its parts and the daemon in-process over LCM memq://.
-foreach(name config task_store work_queue demo_recorder bus daemon daemon_bad_input)
+foreach(name config task_store work_queue demo_recorder daemon daemon_bad_input)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE uvdd_lib uvd_client uvd_test_media GTest::gtest_main)
   target_compile_options(${name}_test PRIVATE -Werror)

@@ -1,0 +1,5 @@
+# Tests of the bus over real LCM (memq://, in-process).
+add_executable(bus_test bus_test.cpp)
+target_link_libraries(bus_test PRIVATE uvd_bus GTest::gtest_main)
+target_compile_options(bus_test PRIVATE -Werror)
+gtest_discover_tests(bus_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
