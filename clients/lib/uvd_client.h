@@ -35,7 +35,8 @@
 
 namespace uvd::bus {
 class Bus;
-}
+class Subscription;
+}  // namespace uvd::bus
 
 namespace uvd::client {
 
@@ -170,6 +171,7 @@ class Client {
   proto::Channels channels_;
   std::unique_ptr<Inbox> inbox_;
   bool embedding_subscribed_ = false;
+  std::vector<bus::Subscription> subscriptions_;  // last: dropped before the inbox they feed
 };
 
 }  // namespace uvd::client

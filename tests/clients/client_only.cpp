@@ -14,7 +14,7 @@ int main() {
   auto bus = uvd::bus::make_lcm_bus("memq://");
   uvd::client::Client client(*bus);
   int decoded = 0;
-  bus->subscribe<uvd::frame_t>(
+  const uvd::bus::Subscription frames = bus->subscribe<uvd::frame_t>(
       client.channels().frame,
       [&decoded](const uvd::frame_t& frame, const uvd::bus::Received&) {
         decoded += uvd::proto::decode(frame.image).size() == cv::Size(16, 8);

@@ -20,6 +20,7 @@ struct Recorder {
   std::map<std::string, std::vector<std::string>> streams_by_channel;  // the `stream` fields
   std::vector<uvd::error_t> errors;
   std::vector<std::string> faults;  // messages that did not decode as their channel's type
+  std::vector<bus::Subscription> subscriptions;  // held for the recorder's lifetime
 
   Recorder(bus::Bus& bus, const proto::Channels& channels) {
     bus.set_fault_handler([this](const bus::Received& where, const std::string& what) {
@@ -35,10 +36,11 @@ struct Recorder {
 
   template <typename Message>
   void listen(bus::Bus& bus, const std::string& channel) {
-    bus.subscribe<Message>(channel, [this](const Message& m, const bus::Received& where) {
-      streams_by_channel[where.channel].push_back(stream_of(m));
-      if constexpr (std::is_same_v<Message, uvd::error_t>) errors.push_back(m);
-    });
+    subscriptions.push_back(
+        bus.subscribe<Message>(channel, [this](const Message& m, const bus::Received& where) {
+          streams_by_channel[where.channel].push_back(stream_of(m));
+          if constexpr (std::is_same_v<Message, uvd::error_t>) errors.push_back(m);
+        }));
   }
 
   template <typename Message>
