@@ -106,6 +106,9 @@ class SegmentCurve {
       }
     }
     // Away from the segment's ends the truncated denominator is the same for every frame.
+    // It adds w(r) twice, not 2 w(r) once: the definition sums centre-out, one term per side
+    // (j-r, then j+r), and (S + w) + w rounds twice where S + 2w rounds once, so only the two
+    // separate additions give the reference sum bit for bit.
     interior_denominator_ = 1.0;
     for (int r = 1; r <= radius_; ++r) {
       interior_denominator_ += kernel_(r);
