@@ -29,9 +29,12 @@ struct Episode {
   std::vector<Subtask> order;   ///< Task order.
   std::uint64_t seed = 0;       ///< Seed.
   std::vector<cv::Mat> frames;  ///< T RGB frames (CV_8UC3), frame t is the state after t steps.
-  Eigen::Matrix<float, Eigen::Dynamic, Action::kSize, Eigen::RowMajor> actions;        ///< T x 4.
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> proprio;       ///< T x 8.
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> object_state;  ///< T x 13.
+  /// T x Action::kSize: [dx, dy, dz, gripper] per step.
+  Eigen::Matrix<float, Eigen::Dynamic, Action::kSize, Eigen::RowMajor> actions;
+  /// T x proprio_fields().size().
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> proprio;
+  /// T x object_state_fields().size().
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> object_state;
   /// Per entry of `order`: first frame index showing the subtask complete (ground truth).
   std::vector<std::optional<int>> completion_steps;
   /// Subtasks the expert gave up on.

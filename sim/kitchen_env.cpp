@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <string_view>
 
 #include "sim/kitchen_scene.h"
 
@@ -33,6 +34,12 @@ constexpr std::array<PartSpec, kNumSubtasks> kParts = {{
     {"hinge_cabinet", "hinge_cabinet_handle", "grasp_hinge_cabinet", 1.0, 1.05},
 }};
 
+// The gantry's Cartesian slides (x, y, z), their position actuators and the gripper fingers.
+constexpr std::array<const char*, 3> kRobotSlides = {"robot_x", "robot_y", "robot_z"};
+constexpr std::array<const char*, 3> kRobotActuators = {"act_x", "act_y", "act_z"};
+constexpr std::array<const char*, 2> kFingerJoints = {"finger_l", "finger_r"};
+constexpr std::array<const char*, 2> kFingerActuators = {"act_finger_l", "act_finger_r"};
+
 // Bodies whose base position is jittered at reset.
 constexpr std::array<const char*, 4> kJitteredBodies = {"microwave_body", "stove",
                                                         "slide_cabinet_body", "hinge_cabinet_body"};
@@ -48,6 +55,107 @@ constexpr double kFingerTravel = 0.022;
 constexpr double kKettleRestHeight = 0.01;
 
 Eigen::Vector3d vec3(const mjtNum* v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+/// Number of qpos entries of a joint (a free joint: position then quaternion), from the model.
+int joint_qpos_size(const mjModel* model, int joint) {
+  const int end = joint + 1 < model->njnt ? model->jnt_qposadr[joint + 1] : model->nq;
+  return end - model->jnt_qposadr[joint];
+}
+
+struct VfsDeleter {
+  void operator()(mjVFS* vfs) const {
+    mj_deleteVFS(vfs);
+    delete vfs;
+  }
+};
+
+/// A named run of entries of a flat vector, e.g. the end-effector position (ee_x, ee_y, ee_z).
+struct Field {
+  std::string name;
+  std::vector<std::string> entries;
+};
+
+/// The number of entries of fields laid out one after another.
+Eigen::Index entry_count(const std::vector<Field>& layout) {
+  Eigen::Index count = 0;
+  for (const Field& field : layout) count += static_cast<Eigen::Index>(field.entries.size());
+  return count;
+}
+
+/// The entry names of fields laid out one after another.
+std::vector<std::string> entry_names(const std::vector<Field>& layout) {
+  std::vector<std::string> names;
+  for (const Field& field : layout)
+    names.insert(names.end(), field.entries.begin(), field.entries.end());
+  return names;
+}
+
+/// Fills a flat vector field by field in its layout's order, checking each field's name and
+/// number of values, so that a vector and its entry names cannot drift apart.
+class FieldWriter {
+ public:
+  FieldWriter(const char* what, const std::vector<Field>& layout)
+      : what_(what), layout_(layout), out_(entry_count(layout)) {}
+
+  void put(std::string_view name, const Eigen::Ref<const Eigen::VectorXd>& values) {
+    if (next_ == layout_.size() || layout_[next_].name != name) {
+      throw std::logic_error(std::string(what_) + ": field '" + std::string(name) +
+                             "' is not the next one of the layout");
+    }
+    const auto size = static_cast<Eigen::Index>(layout_[next_].entries.size());
+    if (values.size() != size) {
+      throw std::logic_error(std::string(what_) + ": field '" + std::string(name) + "' has " +
+                             std::to_string(values.size()) + " values, the layout names " +
+                             std::to_string(size));
+    }
+    out_.segment(offset_, size) = values.cast<float>();
+    offset_ += size;
+    ++next_;
+  }
+  void put(std::string_view name, double value) { put(name, Eigen::Matrix<double, 1, 1>(value)); }
+
+  /// The vector; throws std::logic_error if a field was left out.
+  Eigen::VectorXf finish() {
+    if (next_ != layout_.size()) {
+      throw std::logic_error(std::string(what_) + ": field '" + layout_[next_].name +
+                             "' was not written");
+    }
+    return std::move(out_);
+  }
+
+ private:
+  const char* what_;
+  const std::vector<Field>& layout_;
+  Eigen::VectorXf out_;
+  std::size_t next_ = 0;
+  Eigen::Index offset_ = 0;
+};
+
+const std::vector<Field>& proprio_layout() {
+  static const std::vector<Field> layout = {
+      {"ee_position", {"ee_x", "ee_y", "ee_z"}},
+      {"ee_velocity", {"ee_vx", "ee_vy", "ee_vz"}},
+      {"fingers", {"finger_l", "finger_r"}},
+  };
+  return layout;
+}
+
+// Each articulated part's joint value (named after its joint, in subtask order), then the
+// kettle's free-joint pose.
+const std::vector<Field>& object_state_layout() {
+  static const std::vector<Field> layout = [] {
+    std::vector<Field> fields;
+    for (int i = 0; i < kNumSubtasks; ++i) {
+      if (kAllSubtasks[i] != Subtask::kKettle)
+        fields.push_back({kParts[i].joint, {kParts[i].joint}});
+    }
+    fields.push_back(
+        {"kettle_pose",
+         {"kettle_x", "kettle_y", "kettle_z", "kettle_qw", "kettle_qx", "kettle_qy", "kettle_qz"}});
+    return fields;
+  }();
+  return layout;
+}
 
 }  // namespace
 
@@ -67,22 +175,18 @@ Action Action::from_array(const float* values) {
 }
 
 const std::vector<std::string>& proprio_fields() {
-  static const std::vector<std::string> fields = {"ee_x",  "ee_y",  "ee_z",     "ee_vx",
-                                                  "ee_vy", "ee_vz", "finger_l", "finger_r"};
+  static const std::vector<std::string> fields = entry_names(proprio_layout());
   return fields;
 }
 
 const std::vector<std::string>& object_state_fields() {
-  static const std::vector<std::string> fields = {
-      "microwave",     "knob_bottom", "knob_top", "light_switch", "slide_cabinet",
-      "hinge_cabinet", "kettle_x",    "kettle_y", "kettle_z",     "kettle_qw",
-      "kettle_qx",     "kettle_qy",   "kettle_qz"};
+  static const std::vector<std::string> fields = entry_names(object_state_layout());
   return fields;
 }
 
 KitchenEnv::KitchenEnv(RandomizationParams randomization) : randomization_(randomization) {
   const std::string& xml = kitchen_xml();
-  auto vfs = std::make_unique<mjVFS>();
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
   const char* file = "kitchen.xml";
   if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(xml.size())) != 0) {
@@ -91,22 +195,26 @@ KitchenEnv::KitchenEnv(RandomizationParams randomization) : randomization_(rando
   const int slot = mj_findFileVFS(vfs.get(), file);
   std::memcpy(vfs->filedata[slot], xml.data(), xml.size());
   char error[1000] = "";
-  model_ = mj_loadXML(file, vfs.get(), error, sizeof(error));
-  mj_deleteVFS(vfs.get());
+  model_.reset(mj_loadXML(file, vfs.get(), error, sizeof(error)));
+  vfs.reset();
   if (!model_) throw std::runtime_error(std::string("kitchen scene: ") + error);
-  data_ = mj_makeData(model_);
+  data_.reset(mj_makeData(model_.get()));
+  if (!data_) throw std::runtime_error("kitchen scene: cannot allocate the MuJoCo data");
 
-  const char* slides[3] = {"robot_x", "robot_y", "robot_z"};
-  const char* acts[3] = {"act_x", "act_y", "act_z"};
-  for (int i = 0; i < 3; ++i) {
-    const int joint = id(mjOBJ_JOINT, slides[i]);
+  static_assert(kRobotSlides.size() == std::tuple_size_v<decltype(robot_qpos_)>);
+  static_assert(kRobotActuators.size() == std::tuple_size_v<decltype(robot_act_)>);
+  for (std::size_t i = 0; i < kRobotSlides.size(); ++i) {
+    const int joint = id(mjOBJ_JOINT, kRobotSlides[i]);
     robot_qpos_[i] = model_->jnt_qposadr[joint];
     robot_dof_[i] = model_->jnt_dofadr[joint];
-    robot_act_[i] = id(mjOBJ_ACTUATOR, acts[i]);
+    robot_act_[i] = id(mjOBJ_ACTUATOR, kRobotActuators[i]);
   }
-  finger_qpos_ = {model_->jnt_qposadr[id(mjOBJ_JOINT, "finger_l")],
-                  model_->jnt_qposadr[id(mjOBJ_JOINT, "finger_r")]};
-  finger_act_ = {id(mjOBJ_ACTUATOR, "act_finger_l"), id(mjOBJ_ACTUATOR, "act_finger_r")};
+  static_assert(kFingerJoints.size() == std::tuple_size_v<decltype(finger_qpos_)>);
+  static_assert(kFingerActuators.size() == std::tuple_size_v<decltype(finger_act_)>);
+  for (std::size_t i = 0; i < kFingerJoints.size(); ++i) {
+    finger_qpos_[i] = model_->jnt_qposadr[id(mjOBJ_JOINT, kFingerJoints[i])];
+    finger_act_[i] = id(mjOBJ_ACTUATOR, kFingerActuators[i]);
+  }
   for (int i = 0; i < kNumSubtasks; ++i) {
     part_joint_[i] = id(mjOBJ_JOINT, kParts[i].joint);
     handle_site_[i] = id(mjOBJ_SITE, kParts[i].handle_site);
@@ -123,20 +231,15 @@ KitchenEnv::KitchenEnv(RandomizationParams randomization) : randomization_(rando
   body_pos0_.assign(model_->body_pos, model_->body_pos + 3 * model_->nbody);
 
   // ee position = slide joint values + a constant offset (the gantry is Cartesian).
-  mj_forward(model_, data_);
-  for (int i = 0; i < 3; ++i) {
+  mj_forward(model_.get(), data_.get());
+  for (std::size_t i = 0; i < robot_qpos_.size(); ++i) {
     joint_offset_[i] = data_->site_xpos[3 * ee_site_ + i] - data_->qpos[robot_qpos_[i]];
   }
   reset(0);
 }
 
-KitchenEnv::~KitchenEnv() {
-  mj_deleteData(data_);
-  mj_deleteModel(model_);
-}
-
 int KitchenEnv::id(mjtObj type, const std::string& name) const {
-  const int i = mj_name2id(model_, type, name.c_str());
+  const int i = mj_name2id(model_.get(), type, name.c_str());
   if (i < 0) throw std::runtime_error("kitchen scene: missing element '" + name + "'");
   return i;
 }
@@ -156,21 +259,22 @@ void KitchenEnv::reset(std::uint64_t seed) {
   for (int i = 0; i < model_->neq; ++i) model_->eq_active[i] = 0;
   grasped_.reset();
 
-  mj_resetData(model_, data_);
+  mj_resetData(model_.get(), data_.get());
   for (int i = 0; i < kNumSubtasks; ++i) {
     if (kAllSubtasks[i] == Subtask::kKettle) continue;
     const double sign = kParts[i].goal > 0 ? 1.0 : -1.0;
     const double open = std::abs(uniform(randomization_.joint_range));
     data_->qpos[model_->jnt_qposadr[part_joint_[i]]] = sign * open;
   }
-  const int kettle_qpos = model_->jnt_qposadr[id(mjOBJ_JOINT, "kettle")];
-  data_->qpos[kettle_qpos + 0] += uniform(randomization_.kettle_range);
-  data_->qpos[kettle_qpos + 1] += uniform(randomization_.kettle_range);
+  // The kettle's free joint starts with its position: jitter x and y.
+  mjtNum* kettle_position = data_->qpos + model_->jnt_qposadr[id(mjOBJ_JOINT, "kettle")];
+  kettle_position[0] += uniform(randomization_.kettle_range);
+  kettle_position[1] += uniform(randomization_.kettle_range);
 
   const Eigen::Vector3d start = kHome + Eigen::Vector3d(uniform(randomization_.ee_range),
                                                         uniform(randomization_.ee_range * 0.5),
                                                         uniform(randomization_.ee_range));
-  for (int i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < robot_qpos_.size(); ++i) {
     data_->qpos[robot_qpos_[i]] = start[i] - joint_offset_[i];
     data_->ctrl[robot_act_[i]] = data_->qpos[robot_qpos_[i]];
   }
@@ -178,9 +282,9 @@ void KitchenEnv::reset(std::uint64_t seed) {
   gripper_command_ = -1.0;
   steps_ = 0;
   completion_steps_.fill(std::nullopt);
-  mj_forward(model_, data_);
+  mj_forward(model_.get(), data_.get());
   // Let the kettle settle on the counter before the episode starts.
-  for (int i = 0; i < substeps_; ++i) mj_step(model_, data_);
+  for (int i = 0; i < substeps_; ++i) mj_step(model_.get(), data_.get());
   update_completion();
   update_visual_state();
 }
@@ -196,7 +300,7 @@ void KitchenEnv::mirror(std::uint64_t seed, const std::vector<double>& qpos,
   for (int i = 0; i < kNumSubtasks; ++i) model_->eq_active[grasp_eq_[i]] = 0;
   grasped_ = grasped;
   if (grasped) model_->eq_active[grasp_eq_[subtask_index(*grasped)]] = 1;
-  mj_forward(model_, data_);
+  mj_forward(model_.get(), data_.get());
   target_ = ee_position();
   update_visual_state();
 }
@@ -216,7 +320,9 @@ void KitchenEnv::step(const Action& action) {
 
   gripper_command_ = std::clamp(action.gripper, -1.0, 1.0);
   if (gripper_command_ <= 0.0) release();
-  for (int i = 0; i < 3; ++i) data_->ctrl[robot_act_[i]] = target_[i] - joint_offset_[i];
+  for (std::size_t i = 0; i < robot_act_.size(); ++i) {
+    data_->ctrl[robot_act_[i]] = target_[i] - joint_offset_[i];
+  }
   const double finger = gripper_command_ > 0.0 ? kFingerTravel : 0.0;
   for (int act : finger_act_) data_->ctrl[act] = finger;
 
@@ -224,7 +330,7 @@ void KitchenEnv::step(const Action& action) {
   const double weight = model_->body_subtreemass[column_body_] * -model_->opt.gravity[2];
   for (int i = 0; i < substeps_; ++i) {
     data_->qfrc_applied[robot_dof_[2]] = weight;
-    mj_step(model_, data_);
+    mj_step(model_.get(), data_.get());
   }
   if (gripper_command_ > 0.0 && !grasped_ && gripper_closed()) try_grasp();
   ++steps_;
@@ -368,26 +474,26 @@ void KitchenEnv::update_visual_state() {
 }
 
 Eigen::VectorXf KitchenEnv::proprio() const {
-  Eigen::VectorXf p(8);
-  const Eigen::Vector3d ee = ee_position();
-  for (int i = 0; i < 3; ++i) {
-    p[i] = static_cast<float>(ee[i]);
-    p[3 + i] = static_cast<float>(data_->qvel[robot_dof_[i]]);
-  }
-  p[6] = static_cast<float>(data_->qpos[finger_qpos_[0]]);
-  p[7] = static_cast<float>(data_->qpos[finger_qpos_[1]]);
-  return p;
+  Eigen::VectorXd velocity(robot_dof_.size()), fingers(finger_qpos_.size());
+  for (std::size_t i = 0; i < robot_dof_.size(); ++i) velocity[i] = data_->qvel[robot_dof_[i]];
+  for (std::size_t i = 0; i < finger_qpos_.size(); ++i) fingers[i] = data_->qpos[finger_qpos_[i]];
+  FieldWriter out("proprio", proprio_layout());
+  out.put("ee_position", ee_position());
+  out.put("ee_velocity", velocity);
+  out.put("fingers", fingers);
+  return out.finish();
 }
 
 Eigen::VectorXf KitchenEnv::object_state() const {
-  Eigen::VectorXf s(13);
-  const std::array<Subtask, 6> joints = {Subtask::kMicrowave,    Subtask::kBottomBurner,
-                                         Subtask::kTopBurner,    Subtask::kLightSwitch,
-                                         Subtask::kSlideCabinet, Subtask::kHingeCabinet};
-  for (int i = 0; i < 6; ++i) s[i] = static_cast<float>(part_value(joints[i]));
-  const int q = model_->jnt_qposadr[part_joint_[subtask_index(Subtask::kKettle)]];
-  for (int i = 0; i < 7; ++i) s[6 + i] = static_cast<float>(data_->qpos[q + i]);
-  return s;
+  FieldWriter out("object_state", object_state_layout());
+  for (int i = 0; i < kNumSubtasks; ++i) {
+    if (kAllSubtasks[i] != Subtask::kKettle) out.put(kParts[i].joint, part_value(kAllSubtasks[i]));
+  }
+  const int kettle = part_joint_[subtask_index(Subtask::kKettle)];
+  out.put("kettle_pose",
+          Eigen::Map<const Eigen::VectorXd>(data_->qpos + model_->jnt_qposadr[kettle],
+                                            joint_qpos_size(model_.get(), kettle)));
+  return out.finish();
 }
 
 }  // namespace uvd::sim

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,9 +34,10 @@ struct Action {
   static Action hold(double gripper) { return Action{Eigen::Vector3d::Zero(), gripper}; }
 };
 
-/// Names of the proprioception entries (in order).
+/// Names of the proprioception entries (in order; KitchenEnv::proprio() has one value each).
 const std::vector<std::string>& proprio_fields();
-/// Names of the ground-truth object state entries (in order).
+/// Names of the ground-truth object state entries (in order; one value each in
+/// KitchenEnv::object_state()).
 const std::vector<std::string>& object_state_fields();
 
 /// Ranges of the seeded randomisation at reset.
@@ -46,12 +48,14 @@ struct RandomizationParams {
   double joint_range = 0.03;   ///< Largest initial opening of doors and knobs (rad or m).
 };
 
-/// The kitchen with its gantry robot. Not copyable; owns the mjModel and mjData.
+/// The kitchen with its gantry robot. Owns its mjModel and mjData; movable (a moved-from
+/// environment may only be destroyed or assigned to), not copyable.
 class KitchenEnv {
  public:
   /// Loads the built-in scene. Throws std::runtime_error with MuJoCo's message on failure.
   explicit KitchenEnv(RandomizationParams randomization = {});
-  ~KitchenEnv();
+  KitchenEnv(KitchenEnv&&) noexcept = default;
+  KitchenEnv& operator=(KitchenEnv&&) noexcept = default;
   KitchenEnv(const KitchenEnv&) = delete;
   KitchenEnv& operator=(const KitchenEnv&) = delete;
 
@@ -71,9 +75,11 @@ class KitchenEnv {
 
   /// Control steps since the last reset.
   int steps() const { return steps_; }
-  /// [ee x, y, z, ee vx, vy, vz, finger left, finger right] (m, m/s).
+  /// One value per proprio_fields() entry: end-effector position and velocity, finger
+  /// positions (m, m/s).
   Eigen::VectorXf proprio() const;
-  /// Joint values of the six articulated parts, then kettle position and quaternion.
+  /// One value per object_state_fields() entry: joint values of the six articulated parts,
+  /// then kettle position and quaternion.
   Eigen::VectorXf object_state() const;
   /// Whether each subtask's goal state currently holds (index = subtask_index).
   std::array<bool, kNumSubtasks> completed() const;
@@ -107,19 +113,26 @@ class KitchenEnv {
   static constexpr double kGraspRadius = 0.035;
 
   /// The model (render state such as lamp emission is kept up to date in it).
-  const mjModel* model() const { return model_; }
+  const mjModel* model() const { return model_.get(); }
   /// The data.
-  const mjData* data() const { return data_; }
+  const mjData* data() const { return data_.get(); }
 
  private:
+  struct ModelDeleter {
+    void operator()(mjModel* model) const { mj_deleteModel(model); }
+  };
+  struct DataDeleter {
+    void operator()(mjData* data) const { mj_deleteData(data); }
+  };
+
   int id(mjtObj type, const std::string& name) const;
   void update_visual_state();
   void update_completion();
   void try_grasp();
   void release();
 
-  mjModel* model_ = nullptr;
-  mjData* data_ = nullptr;
+  std::unique_ptr<mjModel, ModelDeleter> model_;
+  std::unique_ptr<mjData, DataDeleter> data_;
   RandomizationParams randomization_;
   int substeps_ = 40;
   int steps_ = 0;
