@@ -157,6 +157,35 @@ Action ScriptedExpert::manipulate(const KitchenEnv& env) {
   return move_towards(env, env.handle_position_at(s, value + step), kClose);
 }
 
+Action ScriptedExpert::retry(const KitchenEnv& env) {
+  if (++retries_ >= params_.max_retries) {
+    give_up();
+  } else {
+    start_subtask(env);
+  }
+  return Action::hold(kOpen);
+}
+
+Action ScriptedExpert::release(const KitchenEnv& env) {
+  const Subtask s = order_[current_];
+  if (phase_steps_ == 1) {
+    retreat_ =
+        env.ee_position() + approach_offset(s).normalized() * params_.retreat + 0.3 * jitter();
+  }
+  if (phase_steps_ <= kReleaseSteps) return Action::hold(kOpen);
+  // A stalled part (not at its goal, not given up) is attempted again.
+  const bool finished = giving_up_ || is_kettle(s) || at_goal(env, s);
+  if (!finished) return retry(env);
+  // The demonstration ends when the last subtask is done (no retreat).
+  if (current_ + 1 == static_cast<int>(order_.size())) {
+    next_subtask();
+    return Action::hold(kOpen);
+  }
+  enter(params_.retreat > 0 ? ExpertPhase::kRetreat : ExpertPhase::kPause);
+  pause_length_ = std::uniform_int_distribution<int>(params_.pause_min, params_.pause_max)(rng_);
+  return act(env);
+}
+
 Action ScriptedExpert::act(const KitchenEnv& env) {
   if (phase_ == ExpertPhase::kDone) return Action::hold(kOpen);
   if (!started_) {
@@ -187,44 +216,12 @@ Action ScriptedExpert::act(const KitchenEnv& env) {
         enter(ExpertPhase::kManipulate);
         return manipulate(env);
       }
-      if (phase_steps_ > kGraspWait) {
-        if (++retries_ >= params_.max_retries) {
-          give_up();
-          return Action::hold(kOpen);
-        }
-        start_subtask(env);
-        return Action::hold(kOpen);
-      }
+      if (phase_steps_ > kGraspWait) return retry(env);
       return move_towards(env, env.handle_position(s), kClose);
     case ExpertPhase::kManipulate:
       return manipulate(env);
     case ExpertPhase::kRelease:
-      if (phase_steps_ == 1) {
-        retreat_ =
-            env.ee_position() + approach_offset(s).normalized() * params_.retreat + 0.3 * jitter();
-      }
-      if (phase_steps_ > kReleaseSteps) {
-        // A stalled part (not at its goal, not given up) is attempted again.
-        const bool finished = giving_up_ || is_kettle(s) || at_goal(env, s);
-        if (!finished) {
-          if (++retries_ >= params_.max_retries) {
-            give_up();
-            return Action::hold(kOpen);
-          }
-          start_subtask(env);
-          return Action::hold(kOpen);
-        }
-        // The demonstration ends when the last subtask is done (no retreat).
-        if (current_ + 1 == static_cast<int>(order_.size())) {
-          next_subtask();
-          return Action::hold(kOpen);
-        }
-        enter(params_.retreat > 0 ? ExpertPhase::kRetreat : ExpertPhase::kPause);
-        pause_length_ =
-            std::uniform_int_distribution<int>(params_.pause_min, params_.pause_max)(rng_);
-        return act(env);
-      }
-      return Action::hold(kOpen);
+      return release(env);
     case ExpertPhase::kRetreat:
       if ((env.ee_position() - retreat_).norm() < kArrive || phase_steps_ > 20) {
         enter(ExpertPhase::kPause);

@@ -64,6 +64,11 @@ class ScriptedExpert {
  private:
   Action move_towards(const KitchenEnv& env, const Eigen::Vector3d& aim, double gripper);
   Action manipulate(const KitchenEnv& env);
+  /// The release phase: open, then retry a stalled part, end after the last subtask, or go on
+  /// to the retreat or the pause.
+  Action release(const KitchenEnv& env);
+  /// After a failed attempt: the subtask again from the approach, or give up after too many.
+  Action retry(const KitchenEnv& env);
   void start_subtask(const KitchenEnv& env);
   void enter(ExpertPhase phase);
   void give_up();
