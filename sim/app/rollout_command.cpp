@@ -2,6 +2,7 @@
 /// to uvdd (live), publishes an observation, and applies the action a policy process answers
 /// with (holding still on a timeout); logs rewards, subgoal switches and ground truth.
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -90,21 +91,151 @@ int count_done(const KitchenEnv& env, const std::vector<Subtask>& order) {
   return n;
 }
 
+/// What the rollout tallies step by step: printed at the end and written to the report.
+struct RolloutTally {
+  std::vector<RolloutStep> log;
+  std::vector<std::pair<std::string, int>> completions;  // ground truth: subtask, step
+  double total_return = 0.0;
+  int switches = 0, timeouts = 0, goal_timeouts = 0;
+  bool relay_done = false;
+};
+
+std::string episode_name(const SimConfig& config) {
+  if (!config.episode.empty()) return config.episode;
+  return "rollout-s" + std::to_string(config.seed) + "-" + std::to_string(bus::now_utime() / 1000);
+}
+
+void print_uvdd_error(const uvd::error_t& e) {
+  std::cerr << "uvdd error on " << e.stream << "/" << e.episode << " frame " << e.frame_index
+            << ": " << e.text << "\n";
+}
+
+/// Waits for uvdd's goal for `step` and notes its reward and subgoal switch (a timeout is
+/// counted and printed, the step keeps no goal).
+void take_goal(client::Client& client, const SimConfig& config, const std::string& episode,
+               RolloutStep& step, RolloutTally& tally) {
+  const int t = step.step;
+  try {
+    const uvd::goal_t goal = client.wait_goal(config.stream, episode, t,
+                                              std::chrono::milliseconds(config.goal_timeout_ms));
+    step.goal_index = goal.goal_index;
+    step.next_goal_index = goal.next_goal_index;
+    step.reward = goal.reward.total;
+    step.normalized_distance = goal.normalized_distance;
+    step.switched = goal.switched;
+    tally.total_return += goal.reward.total;
+    tally.relay_done = goal.done;
+    if (goal.switched) {
+      ++tally.switches;
+      std::printf("rollout: step %4d  subgoal switch g%d -> g%d of %d%s  (dn %.3f, return %.2f)\n",
+                  t, goal.goal_index, goal.next_goal_index, goal.num_goals,
+                  goal.forced ? " (budget)" : "", goal.normalized_distance, tally.total_return);
+    }
+  } catch (const client::ClientError& e) {
+    ++tally.goal_timeouts;
+    std::printf("rollout: step %4d  no goal from uvdd: %s\n", t, e.what());
+  }
+}
+
+/// The policy's action for `step`, handling the bus until it arrives or the timeout passes;
+/// on a timeout the robot holds still (counted in the step and the tally).
+Action take_action(bus::Bus& bus, ActionInbox& inbox, const KitchenEnv& env,
+                   const SimConfig& config, RolloutStep& step, RolloutTally& tally) {
+  const int t = step.step;
+  const auto deadline = Clock::now() + std::chrono::milliseconds(config.action_timeout_ms);
+  while (!inbox.actions.count(t) && Clock::now() < deadline) {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    bus.handle(static_cast<int>(std::max<long long>(1, left.count())));
+  }
+  const auto it = inbox.actions.find(t);
+  if (it == inbox.actions.end()) {
+    step.action_timeout = true;
+    ++tally.timeouts;
+    return Action::hold(env.gripper_closed() ? 1.0 : -1.0);
+  }
+  const std::array<float, Action::kSize> values = {it->second.dx, it->second.dy, it->second.dz,
+                                                   it->second.gripper};
+  const Action action = Action::from_array(values.data());
+  inbox.actions.erase(inbox.actions.begin(), std::next(it));
+  return action;
+}
+
+/// Steps the kitchen and notes (and prints) the subtasks of the order this step completed.
+void step_env(KitchenEnv& env, const Action& action, const std::vector<Subtask>& order,
+              RolloutStep& step, RolloutTally& tally) {
+  const int done_before = count_done(env, order);
+  env.step(action);
+  step.completed = count_done(env, order);
+  if (step.completed == done_before) return;
+  for (Subtask s : order) {
+    const auto& c = env.completion_steps()[subtask_index(s)];
+    if (c && *c == env.steps()) {
+      tally.completions.emplace_back(subtask_name(s), step.step + 1);
+      std::printf("rollout: step %4d  ground truth: %s done (%d/%zu), return %.2f\n", step.step + 1,
+                  subtask_name(s).c_str(), step.completed, order.size(), tally.total_return);
+    }
+  }
+}
+
+void print_progress(const RolloutStep& step, const RolloutTally& tally) {
+  std::printf("rollout: step %4d  goal %s  reward %+.3f  dn %.3f  return %.2f\n", step.step,
+              step.goal_index ? ("g" + std::to_string(*step.goal_index)).c_str() : "-", step.reward,
+              step.normalized_distance, tally.total_return);
+}
+
+void print_summary(const RolloutTally& tally, int done, std::size_t subtasks) {
+  std::printf(
+      "rollout: %zu steps, return %.2f, %d subgoal switches%s, ground truth %d/%zu "
+      "subtasks complete, %d action timeouts (held still), %d goal timeouts\n",
+      tally.log.size(), tally.total_return, tally.switches, tally.relay_done ? " (relay done)" : "",
+      done, subtasks, tally.timeouts, tally.goal_timeouts);
+}
+
+/// `reward_trace.png` and `rollout.json` in the report folder.
+void write_report(const SimConfig& config, const std::string& episode,
+                  const std::vector<Subtask>& order, const RolloutTally& tally, int done) {
+  const std::filesystem::path dir(config.report);
+  std::filesystem::create_directories(dir);
+  write_reward_trace(tally.log, tally.completions, (dir / "reward_trace.png").string());
+  nlohmann::json steps = nlohmann::json::array();
+  for (const RolloutStep& s : tally.log) {
+    steps.push_back({{"step", s.step},
+                     {"goal_index", s.goal_index ? nlohmann::json(*s.goal_index) : nullptr},
+                     {"reward", s.reward},
+                     {"normalized_distance", s.normalized_distance},
+                     {"switched", s.switched},
+                     {"action_timeout", s.action_timeout},
+                     {"completed", s.completed}});
+  }
+  nlohmann::json gt = nlohmann::json::object();
+  for (const auto& [name, step] : tally.completions) gt[name] = step;
+  const nlohmann::json json = {{"episode", episode},
+                               {"task", config.task},
+                               {"task_order", format_task_order(order)},
+                               {"seed", config.seed},
+                               {"steps", tally.log.size()},
+                               {"return", tally.total_return},
+                               {"subgoal_switches", tally.switches},
+                               {"relay_done", tally.relay_done},
+                               {"completed", done},
+                               {"subtasks", order.size()},
+                               {"ground_truth_completions", gt},
+                               {"action_timeouts", tally.timeouts},
+                               {"goal_timeouts", tally.goal_timeouts},
+                               {"trace", steps}};
+  std::ofstream(dir / "rollout.json") << json.dump(2) << "\n";
+}
+
 void run(const SimConfig& config) {
   const std::vector<Subtask> order = parse_task_order(config.order);
   if (config.task.empty()) {
     throw std::invalid_argument("--task: required (the task id `uvd-sim record` printed)");
   }
-  const std::string episode = config.episode.empty()
-                                  ? "rollout-s" + std::to_string(config.seed) + "-" +
-                                        std::to_string(bus::now_utime() / 1000)
-                                  : config.episode;
+  const std::string episode = episode_name(config);
   auto bus = bus::make_lcm_bus(config.lcm_url);
   client::Client client(*bus, config.prefix);
-  client.on_error([](const uvd::error_t& e) {
-    std::cerr << "uvdd error on " << e.stream << "/" << e.episode << " frame " << e.frame_index
-              << ": " << e.text << "\n";
-  });
+  client.on_error(print_uvdd_error);
   ActionInbox inbox;
   inbox.episode = episode;
   const SimChannels channels(config.prefix);
@@ -121,11 +252,8 @@ void run(const SimConfig& config) {
   KitchenEnv env;
   env.reset(config.seed);
   Renderer renderer(env.model(), config.width, config.height);
-  std::vector<RolloutStep> log;
-  std::vector<std::pair<std::string, int>> completions;
-  double total_return = 0.0;
-  int switches = 0, timeouts = 0, goal_timeouts = 0, after_done = 0;
-  bool relay_done = false;
+  RolloutTally tally;
+  int after_done = 0;
   const auto period = std::chrono::duration<double>(config.rate > 0 ? 1.0 / config.rate : 0.0);
   auto next = Clock::now();
   for (int t = 0; t < config.max_steps; ++t) {
@@ -136,106 +264,18 @@ void run(const SimConfig& config) {
 
     RolloutStep step;
     step.step = t;
-    try {
-      const uvd::goal_t goal = client.wait_goal(config.stream, episode, t,
-                                                std::chrono::milliseconds(config.goal_timeout_ms));
-      step.goal_index = goal.goal_index;
-      step.next_goal_index = goal.next_goal_index;
-      step.reward = goal.reward.total;
-      step.normalized_distance = goal.normalized_distance;
-      step.switched = goal.switched;
-      total_return += goal.reward.total;
-      relay_done = goal.done;
-      if (goal.switched) {
-        ++switches;
-        std::printf(
-            "rollout: step %4d  subgoal switch g%d -> g%d of %d%s  (dn %.3f, return %.2f)\n", t,
-            goal.goal_index, goal.next_goal_index, goal.num_goals, goal.forced ? " (budget)" : "",
-            goal.normalized_distance, total_return);
-      }
-    } catch (const client::ClientError& e) {
-      ++goal_timeouts;
-      std::printf("rollout: step %4d  no goal from uvdd: %s\n", t, e.what());
-    }
-
-    // The policy's answer for this step, or hold still.
-    const auto deadline = Clock::now() + std::chrono::milliseconds(config.action_timeout_ms);
-    while (!inbox.actions.count(t) && Clock::now() < deadline) {
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      bus->handle(static_cast<int>(std::max<long long>(1, left.count())));
-    }
-    Action action = Action::hold(env.gripper_closed() ? 1.0 : -1.0);
-    if (auto it = inbox.actions.find(t); it != inbox.actions.end()) {
-      const float values[4] = {it->second.dx, it->second.dy, it->second.dz, it->second.gripper};
-      action = Action::from_array(values);
-      inbox.actions.erase(inbox.actions.begin(), std::next(it));
-    } else {
-      step.action_timeout = true;
-      ++timeouts;
-    }
-    const int done_before = count_done(env, order);
-    env.step(action);
-    step.completed = count_done(env, order);
-    if (step.completed > done_before) {
-      for (Subtask s : order) {
-        const auto& c = env.completion_steps()[subtask_index(s)];
-        if (c && *c == env.steps()) {
-          completions.emplace_back(subtask_name(s), t + 1);
-          std::printf("rollout: step %4d  ground truth: %s done (%d/%zu), return %.2f\n", t + 1,
-                      subtask_name(s).c_str(), step.completed, order.size(), total_return);
-        }
-      }
-    }
-    if (!config.quiet && t % 15 == 0) {
-      std::printf("rollout: step %4d  goal %s  reward %+.3f  dn %.3f  return %.2f\n", t,
-                  step.goal_index ? ("g" + std::to_string(*step.goal_index)).c_str() : "-",
-                  step.reward, step.normalized_distance, total_return);
-    }
+    take_goal(client, config, episode, step, tally);
+    step_env(env, take_action(*bus, inbox, env, config, step, tally), order, step, tally);
+    if (!config.quiet && t % 15 == 0) print_progress(step, tally);
     std::fflush(stdout);
-    log.push_back(step);
+    tally.log.push_back(step);
     if (step.completed == static_cast<int>(order.size()) && ++after_done > 3) break;
     next += std::chrono::duration_cast<Clock::duration>(period);
     std::this_thread::sleep_until(next);
   }
   const int done = count_done(env, order);
-  std::printf(
-      "rollout: %zu steps, return %.2f, %d subgoal switches%s, ground truth %d/%zu "
-      "subtasks complete, %d action timeouts (held still), %d goal timeouts\n",
-      log.size(), total_return, switches, relay_done ? " (relay done)" : "", done, order.size(),
-      timeouts, goal_timeouts);
-  if (!config.report.empty()) {
-    const std::filesystem::path dir(config.report);
-    std::filesystem::create_directories(dir);
-    write_reward_trace(log, completions, (dir / "reward_trace.png").string());
-    nlohmann::json steps = nlohmann::json::array();
-    for (const RolloutStep& s : log) {
-      steps.push_back({{"step", s.step},
-                       {"goal_index", s.goal_index ? nlohmann::json(*s.goal_index) : nullptr},
-                       {"reward", s.reward},
-                       {"normalized_distance", s.normalized_distance},
-                       {"switched", s.switched},
-                       {"action_timeout", s.action_timeout},
-                       {"completed", s.completed}});
-    }
-    nlohmann::json gt = nlohmann::json::object();
-    for (const auto& [name, step] : completions) gt[name] = step;
-    const nlohmann::json json = {{"episode", episode},
-                                 {"task", config.task},
-                                 {"task_order", format_task_order(order)},
-                                 {"seed", config.seed},
-                                 {"steps", log.size()},
-                                 {"return", total_return},
-                                 {"subgoal_switches", switches},
-                                 {"relay_done", relay_done},
-                                 {"completed", done},
-                                 {"subtasks", order.size()},
-                                 {"ground_truth_completions", gt},
-                                 {"action_timeouts", timeouts},
-                                 {"goal_timeouts", goal_timeouts},
-                                 {"trace", steps}};
-    std::ofstream(dir / "rollout.json") << json.dump(2) << "\n";
-  }
+  print_summary(tally, done, order.size());
+  if (!config.report.empty()) write_report(config, episode, order, tally, done);
 }
 
 }  // namespace
