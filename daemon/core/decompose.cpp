@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -24,6 +25,24 @@
 
 namespace uvd {
 namespace {
+
+// A parameter value as people write it ("1e-06", "100", "nan"), for error messages.
+template <typename T>
+std::string number_text(T value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// Throws std::invalid_argument naming `field` unless `value` is in `range`.
+template <typename T>
+void check_range(const char* field, ParamRange<T> range, T value, const char* when = "") {
+  if (!range.contains(value)) {
+    throw std::invalid_argument(std::string(field) + ": must be in [" + number_text(range.lo) +
+                                ", " + number_text(range.hi) + "]" + when + ", got " +
+                                number_text(value));
+  }
+}
 
 constexpr double kNegligibleWeight = 1e-17;
 // Strictly below half an ulp of any positive double x: ulp(x)/2 > 2^-54 x.
@@ -244,18 +263,10 @@ std::vector<int> decompose_impl(const Eigen::Ref<const Matrix<Scalar>>& embeddin
 }  // namespace
 
 void validate(const DecomposeParams& params) {
-  if (params.min_interval < 0) {
-    throw std::invalid_argument("min_interval: must be >= 0, got " +
-                                std::to_string(params.min_interval));
-  }
-  if (!(params.gamma > 0.0) || !std::isfinite(params.gamma)) {
-    throw std::invalid_argument("gamma: must be a finite number > 0, got " +
-                                std::to_string(params.gamma));
-  }
-  if (params.window && *params.window < 1) {
-    throw std::invalid_argument("window: must be >= 1 when set, got " +
-                                std::to_string(*params.window));
-  }
+  check_range("min_interval", DecomposeParams::kMinIntervalRange, params.min_interval);
+  check_range("gamma", DecomposeParams::kGammaRange, params.gamma);
+  if (params.window)
+    check_range("window", DecomposeParams::kWindowRange, *params.window, " when set");
 }
 
 int kernel_radius(double gamma) {

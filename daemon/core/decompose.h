@@ -8,8 +8,27 @@
 
 namespace uvd {
 
-/// Parameters of the decomposition (paper section 3.1, Appendix A.1).
+/// The inclusive range of valid values of a parameter.
+template <typename T>
+struct ParamRange {
+  T lo;  ///< Smallest valid value.
+  T hi;  ///< Largest valid value.
+  /// True if lo <= value <= hi (false for NaN).
+  constexpr bool contains(T value) const { return lo <= value && value <= hi; }
+};
+
+/// Parameters of the decomposition (paper section 3.1, Appendix A.1). The member initialisers
+/// are the defaults and the k*Range constants the bounds of every program that sets them;
+/// validate() enforces the bounds.
 struct DecomposeParams {
+  /// m: 0 lets subgoals be adjacent; the upper end keeps index arithmetic (m + 1) in range.
+  static constexpr ParamRange<int> kMinIntervalRange{0, 1'000'000};
+  /// gamma: below 1e-6 the kernel radius (sqrt(39 / gamma) frames) gets absurd; above about 39
+  /// it is already 0 (no smoothing), so values up to 100 cover everything that differs.
+  static constexpr ParamRange<double> kGammaRange{1e-6, 100.0};
+  /// W when set (an option table spells "not set" as 0).
+  static constexpr ParamRange<int> kWindowRange{1, 1'000'000};
+
   /// Minimal number of frames between two subgoals (m).
   int min_interval = 18;
   /// RBF bandwidth of the Nadaraya-Watson smoother, in 1/frame^2.

@@ -257,6 +257,36 @@ TEST(Decompose, InvalidParametersNameTheField) {
   EXPECT_THROW(decompose(e, p), std::invalid_argument);
 }
 
+// The published ranges are exactly what validate() accepts: both ends in, one step out.
+TEST(Decompose, ValidateAcceptsExactlyThePublishedRanges) {
+  const auto accepted = [](auto set) {
+    DecomposeParams p;
+    set(p);
+    try {
+      validate(p);
+      return true;
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
+  };
+  const auto m = DecomposeParams::kMinIntervalRange;
+  EXPECT_TRUE(accepted([&](DecomposeParams& p) { p.min_interval = m.lo; }));
+  EXPECT_TRUE(accepted([&](DecomposeParams& p) { p.min_interval = m.hi; }));
+  EXPECT_FALSE(accepted([&](DecomposeParams& p) { p.min_interval = m.lo - 1; }));
+  EXPECT_FALSE(accepted([&](DecomposeParams& p) { p.min_interval = m.hi + 1; }));
+  const auto g = DecomposeParams::kGammaRange;
+  EXPECT_TRUE(accepted([&](DecomposeParams& p) { p.gamma = g.lo; }));
+  EXPECT_TRUE(accepted([&](DecomposeParams& p) { p.gamma = g.hi; }));
+  EXPECT_FALSE(accepted([&](DecomposeParams& p) { p.gamma = g.lo * 0.999; }));
+  EXPECT_FALSE(accepted([&](DecomposeParams& p) { p.gamma = g.hi * 1.001; }));
+  EXPECT_FALSE(accepted([&](DecomposeParams& p) { p.gamma = std::nan(""); }));
+  const auto w = DecomposeParams::kWindowRange;
+  EXPECT_TRUE(accepted([&](DecomposeParams& p) { p.window = w.lo; }));
+  EXPECT_TRUE(accepted([&](DecomposeParams& p) { p.window = w.hi; }));
+  EXPECT_FALSE(accepted([&](DecomposeParams& p) { p.window = w.hi + 1; }));
+  EXPECT_TRUE(accepted([](DecomposeParams&) {}));  // the defaults are valid
+}
+
 TEST(DecompositionCurves, EqualTheFullKernelBitForBitEvenWhenFarFramesDominate) {
   // Tiny distances near the goal, huge ones more than a kernel radius away: the far terms are
   // below 1e-17 of the centre weight but still change the curve, so they must be included.
