@@ -15,8 +15,8 @@ add_library(uvdd_lib
 )
 target_include_directories(uvdd_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uvdd_lib
-  PUBLIC uvd_core uvd_encode uvd_bus uvd_image_data uvd_lcm_types CLI11::CLI11 spdlog::spdlog
-         fmt::fmt Threads::Threads)
+  PUBLIC uvd_core uvd_encode uvd_bus uvd_image_data uvd_lcm_types uvd_options uvd_proto
+         CLI11::CLI11 spdlog::spdlog fmt::fmt Threads::Threads)
 
 add_executable(uvdd main.cpp)
 target_link_libraries(uvdd PRIVATE uvdd_lib)

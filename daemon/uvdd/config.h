@@ -1,16 +1,16 @@
 #pragma once
-/// @file uvdd's configuration: one table (name, default, bounds, doc) drives the config file,
-/// the command-line flags, --help, validation and --print-config.
+/// @file uvdd's configuration: one table (name, default, bounds, doc; daemon/options) drives the
+/// config file, the command-line flags, --help, validation and --print-config.
 
 #include <cstdint>
-#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace CLI {
-class App;
+namespace uvd::options {
+template <typename Config>
+struct Option;  // daemon/options/option.h
 }
 
 namespace uvd::uvdd {
@@ -44,24 +44,11 @@ struct Config {
   std::string log_level;              ///< spdlog level.
 };
 
-/// One configuration option: declared once, used everywhere.
-struct OptionSpec {
-  std::string name;    ///< Flag (--name) and config-file key.
-  std::string doc;     ///< One-line description, with default and bounds appended in --help.
-  std::string bounds;  ///< Human-readable bounds, e.g. "[1, 64]" or "budgeted|distance".
-  std::function<void(Config&)> set_default;                ///< Applies the default.
-  std::function<void(CLI::App&, Config&)> add_to;          ///< Declares the flag with checks.
-  std::function<std::string(const Config&)> format_value;  ///< TOML value of the option.
-};
-
 /// Every option of uvdd, in --help order.
-const std::vector<OptionSpec>& option_table();
+const std::vector<options::Option<Config>>& option_table();
 
 /// A Config with every option at its default.
 Config default_config();
-
-/// Declares every option of the table on `app` (plus --config FILE), bound to `config`.
-void add_options(CLI::App& app, Config& config);
 
 /// Checks what per-option bounds cannot: throws std::invalid_argument naming the option.
 void validate(const Config& config);

@@ -7,6 +7,7 @@
 
 #include "daemon/bus/bus.h"
 #include "daemon/encode/encoder.h"
+#include "daemon/options/last_resort.h"
 #include "daemon/uvdd/config.h"
 #include "daemon/uvdd/daemon.h"
 #include "daemon/uvdd/logging.h"
@@ -14,24 +15,26 @@
 #include "daemon/uvdd/task_store.h"
 
 int main(int argc, char** argv) {
-  using namespace uvd::uvdd;
-  const ParseOutcome parsed = parse_command_line(argc, argv, std::cout, std::cerr);
-  if (!parsed.config) return parsed.exit_code;
-  const Config& config = *parsed.config;
-  setup_logging(config.log_level);
-  try {
-    install_stop_handlers();
-    uvd::encode::EncoderOptions encoder_options;
-    encoder_options.threads = config.encoder_threads;
-    auto encoder = uvd::encode::make_encoder(config.encoder, encoder_options);
-    TaskStore tasks(config.data_dir);
-    auto bus = uvd::bus::make_lcm_bus(config.lcm_url);
-    Daemon daemon(config, *bus, *encoder, tasks);
-    spdlog::info("uvdd: serving on {}", config.lcm_url);
-    daemon.run(stop_requested);
-  } catch (const std::exception& e) {
-    spdlog::critical("uvdd: {}", e.what());
-    return 1;
-  }
-  return 0;
+  return uvd::options::run_main("uvdd", [&] {
+    using namespace uvd::uvdd;
+    const ParseOutcome parsed = parse_command_line(argc, argv, std::cout, std::cerr);
+    if (!parsed.config) return parsed.exit_code;
+    const Config& config = *parsed.config;
+    setup_logging(config.log_level);
+    try {
+      install_stop_handlers();
+      uvd::encode::EncoderOptions encoder_options;
+      encoder_options.threads = config.encoder_threads;
+      auto encoder = uvd::encode::make_encoder(config.encoder, encoder_options);
+      TaskStore tasks(config.data_dir);
+      auto bus = uvd::bus::make_lcm_bus(config.lcm_url);
+      Daemon daemon(config, *bus, *encoder, tasks);
+      spdlog::info("uvdd: serving on {}", config.lcm_url);
+      daemon.run(stop_requested);
+    } catch (const std::exception& e) {
+      spdlog::critical("uvdd: {}", e.what());
+      return 1;
+    }
+    return 0;
+  });
 }

@@ -4,10 +4,16 @@
 #include "daemon/uvdd/config.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
+
+#include "daemon/core/decompose.h"
+#include "daemon/options/option.h"
+#include "proto_lcm/lcm_url.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -24,18 +30,47 @@ ParseOutcome parse(std::vector<std::string> args, std::string* out = nullptr,
   return outcome;
 }
 
+// What uvdd runs with when given nothing is, option by option, the default the table declares
+// (not just default_config() again), and the decomposition defaults are the core's.
 TEST(Config, DefaultsComeFromTheTable) {
-  const Config c = default_config();
-  EXPECT_EQ(c.lcm_url, "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304");
+  const ParseOutcome parsed = parse({});
+  ASSERT_TRUE(parsed.config);
+  for (const auto& option : option_table())
+    EXPECT_EQ(option.format_value(*parsed.config), option.default_value) << option.name;
+  const Config& c = *parsed.config;
+  EXPECT_EQ(c.lcm_url, proto::default_lcm_url());
   EXPECT_EQ(c.prefix, "UVD_");
-  EXPECT_EQ(c.min_interval, 18);
-  EXPECT_DOUBLE_EQ(c.gamma, 0.08);
   EXPECT_EQ(c.goal_mode, "budgeted");
   EXPECT_DOUBLE_EQ(c.epsilon, 0.2);
   EXPECT_EQ(c.delta, 3);
-  const ParseOutcome parsed = parse({});
-  ASSERT_TRUE(parsed.config);
-  EXPECT_EQ(format_config(*parsed.config), format_config(c));
+  const DecomposeParams core;
+  EXPECT_EQ(c.min_interval, core.min_interval);
+  EXPECT_EQ(c.gamma, core.gamma);
+  EXPECT_EQ(c.window, core.window.value_or(0));
+  EXPECT_EQ(c.normalize, core.normalize);
+}
+
+// The decomposition bounds are the core's: what uvdd accepts, decompose() accepts.
+TEST(Config, DecompositionBoundsAreTheCores) {
+  const auto m = DecomposeParams::kMinIntervalRange;
+  const auto g = DecomposeParams::kGammaRange;
+  for (const auto& [flag, value, ok] : std::vector<std::tuple<std::string, std::string, bool>>{
+           {"--min-interval", std::to_string(m.lo), true},
+           {"--min-interval", std::to_string(m.lo - 1), false},
+           {"--min-interval", std::to_string(m.hi), true},
+           {"--min-interval", std::to_string(m.hi + 1), false},
+           {"--gamma", "1e-06", true},
+           {"--gamma", "9e-07", false},
+           {"--window", "0", true},
+           {"--window", std::to_string(DecomposeParams::kWindowRange.hi + 1), false}}) {
+    std::string err;
+    const ParseOutcome outcome = parse({flag, value}, nullptr, &err);
+    EXPECT_EQ(outcome.config.has_value(), ok) << flag << " " << value << ": " << err;
+    if (!ok) {
+      EXPECT_NE(err.find(flag), std::string::npos) << err;
+    }
+  }
+  EXPECT_DOUBLE_EQ(g.lo, 1e-6);  // the literals above
 }
 
 TEST(Config, EveryOptionIsInHelpAndPrintedConfig) {
@@ -102,6 +137,43 @@ TEST(Config, PrintedConfigReadsBackAndFlagsWin) {
   EXPECT_EQ(parse({"--config", path.string()}, nullptr, &err).exit_code, 2);
   EXPECT_NE(err.find("workers"), std::string::npos) << err;
   std::filesystem::remove(path);
+}
+
+// The file --print-config writes, read back with --config, gives the same configuration; the
+// file is written under a name unique to this test.
+Config read_back(const std::string& printed, const std::string& name) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("uvdd_config_test_" + std::to_string(::getpid()) + "_" + name + ".toml");
+  std::ofstream(path) << printed;
+  std::string err;
+  const ParseOutcome outcome = parse({"--config", path.string()}, nullptr, &err);
+  std::filesystem::remove(path);
+  EXPECT_TRUE(outcome.config) << err << "\n" << printed;
+  return outcome.config.value_or(Config{});
+}
+
+TEST(Config, PrintedDefaultsReadBackToTheDefaults) {
+  std::string printed;
+  ASSERT_EQ(parse({"--print-config"}, &printed).exit_code, 0);
+  EXPECT_NE(printed.find("\nbot-core = []\n"), std::string::npos) << printed;
+  EXPECT_EQ(format_config(read_back(printed, "defaults")), printed);
+}
+
+TEST(Config, StringsWithQuotesAndBackslashesReadBack) {
+  const std::string prefix = R"(LAB"1\)";
+  const std::string data_dir = "/tmp/a \"quoted\" dir\\with # and , and\ttab";
+  std::string printed;
+  ASSERT_EQ(parse({"--print-config", "--prefix", prefix, "--data-dir", data_dir, "--bot-core",
+                   R"(CAM"\=cam0)"},
+                  &printed)
+                .exit_code,
+            0);
+  EXPECT_NE(printed.find(R"(prefix = "LAB\"1\\")"), std::string::npos) << printed;
+  const Config back = read_back(printed, "quotes");
+  EXPECT_EQ(back.prefix, prefix);
+  EXPECT_EQ(back.data_dir, data_dir);
+  ASSERT_EQ(back.bot_core.size(), 1u);
+  EXPECT_EQ(back.bot_core[0], R"(CAM"\=cam0)");
 }
 
 }  // namespace
