@@ -1,7 +1,7 @@
 #pragma once
-/// @file What works on a whole option table: defaults, declaring the options (plus --config
-/// and --print-config) on a CLI11 command, picking a subcommand's options, printing the
-/// effective configuration as a TOML file --config reads back.
+/// @file What works on a whole option table: defaults, declaring the options on a CLI11
+/// command, picking a subcommand's options, printing the effective configuration as a TOML
+/// file --config reads back.
 
 #include <fmt/format.h>
 
@@ -50,12 +50,11 @@ OptionTable<Config> select_options(const OptionTable<Config>& table,
   return selected;
 }
 
-/// Declares every option of `table` on `command`, bound to `config`, plus --config FILE and
-/// --print-config (see config_file.h for what to call after parsing).
+/// Declares every option of `table` on `command`, bound to `config`. A command whose table
+/// covers all its options also takes add_config_file_options() (config_file.h).
 template <typename Config>
 void add_options(CLI::App& command, Config& config, const OptionTable<Config>& table) {
   for (const auto& option : table) option.add_to(command, config);
-  add_config_file_options(command);
 }
 
 /// The effective configuration as a TOML file --config reads back: every option with its doc

@@ -11,6 +11,7 @@
 #include "daemon/options/decompose_options.h"
 #include "daemon/options/option_table.h"
 #include "daemon/uvdd/ids.h"
+#include "proto_lcm/channels.h"
 #include "proto_lcm/lcm_url.h"
 #include "proto_lcm/modes.h"
 
@@ -27,7 +28,7 @@ options::OptionTable<Config> build_table() {
       {
           text("lcm-url", &C::lcm_url, proto::default_lcm_url(), "LCM URL",
                "LCM provider URL (ttl=0 keeps traffic on this host)"),
-          text("prefix", &C::prefix, "UVD_", "printable ASCII, no spaces",
+          text("prefix", &C::prefix, proto::kDefaultPrefix, "printable ASCII, no spaces",
                "prefix of every channel name, so deployments can share a network"),
           text("data-dir", &C::data_dir, "uvd-data", "path",
                "task library root; tasks live in DATA_DIR/tasks and survive restarts"),
@@ -123,6 +124,7 @@ ParseOutcome parse_command_line(int argc, const char* const* argv, std::ostream&
   Config config = default_config();
   CLI::App app{"uvdd: the Universal Visual Decomposer daemon on the LCM bus", "uvdd"};
   options::add_options(app, config, option_table());
+  options::add_config_file_options(app);
   try {
     app.parse(argc, argv);
     options::apply_config_file(app);

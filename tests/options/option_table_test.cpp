@@ -52,6 +52,7 @@ Parsed parse(std::vector<std::string> args) {
   Parsed parsed{default_config(toy_table()), "", false};
   CLI::App app{"toy", "toy"};
   add_options(app, parsed.toy, toy_table());
+  add_config_file_options(app);
   args.insert(args.begin(), "toy");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
