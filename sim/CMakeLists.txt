@@ -36,4 +36,4 @@ add_executable(uvd-sim
   app/rollout_command.cpp
   app/policy_command.cpp
 )
-target_link_libraries(uvd-sim PRIVATE uvd_sim uvd_client uvd_cli_commands CLI11::CLI11)
+target_link_libraries(uvd-sim PRIVATE uvd_sim uvd_client uvd_cli_commands uvd_options uvd_proto CLI11::CLI11)

@@ -16,9 +16,9 @@
 namespace uvd::sim {
 namespace {
 
-const std::vector<std::string> kOptions = {"tasks",  "episodes",  "seed",      "width",
-                                           "height", "encoder",   "tolerance", "min-interval",
-                                           "gamma",  "max-steps", "json",      "quiet"};
+const std::vector<std::string> kOptions = {
+    "tasks",        "episodes", "seed",   "width",     "height",    "encoder", "tolerance",
+    "min-interval", "gamma",    "window", "normalize", "max-steps", "json",    "quiet"};
 
 nlohmann::json score_json(const SubgoalScore& s) {
   return {{"recall", s.recall()},
@@ -30,9 +30,7 @@ nlohmann::json score_json(const SubgoalScore& s) {
 
 void run(const SimConfig& config) {
   const auto orders = all_orders(parse_task_order(config.tasks));
-  DecomposeParams params;
-  params.min_interval = config.min_interval;
-  params.gamma = config.gamma;
+  const DecomposeParams params = decompose_params(config);
   validate(params);
   auto encoder = encode::make_encoder(config.encoder);
   KitchenEnv env;
@@ -81,6 +79,8 @@ void run(const SimConfig& config) {
                                  {"tolerance", config.tolerance},
                                  {"min_interval", params.min_interval},
                                  {"gamma", params.gamma},
+                                 {"window", params.window.value_or(0)},
+                                 {"normalize", params.normalize},
                                  {"incomplete_demos", incomplete},
                                  {"uvd", score_json(uvd)},
                                  {"equally_spaced", score_json(equal)},

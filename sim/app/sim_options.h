@@ -1,12 +1,14 @@
 #pragma once
-/// @file uvd-sim's configuration: one table (name, default, bounds, doc) drives the flags of
-/// every subcommand, --help, validation and --print-config.
+/// @file uvd-sim's configuration: one table (name, default, bounds, doc; daemon/options) drives
+/// the flags of every subcommand, --help, validation, --config and --print-config.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
+
+#include "daemon/core/decompose.h"
+#include "daemon/options/option.h"
 
 namespace uvd::sim {
 
@@ -26,6 +28,8 @@ struct SimConfig {
   int tolerance = 0;          ///< +- control steps for a subgoal to hit a completion.
   int min_interval = 0;       ///< Decomposition: minimal frames between subgoals.
   double gamma = 0;           ///< Decomposition: RBF bandwidth.
+  int window = 0;             ///< Decomposition: look-back window (0 = none).
+  bool normalize = false;     ///< Decomposition: normalise each distance curve.
   std::string json;           ///< Also write the result as JSON to this file ('-' = stdout).
   std::string lcm_url;        ///< LCM URL.
   std::string prefix;         ///< uvdd channel prefix.
@@ -39,32 +43,18 @@ struct SimConfig {
   bool quiet = false;         ///< No progress bar, fewer lines.
 };
 
-/// One option: declared once, used by every subcommand that lists it.
-struct SimOption {
-  std::string name;                                   ///< Flag name without dashes.
-  std::string doc;                                    ///< One-line description.
-  std::string bounds;                                 ///< Human-readable bounds, e.g. "[16, 1024]".
-  std::function<void(SimConfig&)> set_default;        ///< Applies the default.
-  std::function<void(CLI::App&, SimConfig&)> add_to;  ///< Declares the flag.
-  std::function<std::string(const SimConfig&)> format_value;  ///< Value for --print-config.
-};
-
 /// Every option, in --help order.
-const std::vector<SimOption>& sim_option_table();
+const options::OptionTable<SimConfig>& sim_option_table();
 
 /// A config with every option at its default.
 SimConfig default_sim_config();
 
-/// Declares the named options (and --print-config) on `command`, bound to `config`. Throws
-/// std::logic_error for a name not in the table.
-void add_sim_options(CLI::App& command, SimConfig& config, const std::vector<std::string>& names);
+/// The decomposition parameters of `config` (min-interval, gamma, window, normalize).
+DecomposeParams decompose_params(const SimConfig& config);
 
-/// True if --print-config was given on `command`: prints the named options' effective values.
-bool print_config_requested(const CLI::App& command, const SimConfig& config,
-                            const std::vector<std::string>& names);
-
-/// Declares subcommand `name` with the named options of the table; it runs `run` on the
-/// effective config unless --print-config was asked for.
+/// Declares subcommand `name` with the named options of the table plus --config FILE and
+/// --print-config; it runs `run` on the effective config unless --print-config was asked for.
+/// Throws std::logic_error for a name not in the table.
 void add_sim_command(CLI::App& app, const std::string& name, const std::string& description,
                      const std::vector<std::string>& options, void (*run)(const SimConfig&));
 
