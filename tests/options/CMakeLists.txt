@@ -6,3 +6,7 @@ foreach(name toml option_table last_resort)
   target_compile_options(${name}_test PRIVATE -Werror)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 30)
 endforeach()
+
+add_test(NAME options_print_config_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/print_config_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(options_print_config_cli PROPERTIES TIMEOUT 60)

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Every program's --print-config is TOML (Python's tomllib reads it) that --config reads back to
+# the same configuration: uvdd and each uvd-sim subcommand, at their defaults and with strings
+# holding `"` and `\`. Usage: print_config_cli_test.sh BIN_DIR
+set -euo pipefail
+bin=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+
+# toml_value FILE KEY: the value TOML gives KEY in FILE (fails if FILE is not TOML).
+toml_value() {
+  /usr/bin/python3 -c 'import sys, tomllib; print(tomllib.load(open(sys.argv[1], "rb"))[sys.argv[2]])' "$1" "$2"
+}
+
+# round_trip NAME COMMAND... [-- FLAGS...]: COMMAND FLAGS --print-config is TOML, and
+# COMMAND --config THAT_FILE --print-config prints the same file again.
+round_trip() {
+  local name=$1
+  shift
+  local command=() flags=()
+  while [[ $# -gt 0 && $1 != -- ]]; do command+=("$1"); shift; done
+  [[ $# -gt 0 ]] && shift
+  flags=("$@")
+  "${command[@]}" "${flags[@]}" --print-config > "$dir/$name.toml"
+  /usr/bin/python3 -c 'import sys, tomllib; tomllib.load(open(sys.argv[1], "rb"))' "$dir/$name.toml" ||
+    { echo "$name: --print-config is not TOML:"; cat "$dir/$name.toml"; exit 1; }
+  "${command[@]}" --config "$dir/$name.toml" --print-config > "$dir/$name.back.toml"
+  diff -u "$dir/$name.toml" "$dir/$name.back.toml" || { echo "$name: read back differs"; exit 1; }
+}
+
+round_trip uvdd "$bin/uvdd"
+grep -qx 'bot-core = \[\]' "$dir/uvdd.toml"
+for sub in render generate quality record rollout policy; do
+  round_trip "sim_$sub" "$bin/uvd-sim" "$sub"
+done
+
+round_trip uvdd_quotes "$bin/uvdd" -- --prefix 'LAB"1\'
+[[ $(toml_value "$dir/uvdd_quotes.toml" prefix) == 'LAB"1\' ]] || { echo "uvdd: prefix changed"; exit 1; }
+round_trip sim_quotes "$bin/uvd-sim" record -- --episode 'a"b\c # d'
+[[ $(toml_value "$dir/sim_quotes.toml" episode) == 'a"b\c # d' ]] ||
+  { echo "uvd-sim record: episode changed"; exit 1; }
+echo "print_config_cli_test: ok"
