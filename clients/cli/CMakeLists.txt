@@ -11,7 +11,7 @@ add_library(uvd_cli_commands
   stream_command.cpp
   tasks_command.cpp
 )
-target_link_libraries(uvd_cli_commands PUBLIC uvd_core uvd_io uvd_encode uvd_report CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(uvd_cli_commands PUBLIC uvd_core uvd_io uvd_encode uvd_report uvd_options CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(uvd_cli_commands PUBLIC uvd_client)
 
 add_executable(uvd main.cpp)

@@ -16,6 +16,8 @@
 #include "clients/cli/subgoal_method.h"
 #include "daemon/core/decompose.h"
 #include "daemon/io/npy.h"
+#include "daemon/options/decompose_options.h"
+#include "daemon/options/option_table.h"
 #include "daemon/report/decomposition_report.h"
 
 namespace uvd::cli {
@@ -23,8 +25,10 @@ namespace {
 
 struct DecomposeOptions {
   std::string embeddings_path;
-  DecomposeParams params;
+  int min_interval = 0;  // the decomposition options: defaults and bounds from the core
+  double gamma = 0;
   int window = 0;  // 0 = unset
+  bool normalize = false;
   std::string method = "uvd";
   std::string json_path;
   std::string labels_path;
@@ -34,6 +38,10 @@ struct DecomposeOptions {
   std::string report_dir;
   bool quiet = false;
 };
+
+constexpr uvd::options::DecomposeFields<DecomposeOptions> kDecomposeFields{
+    &DecomposeOptions::min_interval, &DecomposeOptions::gamma, &DecomposeOptions::window,
+    &DecomposeOptions::normalize};
 
 /// Longer side of the frames kept for subgoals.png.
 constexpr int kThumbnailSide = 480;
@@ -121,8 +129,7 @@ void write_labels(const std::string& path, const std::vector<int>& subgoals, int
 }
 
 void run(const DecomposeOptions& options) {
-  DecomposeParams params = options.params;
-  if (options.window > 0) params.window = options.window;
+  const DecomposeParams params = uvd::options::decompose_params(options, kDecomposeFields);
   const SubgoalMethod method = parse_subgoal_method(options.method);
 
   const bool from_frames = has_frame_input(options.input);
@@ -183,7 +190,8 @@ void run(const DecomposeOptions& options) {
 }  // namespace
 
 void add_decompose_command(CLI::App& app) {
-  auto options = std::make_shared<DecomposeOptions>();
+  const auto decompose_table = uvd::options::decompose_options(kDecomposeFields);
+  auto options = std::make_shared<DecomposeOptions>(uvd::options::default_config(decompose_table));
   CLI::App* command =
       app.add_subcommand("decompose", "Find the subgoals of one demonstration (offline)");
   command
@@ -197,20 +205,7 @@ void add_decompose_command(CLI::App& app) {
   command->add_option("--report", options->report_dir,
                       "Write curves.png, subgoals.png (frames only) and report.json here");
   command->add_flag("--quiet", options->quiet, "No progress bar on stderr");
-  command
-      ->add_option("--min-interval", options->params.min_interval,
-                   "Minimal frames between subgoals (m)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  command->add_option("--gamma", options->params.gamma, "RBF bandwidth of the smoother, 1/frame^2")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  command
-      ->add_option("--window", options->window,
-                   "Look back at most this many frames per iteration (unset: whole prefix)")
-      ->check(CLI::PositiveNumber);
-  command->add_flag("--normalize", options->params.normalize,
-                    "Divide each distance curve by its value at the segment start");
+  uvd::options::add_options(*command, *options, decompose_table);
   command
       ->add_option("--method", options->method, "uvd | final | equal:N | near:K | random:N[:SEED]")
       ->capture_default_str();

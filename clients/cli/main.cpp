@@ -3,28 +3,31 @@
 #include <iostream>
 
 #include "clients/cli/commands.h"
+#include "daemon/options/last_resort.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"uvd: Universal Visual Decomposer - subgoals and rewards from robot videos"};
-  app.require_subcommand(1);
-  uvd::cli::add_decompose_command(app);
-  uvd::cli::add_embed_command(app);
-  uvd::cli::add_preprocess_command(app);
-  uvd::cli::add_synth_command(app);
-  uvd::cli::add_stream_command(app);
-  uvd::cli::add_monitor_command(app);
-  uvd::cli::add_tasks_command(app);
+  return uvd::options::run_main("uvd", [&] {
+    CLI::App app{"uvd: Universal Visual Decomposer - subgoals and rewards from robot videos"};
+    app.require_subcommand(1);
+    uvd::cli::add_decompose_command(app);
+    uvd::cli::add_embed_command(app);
+    uvd::cli::add_preprocess_command(app);
+    uvd::cli::add_synth_command(app);
+    uvd::cli::add_stream_command(app);
+    uvd::cli::add_monitor_command(app);
+    uvd::cli::add_tasks_command(app);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  } catch (const uvd::cli::InputError& e) {
-    std::cerr << "uvd: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "uvd: error: " << e.what() << "\n";
-    return 2;
-  }
-  return 0;
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e) == 0 ? 0 : 2;
+    } catch (const uvd::cli::InputError& e) {
+      std::cerr << "uvd: error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "uvd: error: " << e.what() << "\n";
+      return 2;
+    }
+    return 0;
+  });
 }

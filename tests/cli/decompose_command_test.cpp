@@ -35,10 +35,11 @@ class DecomposeCommandTest : public ::testing::Test {
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  // Runs `uvd ARGS`, capturing stdout, stderr and the exit code.
-  Result uvd(const std::string& args) const {
+  // Runs `uvd ARGS` (with `env` assignments before it), capturing stdout, stderr and the exit
+  // code.
+  Result uvd(const std::string& args, const std::string& env = "") const {
     const std::string err_file = path("stderr.txt");
-    const std::string command = std::string(UVD_CLI) + " " + args + " 2>" + err_file;
+    const std::string command = env + " " + std::string(UVD_CLI) + " " + args + " 2>" + err_file;
     Result result;
     FILE* pipe = popen(command.c_str(), "r");
     char buffer[4096];
@@ -131,6 +132,12 @@ TEST_F(DecomposeCommandTest, BadInputExitsTwoWithAClearMessage) {
   expect_rejected("decompose --embeddings " + path("e.npy") + " --method equal:0", "--method");
   expect_rejected("decompose --embeddings " + path("e.npy") + " --method magic", "--method");
   expect_rejected("decompose --embeddings " + path("e.npy") + " --gamma -1", "--gamma");
+  // The core's bounds (DecomposeParams::k*Range), as in uvdd and uvd-sim.
+  expect_rejected("decompose --embeddings " + path("e.npy") + " --gamma 9e-7", "--gamma");
+  expect_rejected("decompose --embeddings " + path("e.npy") + " --min-interval 1000001",
+                  "--min-interval");
+  EXPECT_EQ(
+      uvd("decompose --embeddings " + path("e.npy") + " --min-interval 0 --window 0").exit_code, 0);
   const auto size = fs::file_size(path("e.npy"));
   fs::copy_file(path("e.npy"), path("cut.npy"));
   fs::resize_file(path("cut.npy"), size / 2);
@@ -141,6 +148,18 @@ TEST_F(DecomposeCommandTest, BadInputExitsTwoWithAClearMessage) {
   expect_rejected("decompose --embeddings " + path("nan.npy"), "frame 31");
   io::write_embeddings_npy(path("empty.npy"), Embeddings(0, 4));
   expect_rejected("decompose --embeddings " + path("empty.npy"), "L = 0");
+}
+
+// Sizes no computer holds: the allocation fails, and uvd says so and exits non-zero instead of
+// aborting. AddressSanitizer reports such an allocation instead of failing it unless told to
+// behave like malloc.
+TEST_F(DecomposeCommandTest, SynthTooLargeForMemoryExitsWithAMessage) {
+  const Result r = uvd("synth --out " + path("huge.npy") +
+                           " --subtasks 100000 --frames-per-subtask 10000000 --dim 65536",
+                       "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("uvd: error: out of memory"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("huge.npy")));
 }
 
 }  // namespace
