@@ -5,4 +5,4 @@ add_library(uvd_client uvd_client.cpp)
 
 #Example : follow a task with frames from a video or an image folder and print the rewards.
             add_executable(uvd_client_example example.cpp)
-                target_link_libraries(uvd_client_example PRIVATE uvd_client)
+                target_link_libraries(uvd_client_example PRIVATE uvd_client uvd_options)

@@ -11,8 +11,12 @@
 
 #include "clients/lib/uvd_client.h"
 #include "daemon/encode/frame_source.h"
+#include "daemon/options/last_resort.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+// The example; main() adds the last-resort handler (for errors outside its own try).
+int run(int argc, char** argv) {
   CLI::App app{"uvd client example: record a demo, then follow it live"};
   std::string video, frames, stream = "example", task = "example-demo";
   std::string url = uvd::kDefaultLcmUrl, prefix = uvd::kDefaultPrefix;
@@ -57,4 +61,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return uvd::options::run_main("uvd_client_example", [&] { return run(argc, argv); });
 }

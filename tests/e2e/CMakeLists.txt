@@ -16,7 +16,7 @@ gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SE
 # lcm-spy under xvfb-run: finds the project's types and decodes live traffic (screenshot in
 # the build directory).
 add_executable(xwd_to_png xwd_to_png.cpp)
-target_link_libraries(xwd_to_png PRIVATE uvd_encode)  # for its OpenCV
+target_link_libraries(xwd_to_png PRIVATE uvd_encode uvd_options)  # uvd_encode for its OpenCV
 add_test(NAME lcm_spy_decodes_live_traffic
          COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_spy_test.sh ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR})

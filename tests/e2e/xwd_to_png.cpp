@@ -8,6 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
+#include "daemon/options/last_resort.h"
+
 namespace {
 
 std::uint32_t be32(const std::uint8_t* p) {
@@ -24,9 +26,8 @@ int shift_of(std::uint32_t mask) {
   return s;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The program; main() adds the last-resort handler.
+int run(int argc, char** argv) {
   if (argc != 3) {
     std::cerr << "usage: xwd_to_png XWD_FILE PNG_FILE\n";
     return 2;
@@ -64,4 +65,10 @@ int main(int argc, char** argv) {
     }
   }
   return cv::imwrite(argv[2], bgr) ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return uvd::options::run_main("xwd_to_png", [&] { return run(argc, argv); });
 }

@@ -3,7 +3,7 @@ add_library(uvd_test_media STATIC test_media.cpp)
 target_link_libraries(uvd_test_media PUBLIC uvd_encode)
 
 add_executable(make_test_media make_test_media.cpp)
-target_link_libraries(make_test_media PRIVATE uvd_test_media)
+target_link_libraries(make_test_media PRIVATE uvd_test_media uvd_options)
 
 foreach(name decode preset encoder frame_source)
   add_executable(${name}_test ${name}_test.cpp)
@@ -54,6 +54,6 @@ gtest_discover_tests(onnx_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES
 
 # Throughput benchmark (not a ctest): bench_encoders [--model PATH.onnx]
 add_executable(bench_encoders bench_encoders.cpp)
-target_link_libraries(bench_encoders PRIVATE uvd_test_media benchmark::benchmark fmt::fmt
+target_link_libraries(bench_encoders PRIVATE uvd_test_media uvd_options benchmark::benchmark fmt::fmt
                                              nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_encoders PRIVATE UVD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -28,6 +28,7 @@
 #include "daemon/encode/decode.h"
 #include "daemon/encode/encoder.h"
 #include "daemon/encode/preset.h"
+#include "daemon/options/last_resort.h"
 #include "tests/encode/test_media.h"
 
 namespace {
@@ -158,9 +159,8 @@ Peak cpu_peak(int cores) {
   return p;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The program; main() adds the last-resort handler.
+int run(int argc, char** argv) {
   std::string model;
   fs::path root = UVD_SOURCE_DIR;
   double torch_seconds = 4.0;
@@ -263,4 +263,10 @@ int main(int argc, char** argv) {
   std::cout << fmt::format("peak {:.1f} GFLOP/s: {}\n", peak.gflops, peak.how);
   std::cout << "ResNet-50 counted at " << kResnet50Gflop << " GFLOP per 224x224 frame\n";
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return uvd::options::run_main("bench_encoders", [&] { return run(argc, argv); });
 }

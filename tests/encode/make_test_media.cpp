@@ -3,9 +3,13 @@
 
 #include <iostream>
 
+#include "daemon/options/last_resort.h"
 #include "tests/encode/test_media.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+// The program; main() adds the last-resort handler.
+int run(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: make_test_media IMAGE_DIR [VIDEO_PATH]\n";
     return 2;
@@ -20,4 +24,10 @@ int main(int argc, char** argv) {
     std::cout << "wrote " << argv[2] << "\n";
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return uvd::options::run_main("make_test_media", [&] { return run(argc, argv); });
 }
