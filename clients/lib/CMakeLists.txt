@@ -5,4 +5,4 @@ target_link_libraries(uvd_client PUBLIC uvd_lcm_types uvd_proto uvd_image_codec 
 
 # Example: follow a task with frames from a video or an image folder and print the rewards.
 add_executable(uvd_client_example example.cpp)
-target_link_libraries(uvd_client_example PRIVATE uvd_client uvd_encode)
+target_link_libraries(uvd_client_example PRIVATE uvd_client uvd_encode uvd_options)
