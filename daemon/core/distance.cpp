@@ -1,4 +1,5 @@
-/// @file Lane-parallel squared distances, compiled for AVX-512, AVX2 and baseline x86-64.
+/// @file Lane-parallel squared distances: on x86-64 compiled for AVX-512, AVX2 and the baseline
+/// (picked at load time), elsewhere (aarch64 robot computers) for the target's baseline only.
 
 #include "daemon/core/distance.h"
 
@@ -60,7 +61,12 @@ __attribute__((always_inline)) inline double lane_sum(const Scalar* a, const Sca
 
 }  // namespace
 
+// The lane order, and so the result, is the same in every clone and on every architecture.
+#if defined(__x86_64__)
 #define UVD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define UVD_CLONES
+#endif
 
 UVD_CLONES double squared_distance(const float* a, const float* b, int dim) {
   return lane_sum<float, true>(a, b, dim);
