@@ -1,5 +1,6 @@
-foreach(part cli lib)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+# term: terminal helpers shared by the command-line programs (uvd, uvd-sim).
+add_subdirectory(term)
+# lib: the client library robot stacks link.
+add_subdirectory(lib)
+# cli: the `uvd` command-line tool.
+add_subdirectory(cli)

@@ -20,7 +20,8 @@ add_library(uvd_sim
   quality.cpp
   demo_report.cpp
 )
-target_include_directories(uvd_sim PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+target_include_directories(uvd_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(uvd_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_sim
   PUBLIC mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
   PRIVATE uvd_io EGL)
@@ -36,4 +37,4 @@ add_executable(uvd-sim
   app/rollout_command.cpp
   app/policy_command.cpp
 )
-target_link_libraries(uvd-sim PRIVATE uvd_sim uvd_client uvd_cli_commands CLI11::CLI11)
+target_link_libraries(uvd-sim PRIVATE uvd_sim uvd_client uvd_term CLI11::CLI11)

@@ -3,7 +3,6 @@ add_library(uvd_cli_commands
   embed_command.cpp
   frame_input.cpp
   preprocess_command.cpp
-  progress_bar.cpp
   subgoal_method.cpp
   synth_command.cpp
   bus_options.cpp
@@ -12,7 +11,7 @@ add_library(uvd_cli_commands
   tasks_command.cpp
 )
 target_link_libraries(uvd_cli_commands PUBLIC uvd_core uvd_io uvd_encode uvd_report CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_link_libraries(uvd_cli_commands PUBLIC uvd_client)
+target_link_libraries(uvd_cli_commands PUBLIC uvd_client PRIVATE uvd_term)
 
 add_executable(uvd main.cpp)
 target_link_libraries(uvd PRIVATE uvd_cli_commands)

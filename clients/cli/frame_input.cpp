@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "clients/cli/commands.h"
-#include "clients/cli/progress_bar.h"
+#include "clients/term/progress_bar.h"
 #include "daemon/io/npy.h"
 
 namespace uvd::cli {
@@ -99,7 +99,7 @@ void save_embeddings(const std::string& option, const std::string& path,
 
 encode::EncodedFrames encode_input(const FrameInputOptions& input, encode::FrameSource& source,
                                    encode::Encoder& encoder, bool quiet, int thumbnail_side) {
-  ProgressBar bar("encode", !quiet && stderr_is_terminal());
+  term::ProgressBar bar("encode", !quiet && term::stderr_is_terminal());
   encode::PipelineOptions options;
   options.thumbnail_side = thumbnail_side;
   options.progress = [&bar](int done, std::optional<int> total) { bar.update(done, total); };

@@ -1,6 +1,6 @@
 /// @file The stderr progress bar.
 
-#include "clients/cli/progress_bar.h"
+#include "clients/term/progress_bar.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 
-namespace uvd::cli {
+namespace uvd::term {
 
 bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
 
@@ -59,4 +59,4 @@ void ProgressBar::draw(bool final) {
   std::fflush(stderr);
 }
 
-}  // namespace uvd::cli
+}  // namespace uvd::term

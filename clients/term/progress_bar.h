@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-namespace uvd::cli {
+namespace uvd::term {
 
 /// Redraws one stderr line; does nothing unless enabled (see stderr_is_terminal()).
 class ProgressBar {
@@ -32,4 +32,4 @@ class ProgressBar {
 /// True if stderr is a terminal.
 bool stderr_is_terminal();
 
-}  // namespace uvd::cli
+}  // namespace uvd::term

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "clients/cli/progress_bar.h"
+#include "clients/term/progress_bar.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
 #include "sim/dataset_writer.h"
@@ -27,7 +27,7 @@ void run(const SimConfig& config) {
   const int total = static_cast<int>(orders.size()) * config.seeds;
   KitchenEnv env;
   Renderer renderer(env.model(), config.width, config.height);
-  cli::ProgressBar progress("generate", !config.quiet && cli::stderr_is_terminal());
+  term::ProgressBar progress("generate", !config.quiet && term::stderr_is_terminal());
   nlohmann::json index = nlohmann::json::array();
   int failures = 0;
   for (int i = 0; i < total; ++i) {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "clients/cli/progress_bar.h"
+#include "clients/term/progress_bar.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
 #include "sim/quality.h"
@@ -37,7 +37,7 @@ void run(const SimConfig& config) {
   auto encoder = encode::make_encoder(config.encoder);
   KitchenEnv env;
   Renderer renderer(env.model(), config.width, config.height);
-  cli::ProgressBar progress("quality", !config.quiet && cli::stderr_is_terminal());
+  term::ProgressBar progress("quality", !config.quiet && term::stderr_is_terminal());
   SubgoalScore uvd, equal, random;
   nlohmann::json episodes = nlohmann::json::array();
   int incomplete = 0;
