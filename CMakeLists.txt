@@ -14,7 +14,21 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+option(UVD_WERROR "Treat warnings in the project's code as errors (on in CI)" OFF)
+set(UVD_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (empty: none)")
+
+# Every target here is the project's own; third-party headers (Eigen, OpenCV, the lcm-gen
+# output) are included as SYSTEM, so -Werror never fires on code that is not ours.
+add_compile_options(-Wall -Wextra)
+if(UVD_WERROR)
+  add_compile_options(-Werror)
+endif()
+# Any report is fatal (no recovery), and -g1 gives the reports file:line at little cost.
+if(UVD_SANITIZE)
+  add_compile_options(-fsanitize=${UVD_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=${UVD_SANITIZE})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
@@ -24,8 +38,10 @@ find_package(Threads REQUIRED)
 
 enable_testing()
 
-add_subdirectory(daemon)
+# Layers, lowest first (README "Layers"): the wire contract, the daemon's libraries and uvdd,
+# the clients, the simulator, and the tests that mirror them.
 add_subdirectory(proto_lcm)
+add_subdirectory(daemon)
 add_subdirectory(clients)
 add_subdirectory(sim)
 add_subdirectory(tests)

@@ -2,8 +2,11 @@
 add_subdirectory(core)
 # io: file formats shared by the CLI and the daemon.
 add_subdirectory(io)
-foreach(part encode report bus uvdd)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+# encode: image decoding, preprocessing and frozen visual encoders (OpenCV).
+add_subdirectory(encode)
+# report: figures for researchers.
+add_subdirectory(report)
+# bus: typed publish/subscribe over LCM.
+add_subdirectory(bus)
+# uvdd: the daemon.
+add_subdirectory(uvdd)

@@ -2,9 +2,24 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
-# Unit tests mirror the source tree; each folder adds its own test executables.
-foreach(part core io cli encode daemon proto_lcm clients sim e2e bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+# Tests mirror the source tree; each folder adds its own test executables and is labelled by
+# kind, so `ctest -L unit|daemon` picks them (the sanitizer step in .ci/run runs those two):
+#   unit    one library or tool, in-process (core, io, encode, proto_lcm, the CLI)
+#   daemon  uvdd in-process over LCM memq:// (its parts, the client library against it)
+#   sim     MuJoCo and EGL (slow)
+#   e2e     real processes on real LCM in a network namespace
+# Tests that need Debian's torch add the label `python` (tests/encode).
+function(add_test_folder folder label)
+  add_subdirectory(${folder})
+  set_property(DIRECTORY ${folder} PROPERTY LABELS ${label})
+endfunction()
+
+add_test_folder(core unit)
+add_test_folder(io unit)
+add_test_folder(encode unit)
+add_test_folder(proto_lcm unit)
+add_test_folder(cli unit)
+add_test_folder(daemon daemon)
+add_test_folder(clients daemon)
+add_test_folder(sim sim)
+add_test_folder(e2e e2e)

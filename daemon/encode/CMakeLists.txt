@@ -16,7 +16,8 @@ add_library(uvd_encode
   resize.cpp
   sidecar.cpp
 )
-target_include_directories(uvd_encode PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+target_include_directories(uvd_encode PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(uvd_encode SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_encode
   PUBLIC ${OpenCV_LIBS} Eigen3::Eigen
   PRIVATE OpenSSL::Crypto fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)

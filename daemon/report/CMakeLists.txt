@@ -8,7 +8,8 @@ add_library(uvd_report
   plot.cpp
   text.cpp
 )
-target_include_directories(uvd_report PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+target_include_directories(uvd_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(uvd_report SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_report
   PUBLIC uvd_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt)

@@ -1,6 +1,5 @@
 add_executable(decompose_command_test decompose_command_test.cpp)
 target_link_libraries(decompose_command_test PRIVATE uvd_io nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(decompose_command_test PRIVATE UVD_CLI="$<TARGET_FILE:uvd>")
-target_compile_options(decompose_command_test PRIVATE -Werror)
 add_dependencies(decompose_command_test uvd)
 gtest_discover_tests(decompose_command_test DISCOVERY_TIMEOUT 30)

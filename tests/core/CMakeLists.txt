@@ -1,7 +1,6 @@
 foreach(name decompose baselines goal_relay reward retrieval)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE uvd_core GTest::gtest_main)
-  target_compile_options(${name}_test PRIVATE -Werror)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 30)
 endforeach()
 

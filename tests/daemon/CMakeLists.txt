@@ -2,6 +2,5 @@
 foreach(name config task_store work_queue demo_recorder bus daemon daemon_bad_input)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE uvdd_lib uvd_client uvd_test_media GTest::gtest_main)
-  target_compile_options(${name}_test PRIVATE -Werror)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 endforeach()

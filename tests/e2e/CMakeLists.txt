@@ -7,7 +7,6 @@ target_link_libraries(e2e_test PRIVATE uvdd_lib uvd_client uvd_io uvd_test_media
                                        nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(e2e_test PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>"
                                             UVD_BIN="$<TARGET_FILE:uvd>")
-target_compile_options(e2e_test PRIVATE -Werror)
 add_dependencies(e2e_test uvdd uvd)
 # The emulator wraps both test discovery and every test run in the network namespace.
 set_target_properties(e2e_test PROPERTIES CROSSCOMPILING_EMULATOR ${NETNS_RUN})

@@ -8,13 +8,11 @@ target_link_libraries(make_test_media PRIVATE uvd_test_media)
 foreach(name decode preset encoder frame_source)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE uvd_test_media GTest::gtest_main)
-  target_compile_options(${name}_test PRIVATE -Werror)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 30)
 endforeach()
 
 add_executable(report_test report_test.cpp)
 target_link_libraries(report_test PRIVATE uvd_test_media uvd_report GTest::gtest_main)
-target_compile_options(report_test PRIVATE -Werror)
 gtest_discover_tests(report_test DISCOVERY_TIMEOUT 30)
 
 # The Python side (Debian python3-torch/torchvision/onnx): images made with OpenCV, a random
@@ -30,7 +28,7 @@ add_test(NAME encode_export_parity
                  --max-rel-err 1e-4 --max-resize-diff 0.01
                  --report ${UVD_ENCODE_TEST_DIR}/parity.json)
 set_tests_properties(encode_export_parity PROPERTIES
-  FIXTURES_REQUIRED encode_media FIXTURES_SETUP encode_vip_model TIMEOUT 900)
+  FIXTURES_REQUIRED encode_media FIXTURES_SETUP encode_vip_model TIMEOUT 900 LABELS python)
 
 # The CLIP RN50 tower (LIV preset): its attention pooling is the export most at risk in 4.6.
 add_test(NAME encode_export_parity_liv
@@ -39,17 +37,17 @@ add_test(NAME encode_export_parity_liv
                  --parity-images ${UVD_ENCODE_TEST_DIR}/images --uvd $<TARGET_FILE:uvd>
                  --max-rel-err 1e-4 --max-resize-diff 0.01)
 set_tests_properties(encode_export_parity_liv PROPERTIES FIXTURES_REQUIRED encode_media
-                                                         TIMEOUT 900)
+                                                         TIMEOUT 900 LABELS python)
 
 add_test(NAME encode_export_unit
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_export_encoder.py)
-set_tests_properties(encode_export_unit PROPERTIES TIMEOUT 300)
+set_tests_properties(encode_export_unit PROPERTIES TIMEOUT 300 LABELS python)
 
 add_executable(onnx_encoder_test onnx_encoder_test.cpp)
 target_link_libraries(onnx_encoder_test PRIVATE uvd_test_media GTest::gtest_main)
-target_compile_options(onnx_encoder_test PRIVATE -Werror)
+# Label python: its model comes from the Python export above.
 gtest_discover_tests(onnx_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES
-  FIXTURES_REQUIRED encode_vip_model
+  FIXTURES_REQUIRED encode_vip_model LABELS python
   ENVIRONMENT UVD_TEST_ONNX_MODEL=${UVD_ENCODE_TEST_DIR}/vip.onnx)
 
 # Throughput benchmark (not a ctest): bench_encoders [--model PATH.onnx]

@@ -1,4 +1,3 @@
 add_executable(npy_test npy_test.cpp)
 target_link_libraries(npy_test PRIVATE uvd_io GTest::gtest_main)
-target_compile_options(npy_test PRIVATE -Werror)
 gtest_discover_tests(npy_test DISCOVERY_TIMEOUT 30)

@@ -2,7 +2,6 @@
 # real files and, for the end-to-end demo, real LCM between processes in a network namespace.
 add_executable(sim_test sim_test.cpp)
 target_link_libraries(sim_test PRIVATE uvd_sim uvd_io GTest::gtest_main)
-target_compile_options(sim_test PRIVATE -Werror)
 gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_test(NAME sim_dataset_cli
