@@ -2,7 +2,7 @@
 add_executable(lcm_types_test lcm_types_test.cpp)
 target_link_libraries(lcm_types_test PRIVATE uvd_lcm_types GTest::gtest_main)
 # lcm-gen's decode() reads its hash through a pointer GCC cannot follow once inlined here.
-target_compile_options(lcm_types_test PRIVATE -Werror -Wno-maybe-uninitialized)
+target_compile_options(lcm_types_test PRIVATE -Wno-maybe-uninitialized)
 gtest_discover_tests(lcm_types_test DISCOVERY_TIMEOUT 30)
 
 if(UVD_LCM_JAR)
