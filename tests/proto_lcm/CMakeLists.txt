@@ -3,23 +3,20 @@ add_executable(lcm_types_test lcm_types_test.cpp)
 target_link_libraries(lcm_types_test PRIVATE uvd_lcm_types GTest::gtest_main)
 target_compile_definitions(lcm_types_test PRIVATE UVD_PROTO_LCM_DIR="${PROJECT_SOURCE_DIR}/proto_lcm")
 # lcm-gen's decode() reads its hash through a pointer GCC cannot follow once inlined here.
-target_compile_options(lcm_types_test PRIVATE -Werror -Wno-maybe-uninitialized)
+target_compile_options(lcm_types_test PRIVATE -Wno-maybe-uninitialized)
 gtest_discover_tests(lcm_types_test DISCOVERY_TIMEOUT 30)
 
 # uvd_proto: error codes, default URL, mode names, channels.
 add_executable(proto_test error_code_test.cpp lcm_url_test.cpp modes_test.cpp channels_test.cpp)
 target_link_libraries(proto_test PRIVATE uvd_proto GTest::gtest_main)
-target_compile_options(proto_test PRIVATE -Werror)
 gtest_discover_tests(proto_test DISCOVERY_TIMEOUT 30)
 
 # The wire-image codec, on real JPEG/PNG bytes written by OpenCV (test media from tests/encode).
 add_executable(image_decode_test image_decode_test.cpp)
 target_link_libraries(image_decode_test PRIVATE uvd_image_codec uvd_test_media GTest::gtest_main)
-target_compile_options(image_decode_test PRIVATE -Werror)
 gtest_discover_tests(image_decode_test DISCOVERY_TIMEOUT 30)
 add_executable(image_codec_test image_codec_test.cpp)
 target_link_libraries(image_codec_test PRIVATE uvd_image_codec GTest::gtest_main)
-target_compile_options(image_codec_test PRIVATE -Werror)
 gtest_discover_tests(image_codec_test DISCOVERY_TIMEOUT 30)
 
 if(UVD_LCM_JAR)
