@@ -6,7 +6,7 @@ packages=(
   # toolchain
   build-essential cmake pkg-config git
   # libraries
-  libeigen3-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libeigen3-dev libcli11-dev libtomlplusplus-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev ffmpeg libssl-dev fonts-dejavu-core
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev

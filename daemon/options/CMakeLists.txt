@@ -3,6 +3,8 @@
 # program keeps its own Config struct and table), the decomposition options with the core's
 # defaults and bounds, and the last-resort handler. No LCM.
 find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
 add_library(uvd_options config_file.cpp last_resort.cpp toml.cpp)
 target_include_directories(uvd_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(uvd_options PUBLIC uvd_core CLI11::CLI11 fmt::fmt)
+target_link_libraries(uvd_options PUBLIC uvd_core CLI11::CLI11 fmt::fmt
+                      PRIVATE tomlplusplus::tomlplusplus)

@@ -1,7 +1,7 @@
 #pragma once
 /// @file The TOML that option tables write (--print-config) and read back (--config): values
-/// spelled so any TOML parser reads them, and a reader for the subset the writer produces
-/// (comments, `key = value` with strings, numbers, booleans and arrays of them).
+/// spelled so any TOML parser reads them, and a reader (toml++) of `key = value` lines whose
+/// values are strings, numbers, booleans or arrays of them.
 
 #include <cstdint>
 #include <iosfwd>
@@ -53,8 +53,8 @@ struct ConfigEntry {
 };
 
 /// Reads the entries of a config file in order. Throws ConfigFileError "SOURCE:LINE: reason"
-/// for anything outside the subset (tables, inline tables, multi-line strings, dates) and for
-/// malformed or repeated keys.
+/// for malformed TOML (toml++'s reason), repeated keys, tables, dotted keys, nested arrays and
+/// values that are not strings, numbers or booleans (dates, inline tables).
 std::vector<ConfigEntry> read_config_entries(std::istream& in, const std::string& source);
 
 }  // namespace uvd::options

@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <limits>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace uvd::options {
 namespace {
@@ -78,27 +80,34 @@ TEST(Toml, ReadsArraysCommentsNumbersAndLiteralStrings) {
   EXPECT_TRUE(entries[1].values.empty());
   EXPECT_EQ(entries[1].line, 6);
   EXPECT_EQ(entries[2].values, std::vector<std::string>{"1000"});
-  EXPECT_EQ(entries[3].values, std::vector<std::string>{"-2.5e-3"});
+  EXPECT_EQ(entries[3].values, std::vector<std::string>{"-0.0025"});
   EXPECT_EQ(entries[4].values, std::vector<std::string>{"true"});
 }
 
-TEST(Toml, RejectsWhatItCannotReadNamingFileAndLine) {
-  EXPECT_NE(error_of("a = 1\n[section]\n").find("f.toml:2: tables"), std::string::npos);
-  EXPECT_NE(error_of("a = 1\na = 2\n").find("f.toml:2: 'a' is set twice (first on line 1)"),
+TEST(Toml, RefusesWhatAnOptionCannotBeNamingFileLineAndKey) {
+  EXPECT_NE(error_of("a = 1\n[section]\nb = 2\n").find("f.toml:2: 'section': tables"),
             std::string::npos);
-  EXPECT_NE(error_of("a = \"open\n").find("f.toml:1: unterminated string"), std::string::npos);
-  EXPECT_NE(error_of("a = \"\\q\"\n").find("f.toml:1: invalid escape"), std::string::npos);
-  EXPECT_NE(error_of("a = \"\\uD800\"\n").find("not a Unicode scalar value"), std::string::npos);
-  EXPECT_NE(error_of("a = yes\n").find("f.toml:1: 'yes' is not a string, number or boolean"),
+  EXPECT_NE(error_of("a.b = 1\n").find("f.toml:1: 'a': tables and dotted keys"), std::string::npos);
+  EXPECT_NE(error_of("a = {b = 1}\n").find("f.toml:1: 'a': tables"), std::string::npos);
+  EXPECT_NE(error_of("x = 0\na = [1, [2]]\n").find("f.toml:2: 'a': nested arrays"),
             std::string::npos);
-  EXPECT_NE(error_of("a = 01\n").find("'01' is not"), std::string::npos);
-  EXPECT_NE(error_of("a.b = 1\n").find("dotted keys"), std::string::npos);
-  EXPECT_NE(error_of("a = 1 2\n").find("unexpected text after the value"), std::string::npos);
-  EXPECT_NE(error_of("a = [1, [2]]\n").find("nested arrays"), std::string::npos);
-  EXPECT_NE(error_of("a = \"\"\"x\"\"\"\n").find("multi-line strings"), std::string::npos);
-  EXPECT_NE(error_of("= 1\n").find("expected a key"), std::string::npos);
-  EXPECT_NE(error_of("a 1\n").find("expected '='"), std::string::npos);
-  EXPECT_NE(error_of("a =\n").find("expected a value"), std::string::npos);
+  EXPECT_NE(error_of("a = 1979-05-27\n").find("f.toml:1: 'a': not a string, number or boolean"),
+            std::string::npos);
+}
+
+TEST(Toml, MalformedTomlIsRefusedNamingFileAndLine) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"a = 1\na = 2\n", "f.toml:2: "}, {"a = \"open\n", "f.toml:1: "},
+      {"a = \"\\q\"\n", "f.toml:1: "},  {"a = yes\n", "f.toml:1: "},
+      {"a = 01\n", "f.toml:1: "},       {"a = 1 2\n", "f.toml:1: "},
+      {"= 1\n", "f.toml:1: "},          {"b = 1\na 1\n", "f.toml:2: "},
+      {"b = 1\n\na =\n", "f.toml:3: "},
+  };
+  for (const auto& [text, prefix] : cases) {
+    const std::string error = error_of(text);
+    EXPECT_EQ(error.rfind(prefix, 0), 0u) << text << " -> " << error;
+    EXPECT_GT(error.size(), prefix.size()) << text << ": the reason is missing";
+  }
 }
 
 }  // namespace
