@@ -163,7 +163,7 @@ TEST_F(OptionTableTest, BadFilesNameTheFileLineAndOption) {
             std::string::npos);
   EXPECT_EQ(parse({"--config", write("config = \"other.toml\"\n")}).error,
             file + ":1: unknown option 'config'");
-  EXPECT_NE(parse({"--config", write("[toy]\n")}).error.find(file + ":1: tables"),
+  EXPECT_NE(parse({"--config", write("[toy]\n")}).error.find(file + ":1: 'toy': tables"),
             std::string::npos);
   EXPECT_NE(parse({"--config", "/nonexistent/x.toml"}).error.find("cannot read"),
             std::string::npos);
