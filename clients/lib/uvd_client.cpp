@@ -18,10 +18,11 @@ namespace {
 constexpr std::size_t kInboxLimit = 1024;
 // Daemon error codes that end a demo before its subgoals exist.
 const std::set<proto::ErrorCode> kDemoFatalCodes = {
-    proto::ErrorCode::kBadTaskId,  proto::ErrorCode::kTaskExists,
-    proto::ErrorCode::kDemoActive, proto::ErrorCode::kNoDemo,
-    proto::ErrorCode::kEmptyDemo,  proto::ErrorCode::kBadEmbedding, proto::ErrorCode::kDemoAbandoned,
-    proto::ErrorCode::kBadStream,  proto::ErrorCode::kTooManyStreams};
+    proto::ErrorCode::kBadTaskId,     proto::ErrorCode::kTaskExists,
+    proto::ErrorCode::kDemoActive,    proto::ErrorCode::kNoDemo,
+    proto::ErrorCode::kEmptyDemo,     proto::ErrorCode::kBadEmbedding,
+    proto::ErrorCode::kDemoAbandoned, proto::ErrorCode::kBadStream,
+    proto::ErrorCode::kTooManyStreams};
 
 bool ends_demo(const uvd::error_t& e) {
   const auto code = proto::error_code_from_wire(e.code);

@@ -9,8 +9,8 @@
 #include <exception>
 
 #include "daemon/uvdd/ids.h"
-#include "proto_lcm/image_codec.h"
 #include "proto_lcm/error_code.h"
+#include "proto_lcm/image_codec.h"
 #include "uvd/control_t.hpp"
 
 namespace uvd::uvdd {
@@ -334,12 +334,14 @@ bool StreamProcessor::resolve_modes(const uvd::control_t& c, const ErrorContext&
                          : c.reward_mode;
   if (spec.goal_mode < uvd::control_t::GOAL_MODE_BUDGETED ||
       spec.goal_mode > uvd::control_t::GOAL_MODE_NEAREST) {
-    error(where, ErrorCode::kBadField, fmt::format("goal_mode: unknown value {}", int{c.goal_mode}));
+    error(where, ErrorCode::kBadField,
+          fmt::format("goal_mode: unknown value {}", int{c.goal_mode}));
     return false;
   }
   if (spec.reward_mode != uvd::control_t::REWARD_MODE_UVD &&
       spec.reward_mode != uvd::control_t::REWARD_MODE_FINAL_GOAL) {
-    error(where, ErrorCode::kBadField, fmt::format("reward_mode: unknown value {}", int{c.reward_mode}));
+    error(where, ErrorCode::kBadField,
+          fmt::format("reward_mode: unknown value {}", int{c.reward_mode}));
     return false;
   }
   return true;
@@ -349,7 +351,8 @@ bool StreamProcessor::resolve_stored_task(const uvd::control_t& c, const ErrorCo
                                           FollowSpec& spec) {
   spec.task = services_.tasks.get(c.task_id);
   if (!spec.task) {
-    error(where, ErrorCode::kUnknownTask, fmt::format("task_id: no task '{}' in the library", c.task_id));
+    error(where, ErrorCode::kUnknownTask,
+          fmt::format("task_id: no task '{}' in the library", c.task_id));
     return false;
   }
   if (spec.task->record.encoder != services_.encoder.fingerprint()) {

@@ -102,7 +102,7 @@ class StreamProcessor {
   // Marks the frames the bus thread refused (count_dropped_demo) missing in the demo being
   // recorded, if they are its frames.
   void take_dropped_demo_frames();
-    void error(const ErrorContext& where, ErrorCode code, const std::string& text);
+  void error(const ErrorContext& where, ErrorCode code, const std::string& text);
 
   std::string stream_;
   Services& services_;
