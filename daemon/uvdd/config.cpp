@@ -18,6 +18,11 @@
 namespace uvd::uvdd {
 namespace {
 
+// Where Config keeps the decomposition parameters: declared once for the table and
+// decompose_params().
+const options::DecomposeFields<Config> kDecomposeFields{&Config::min_interval, &Config::gamma,
+                                                        &Config::window, &Config::normalize};
+
 options::OptionTable<Config> build_table() {
   using C = Config;
   using options::choice;
@@ -48,7 +53,7 @@ options::OptionTable<Config> build_table() {
           number("thumbnail-size", &C::thumbnail_size, 96, 8, 1024,
                  "longer side of subgoal thumbnails, pixels"),
       },
-      options::decompose_options<Config>({&C::min_interval, &C::gamma, &C::window, &C::normalize}),
+      options::decompose_options(kDecomposeFields),
       {
           choice("goal-mode", &C::goal_mode, "budgeted", proto::goal_mode_names(),
                  "default goal mode of live streams"),
@@ -77,6 +82,10 @@ options::OptionTable<Config> build_table() {
 const options::OptionTable<Config>& option_table() {
   static const options::OptionTable<Config> table = build_table();
   return table;
+}
+
+DecomposeParams decompose_params(const Config& config) {
+  return options::decompose_params(config, kDecomposeFields);
 }
 
 Config default_config() { return options::default_config(option_table()); }

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "daemon/core/decompose.h"
+
 namespace uvd::options {
 template <typename Config>
 struct Option;  // daemon/options/option.h
@@ -49,6 +51,9 @@ const std::vector<options::Option<Config>>& option_table();
 
 /// A Config with every option at its default.
 Config default_config();
+
+/// The core's decomposition parameters of `config` (window 0 = none).
+DecomposeParams decompose_params(const Config& config);
 
 /// Checks what per-option bounds cannot: throws std::invalid_argument naming the option.
 void validate(const Config& config);

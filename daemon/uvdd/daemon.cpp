@@ -21,11 +21,7 @@ Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tas
                        Outputs& outputs, ActiveDemos& demos) {
   proto::DecodeLimits limits;
   limits.max_pixels = c.max_pixels;
-  DecomposeParams decompose;
-  decompose.min_interval = c.min_interval;
-  decompose.gamma = c.gamma;
-  if (c.window > 0) decompose.window = c.window;
-  decompose.normalize = c.normalize;
+  const DecomposeParams decompose = decompose_params(c);
   validate(decompose);
   RelayParams relay;
   relay.epsilon = c.epsilon;
