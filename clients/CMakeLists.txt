@@ -1,5 +1,8 @@
-foreach(part cli lib policy)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+# term: terminal helpers shared by the command-line programs (uvd, uvd-sim).
+add_subdirectory(term)
+# lib: the client library robot stacks link.
+add_subdirectory(lib)
+# cli: the `uvd` command-line tool.
+add_subdirectory(cli)
+# policy: the learned goal-conditioned policy (libtorch) and `uvd-policy`.
+add_subdirectory(policy)

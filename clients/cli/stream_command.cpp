@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "clients/cli/bus_options.h"
 #include "clients/cli/commands.h"
@@ -15,7 +16,9 @@
 #include "clients/cli/subgoal_method.h"
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
-#include "daemon/bus/image_data.h"
+#include "proto_lcm/error_code.h"
+#include "proto_lcm/image_codec.h"
+#include "proto_lcm/modes.h"
 
 namespace uvd::cli {
 namespace {
@@ -29,16 +32,22 @@ struct StreamOptions {
   std::string episode = "live";
   double fps = 0;
   std::string encoding = "jpeg";
-  std::string goal_mode = "default";
-  std::string reward_mode = "default";
+  std::string goal_mode = proto::kDefaultModeName;
+  std::string reward_mode = proto::kDefaultModeName;
   bool wait = false;
   std::string json_path;
   BusOptions bus;
 };
 
 // Error codes after which a live run cannot produce anything.
-const std::set<std::string> kLiveFatalCodes = {"unknown_task", "encoder_mismatch", "bad_field",
-                                               "bad_stream", "too_many_streams"};
+const std::set<proto::ErrorCode> kLiveFatalCodes = {
+    proto::ErrorCode::kUnknownTask, proto::ErrorCode::kEncoderMismatch, proto::ErrorCode::kBadField,
+    proto::ErrorCode::kBadStream, proto::ErrorCode::kTooManyStreams};
+
+bool ends_live_run(const uvd::error_t& e) {
+  const auto code = proto::error_code_from_wire(e.code);
+  return code && kLiveFatalCodes.count(*code) != 0;
+}
 
 class JsonOut {
  public:
@@ -99,17 +108,11 @@ nlohmann::json subgoals_json(const uvd::subgoals_t& s, double fps, double stream
   return json;
 }
 
-client::GoalMode goal_mode_of(const std::string& name) {
-  if (name == "budgeted") return client::GoalMode::kBudgeted;
-  if (name == "distance") return client::GoalMode::kDistance;
-  if (name == "nearest") return client::GoalMode::kNearest;
-  return client::GoalMode::kDefault;
-}
-
-client::RewardMode reward_mode_of(const std::string& name) {
-  if (name == "uvd") return client::RewardMode::kUvd;
-  if (name == "final-goal") return client::RewardMode::kFinalGoal;
-  return client::RewardMode::kDefault;
+// The accepted names of a mode option: "default" (the daemon's choice) and every mode.
+std::vector<std::string> or_default(const std::vector<std::string>& names) {
+  std::vector<std::string> out{proto::kDefaultModeName};
+  out.insert(out.end(), names.begin(), names.end());
+  return out;
 }
 
 void run(const StreamOptions& o) {
@@ -120,7 +123,7 @@ void run(const StreamOptions& o) {
   input.frames = o.frames;
   auto source = open_frame_input(input);
   const double fps = o.fps > 0 ? o.fps : source->fps().value_or(30.0);
-  const auto encoding = static_cast<client::Encoding>(bus::encoding_from_name(o.encoding));
+  const auto encoding = static_cast<client::Encoding>(proto::encoding_from_name(o.encoding));
   const bool demo = !o.demo.empty();
   const std::string episode = demo ? o.demo : o.episode;
   auto client = connect(o.bus);
@@ -132,10 +135,10 @@ void run(const StreamOptions& o) {
   client->on_error([&](const uvd::error_t& e) {
     if (e.stream != o.stream) return;
     if (!demo && e.episode == episode && e.frame_index >= 0) ++answered;
-    if (e.frame_index >= 0 && !(demo && e.code == "demo_gap"))
+    if (e.frame_index >= 0 && !(demo && e.code == proto::wire_name(proto::ErrorCode::kDemoGap)))
       std::cerr << "uvd: uvdd rejected frame " << e.frame_index << ": " << e.code << ": " << e.text
                 << "\n";
-    if (!demo && e.frame_index < 0 && kLiveFatalCodes.count(e.code) != 0) fatal = e;
+    if (!demo && e.frame_index < 0 && ends_live_run(e)) fatal = e;
   });
   if (!demo) {
     client->on_goal([&](const uvd::goal_t& g) {
@@ -143,7 +146,9 @@ void run(const StreamOptions& o) {
       ++answered;
       out.stream() << goal_json(g).dump() << "\n" << std::flush;
     });
-    client->follow_task(o.stream, o.live, goal_mode_of(o.goal_mode), reward_mode_of(o.reward_mode));
+    client->follow_task(
+        o.stream, o.live, static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
+        static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)));
   } else {
     client->begin_demo(o.stream, episode);
   }
@@ -166,7 +171,7 @@ void run(const StreamOptions& o) {
       ++sent;
       client->handle(0);
     }
-  } catch (const encode::DecodeError& e) {
+  } catch (const proto::DecodeError& e) {
     throw InputError(std::string(o.video.empty() ? "--frames: " : "--video: ") + e.what());
   }
   const double stream_ms =
@@ -219,10 +224,10 @@ void add_stream_command(CLI::App& app) {
       ->check(CLI::IsMember({"jpeg", "png", "raw"}));
   command->add_option("--goal-mode", o->goal_mode, "Live: goal mode")
       ->capture_default_str()
-      ->check(CLI::IsMember({"default", "budgeted", "distance", "nearest"}));
+      ->check(CLI::IsMember(or_default(proto::goal_mode_names())));
   command->add_option("--reward-mode", o->reward_mode, "Live: reward")
       ->capture_default_str()
-      ->check(CLI::IsMember({"default", "uvd", "final-goal"}));
+      ->check(CLI::IsMember(or_default(proto::reward_mode_names())));
   command->add_flag("--wait", o->wait, "Demo: wait for the final subgoals and print them as JSON");
   command->add_option("--json", o->json_path, "Where JSON goes ('-' or unset: stdout)");
   add_bus_options(command, o->bus);

@@ -8,7 +8,8 @@
 #include <tuple>
 
 #include "daemon/bus/bus.h"
-#include "daemon/bus/image_data.h"
+#include "proto_lcm/error_code.h"
+#include "proto_lcm/image_codec.h"
 
 namespace uvd::client {
 namespace {
@@ -16,9 +17,17 @@ namespace {
 // How many unclaimed goals and errors the inbox keeps for the wait_* helpers.
 constexpr std::size_t kInboxLimit = 1024;
 // Daemon error codes that end a demo before its subgoals exist.
-const std::set<std::string> kDemoFatalCodes = {"bad_task_id", "task_exists",     "demo_active",
-                                               "no_demo",     "empty_demo",      "demo_abandoned",
-                                               "bad_stream",  "too_many_streams"};
+const std::set<proto::ErrorCode> kDemoFatalCodes = {
+    proto::ErrorCode::kBadTaskId,     proto::ErrorCode::kTaskExists,
+    proto::ErrorCode::kDemoActive,    proto::ErrorCode::kNoDemo,
+    proto::ErrorCode::kEmptyDemo,     proto::ErrorCode::kBadEmbedding,
+    proto::ErrorCode::kDemoAbandoned, proto::ErrorCode::kBadStream,
+    proto::ErrorCode::kTooManyStreams};
+
+bool ends_demo(const uvd::error_t& e) {
+  const auto code = proto::error_code_from_wire(e.code);
+  return code && kDemoFatalCodes.count(*code) != 0;
+}
 
 template <typename T>
 void push_bounded(std::deque<T>& queue, const T& item) {
@@ -101,11 +110,11 @@ Client::~Client() = default;
 
 void Client::subscribe_outputs() {
   Inbox* in = inbox_.get();
-  bus_.subscribe(channels_.goal, &Inbox::goal, in, 1000);
-  bus_.subscribe(channels_.subgoals, &Inbox::subgoals, in, 100);
-  bus_.subscribe(channels_.error, &Inbox::error, in, 1000);
-  bus_.subscribe(channels_.status, &Inbox::status_msg, in, 10);
-  bus_.subscribe(channels_.tasks, &Inbox::task_list, in, 10);
+  subscriptions_.push_back(bus_.subscribe(channels_.goal, &Inbox::goal, in, 1000));
+  subscriptions_.push_back(bus_.subscribe(channels_.subgoals, &Inbox::subgoals, in, 100));
+  subscriptions_.push_back(bus_.subscribe(channels_.error, &Inbox::error, in, 1000));
+  subscriptions_.push_back(bus_.subscribe(channels_.status, &Inbox::status_msg, in, 10));
+  subscriptions_.push_back(bus_.subscribe(channels_.tasks, &Inbox::task_list, in, 10));
 }
 
 void Client::send_control(uvd::control_t control) {
@@ -141,7 +150,7 @@ std::int64_t Client::send_frame(const std::string& stream, const std::string& ep
   frame.episode = episode;
   frame.frame_index = frame_index;
   frame.role = static_cast<std::int8_t>(role);
-  frame.image = bus::encode(rgb, static_cast<std::int8_t>(encoding));
+  frame.image = proto::encode(rgb, static_cast<std::int8_t>(encoding));
   send_frame(frame);
   return frame.utime;
 }
@@ -173,7 +182,7 @@ void Client::follow_images(const std::string& stream, const std::vector<cv::Mat>
   c.goal_mode = uvd::control_t::GOAL_MODE_DISTANCE;
   c.reward_mode = static_cast<std::int8_t>(reward_mode);
   for (const cv::Mat& rgb : rgb_subgoals)
-    c.subgoal_images.push_back(bus::encode(rgb, uvd::image_data_t::ENCODING_PNG));
+    c.subgoal_images.push_back(proto::encode(rgb, uvd::image_data_t::ENCODING_PNG));
   send_control(std::move(c));
 }
 
@@ -218,7 +227,8 @@ void Client::on_tasks(std::function<void(const uvd::task_list_t&)> cb) {
 void Client::on_embedding(std::function<void(const uvd::embedding_t&)> cb) {
   inbox_->embedding_cb = std::move(cb);
   if (!embedding_subscribed_) {
-    bus_.subscribe(channels_.embedding, &Inbox::embedding, inbox_.get(), 1000);
+    subscriptions_.push_back(
+        bus_.subscribe(channels_.embedding, &Inbox::embedding, inbox_.get(), 1000));
     embedding_subscribed_ = true;
   }
 }
@@ -272,8 +282,7 @@ uvd::subgoals_t Client::wait_final_subgoals(const std::string& stream, const std
       [&] {
         if (inbox_->finals.count(key) != 0) return true;
         failure = inbox_->take_error([&](const uvd::error_t& e) {
-          return e.stream == stream && e.episode == episode && e.frame_index < 0 &&
-                 kDemoFatalCodes.count(e.code) != 0;
+          return e.stream == stream && e.episode == episode && e.frame_index < 0 && ends_demo(e);
         });
         return failure.has_value();
       },

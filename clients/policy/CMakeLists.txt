@@ -24,4 +24,4 @@ add_executable(uvd-policy
   app/train_command.cpp
   app/evaluate_command.cpp
 )
-target_link_libraries(uvd-policy PRIVATE uvd_policy uvd_cli_commands CLI11::CLI11 fmt::fmt)
+target_link_libraries(uvd-policy PRIVATE uvd_policy uvd_term CLI11::CLI11 fmt::fmt)

@@ -5,8 +5,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "daemon/bus/image_data.h"
 #include "daemon/uvdd/ids.h"
+#include "proto_lcm/image_codec.h"
+#include "proto_lcm/modes.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -16,28 +17,11 @@ constexpr int kFrameChannelQueue = 10000;
 constexpr int kControlChannelQueue = 1000;
 constexpr int kBotCoreChannelQueue = 100;
 
-std::int8_t goal_mode_of(const std::string& name) {
-  if (name == "budgeted") return uvd::control_t::GOAL_MODE_BUDGETED;
-  if (name == "distance") return uvd::control_t::GOAL_MODE_DISTANCE;
-  if (name == "nearest") return uvd::control_t::GOAL_MODE_NEAREST;
-  throw std::invalid_argument("goal-mode: '" + name + "' is not budgeted|distance|nearest");
-}
-
-std::int8_t reward_mode_of(const std::string& name) {
-  if (name == "uvd") return uvd::control_t::REWARD_MODE_UVD;
-  if (name == "final-goal") return uvd::control_t::REWARD_MODE_FINAL_GOAL;
-  throw std::invalid_argument("reward-mode: '" + name + "' is not uvd|final-goal");
-}
-
 Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tasks,
                        Outputs& outputs, ActiveDemos& demos) {
-  encode::DecodeLimits limits;
+  proto::DecodeLimits limits;
   limits.max_pixels = c.max_pixels;
-  DecomposeParams decompose;
-  decompose.min_interval = c.min_interval;
-  decompose.gamma = c.gamma;
-  if (c.window > 0) decompose.window = c.window;
-  decompose.normalize = c.normalize;
+  const DecomposeParams decompose = decompose_params(c);
   validate(decompose);
   RelayParams relay;
   relay.epsilon = c.epsilon;
@@ -55,8 +39,8 @@ Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tas
                   decompose,
                   relay,
                   reward,
-                  goal_mode_of(c.goal_mode),
-                  reward_mode_of(c.reward_mode),
+                  proto::goal_mode_from_name(c.goal_mode),
+                  proto::reward_mode_from_name(c.reward_mode),
                   c.provisional_interval,
                   c.thumbnail_size};
 }
@@ -68,26 +52,28 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
       bus_(bus),
       encoder_(encoder),
       tasks_(tasks),
-      outputs_(bus, Channels(config.prefix)),
+      outputs_(bus, proto::Channels(config.prefix)),
       services_(make_services(config_, encoder, tasks, outputs_, demos_)),
       queue_(config.live_queue, config.demo_queue),
       started_(std::chrono::steady_clock::now()),
       last_status_(started_) {
-  const Channels& ch = outputs_.channels();
-  bus_.set_fault_handler(
-      [this](const bus::Received& w, const std::string& what) { on_fault(w, what); });
-  bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue);
-  bus_.subscribe(ch.control, &Daemon::on_control, this, kControlChannelQueue);
+  const proto::Channels& ch = outputs_.channels();
+  subscriptions_.push_back(bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue));
+  subscriptions_.push_back(
+      bus_.subscribe(ch.control, &Daemon::on_control, this, kControlChannelQueue));
   for (const auto& entry : config_.bot_core) {
     const BotCoreMapping mapping = parse_bot_core_mapping(entry);
-    bus_.subscribe<bot_core::image_t>(
+    subscriptions_.push_back(bus_.subscribe<bot_core::image_t>(
         mapping.channel,
         [this, stream = mapping.stream](const bot_core::image_t& image, const bus::Received& w) {
           on_bot_core(stream, image, w);
         },
-        kBotCoreChannelQueue);
+        kBotCoreChannelQueue));
     spdlog::info("serving bot_core.image_t on {} as stream '{}'", mapping.channel, mapping.stream);
   }
+  // After the last check of the config, so that a refused config leaves no handler behind.
+  bus_.set_fault_handler(
+      [this](const bus::Received& w, const std::string& what) { on_fault(w, what); });
   for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
   spdlog::info("uvdd: encoder {} (fingerprint {}, dim {}), {} workers, {} tasks, channels {}*",
                encoder_.name(), encoder_.fingerprint(), encoder_.dim(), config_.workers,
@@ -95,7 +81,10 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
   publish_tasks();
 }
 
-Daemon::~Daemon() { shutdown(); }
+Daemon::~Daemon() {
+  shutdown();
+  bus_.set_fault_handler({});  // the bus may outlive this daemon
+}
 
 void Daemon::worker_loop() {
   Lane* lane = nullptr;
@@ -107,19 +96,19 @@ void Daemon::worker_loop() {
 }
 
 void Daemon::on_fault(const bus::Received& where, const std::string& what) {
-  outputs_.error({"", "", -1, where.channel}, "malformed_message", what);
+  outputs_.error({"", "", -1, where.channel}, ErrorCode::kMalformedMessage, what);
 }
 
 StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorContext& where) {
   if (auto problem = stream_id_problem(stream)) {
-    outputs_.error(where, "bad_stream", "stream: " + *problem);
+    outputs_.error(where, ErrorCode::kBadStream, "stream: " + *problem);
     return nullptr;
   }
   auto it = streams_.find(stream);
   if (it != streams_.end()) return it->second.get();
   if (static_cast<int>(streams_.size()) >= config_.max_streams) {
     outputs_.error(
-        where, "too_many_streams",
+        where, ErrorCode::kTooManyStreams,
         fmt::format("stream: '{}' would exceed max-streams = {}", stream, config_.max_streams));
     return nullptr;
   }
@@ -138,7 +127,7 @@ void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
   if (frame.role != uvd::frame_t::ROLE_DEMO && frame.role != uvd::frame_t::ROLE_LIVE &&
       frame.role != uvd::frame_t::ROLE_EMBED_ONLY) {
     processor->count_rejected();
-    outputs_.error(context, "bad_field",
+    outputs_.error(context, ErrorCode::kBadField,
                    fmt::format("role: unknown value {}; expected 1 (demo), 2 (live) or 3 "
                                "(embed-only)",
                                int{frame.role}));
@@ -146,7 +135,7 @@ void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
   }
   if (frame.frame_index < 0) {
     processor->count_rejected();
-    outputs_.error(context, "bad_field",
+    outputs_.error(context, ErrorCode::kBadField,
                    fmt::format("frame_index: {} is negative", frame.frame_index));
     return;
   }
@@ -164,10 +153,11 @@ void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& ima
   frame.frame_index = processor->next_auto_index();
   frame.role = uvd::frame_t::ROLE_LIVE;
   try {
-    frame.image = bus::from_bot_core(image);
+    frame.image = proto::from_bot_core(image);
   } catch (const std::exception& e) {
     processor->count_rejected();
-    outputs_.error({stream, "", frame.frame_index, where.channel}, "decode_failed", e.what());
+    outputs_.error({stream, "", frame.frame_index, where.channel}, ErrorCode::kDecodeFailed,
+                   e.what());
     return;
   }
   enqueue_frame(*processor, std::move(frame), where);
@@ -186,14 +176,14 @@ void Daemon::enqueue_frame(StreamProcessor& processor, uvd::frame_t frame,
       break;
     case PushResult::kRejectedFull:
       processor.count_dropped_demo(episode, index);
-      outputs_.error({processor.stream(), episode, index, where.channel}, "demo_overflow",
+      outputs_.error({processor.stream(), episode, index, where.channel}, ErrorCode::kDemoOverflow,
                      fmt::format("frame dropped: the demo queue of stream '{}' is full ({} frames "
                                  "waiting); it is reported missing in the subgoal list",
                                  processor.stream(), config_.demo_queue));
       break;
     case PushResult::kRejectedStopping:
       processor.count_rejected();
-      outputs_.error({processor.stream(), episode, index, where.channel}, "shutting_down",
+      outputs_.error({processor.stream(), episode, index, where.channel}, ErrorCode::kShuttingDown,
                      "frame refused: uvdd is shutting down");
       if (demo) processor.count_dropped_demo(episode, index);
       break;
@@ -208,17 +198,17 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
       return;
     case uvd::control_t::COMMAND_DELETE_TASK: {
       if (auto problem = task_id_problem(control.task_id)) {
-        outputs_.error(context, "bad_task_id", "task_id: " + *problem);
+        outputs_.error(context, ErrorCode::kBadTaskId, "task_id: " + *problem);
         return;
       }
       try {
         if (!tasks_.remove(control.task_id)) {
-          outputs_.error(context, "unknown_task",
+          outputs_.error(context, ErrorCode::kUnknownTask,
                          fmt::format("task_id: no task '{}' in the library", control.task_id));
           return;
         }
       } catch (const StorageError& e) {
-        outputs_.error(context, "storage_failed", e.what());
+        outputs_.error(context, ErrorCode::kStorageFailed, e.what());
         return;
       }
       spdlog::info("task '{}' deleted", control.task_id);
@@ -231,14 +221,14 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
     case uvd::control_t::COMMAND_RESET:
       break;
     default:
-      outputs_.error(context, "bad_command",
+      outputs_.error(context, ErrorCode::kBadCommand,
                      fmt::format("command: unknown value {}", int{control.command}));
       return;
   }
   StreamProcessor* processor = processor_for(control.stream, context);
   if (processor == nullptr) return;
   if (queue_.push(processor->lane(), ControlJob{control, where.channel}) != PushResult::kQueued)
-    outputs_.error(context, "shutting_down", "command refused: uvdd is shutting down");
+    outputs_.error(context, ErrorCode::kShuttingDown, "command refused: uvdd is shutting down");
 }
 
 void Daemon::publish_tasks() {

@@ -5,8 +5,9 @@
 #include <cstdint>
 #include <string>
 
-#include "clients/lib/channels.h"
 #include "daemon/bus/bus.h"
+#include "proto_lcm/channels.h"
+#include "proto_lcm/error_code.h"
 #include "uvd/embedding_t.hpp"
 #include "uvd/goal_t.hpp"
 #include "uvd/status_t.hpp"
@@ -14,6 +15,9 @@
 #include "uvd/task_list_t.hpp"
 
 namespace uvd::uvdd {
+
+/// The codes of error_t, as uvdd reports them.
+using ErrorCode = proto::ErrorCode;
 
 /// Where an error belongs.
 struct ErrorContext {
@@ -28,10 +32,10 @@ struct ErrorContext {
 class Outputs {
  public:
   /// Publishes on `bus` with the channel names of `channels`.
-  Outputs(bus::Bus& bus, Channels channels);
+  Outputs(bus::Bus& bus, proto::Channels channels);
 
-  /// One rejected input: logs it and publishes an error_t.
-  void error(const ErrorContext& where, const std::string& code, const std::string& text);
+  /// One rejected input: logs it and publishes an error_t whose code is wire_name(code).
+  void error(const ErrorContext& where, ErrorCode code, const std::string& text);
   /// An embedding.
   void embedding(const uvd::embedding_t& message);
   /// A provisional or final subgoal list.
@@ -46,14 +50,14 @@ class Outputs {
   /// Error messages published so far.
   std::int64_t errors() const { return errors_.load(); }
   /// The channel names.
-  const Channels& channels() const { return channels_; }
+  const proto::Channels& channels() const { return channels_; }
 
  private:
   template <typename Message>
   void send(const std::string& channel, const Message& message);
 
   bus::Bus& bus_;
-  Channels channels_;
+  proto::Channels channels_;
   std::atomic<std::int64_t> errors_{0};
 };
 

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "clients/cli/progress_bar.h"
+#include "clients/term/progress_bar.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
 #include "sim/dataset_writer.h"
@@ -29,7 +29,7 @@ void run(const SimConfig& config) {
       ExpertParams::with_timing(parse_expert_timing(config.timing, "--timing"));
   KitchenEnv env;
   Renderer renderer(env.model(), config.width, config.height);
-  cli::ProgressBar progress("generate", !config.quiet && cli::stderr_is_terminal());
+  term::ProgressBar progress("generate", !config.quiet && term::stderr_is_terminal());
   nlohmann::json index = nlohmann::json::array();
   int failures = 0;
   for (int i = 0; i < total; ++i) {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "clients/cli/progress_bar.h"
+#include "clients/term/progress_bar.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
 #include "sim/quality.h"
@@ -17,8 +17,8 @@ namespace uvd::sim {
 namespace {
 
 const std::vector<std::string> kOptions = {
-    "tasks",        "episodes", "seed",      "width",  "height", "encoder", "tolerance",
-    "min-interval", "gamma",    "max-steps", "timing", "json",   "quiet"};
+    "tasks",     "episodes", "seed",      "width",  "height", "encoder", "tolerance", "min-interval",
+    "gamma",     "window",   "normalize", "max-steps", "timing", "json",    "quiet"};
 
 /// Scores of one method at the tolerance and at twice the tolerance.
 struct MethodScores {
@@ -44,16 +44,14 @@ void add(MethodScores& scores, const std::vector<int>& subgoals, const std::vect
 
 void run(const SimConfig& config) {
   const auto orders = all_orders(parse_task_order(config.tasks));
-  DecomposeParams params;
-  params.min_interval = config.min_interval;
-  params.gamma = config.gamma;
+  const DecomposeParams params = decompose_params(config);
   validate(params);
   auto encoder = encode::make_encoder(config.encoder);
   const ExpertParams expert =
       ExpertParams::with_timing(parse_expert_timing(config.timing, "--timing"));
   KitchenEnv env;
   Renderer renderer(env.model(), config.width, config.height);
-  cli::ProgressBar progress("quality", !config.quiet && cli::stderr_is_terminal());
+  term::ProgressBar progress("quality", !config.quiet && term::stderr_is_terminal());
   MethodScores uvd, equal, random;
   nlohmann::json episodes = nlohmann::json::array();
   int incomplete = 0;
@@ -108,6 +106,8 @@ void run(const SimConfig& config) {
                                  {"wide_tolerance", 2 * config.tolerance},
                                  {"min_interval", params.min_interval},
                                  {"gamma", params.gamma},
+                                 {"window", params.window.value_or(0)},
+                                 {"normalize", params.normalize},
                                  {"incomplete_demos", incomplete},
                                  {"uvd", score_json(uvd.narrow)},
                                  {"equally_spaced", score_json(equal.narrow)},

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "clients/cli/progress_bar.h"
+#include "clients/term/progress_bar.h"
 #include "clients/policy/app/commands.h"
 #include "clients/policy/demo_dataset.h"
 #include "clients/policy/goal_labels.h"
@@ -67,8 +67,8 @@ void run(const EvaluateConfig& config) {
   const LabelMethod goals =
       parse_label_method(config.goals.empty() ? model.card.labels : config.goals, "--goals");
   validate(config.decompose);
-  const bool bars = !config.quiet && cli::stderr_is_terminal();
-  cli::ProgressBar loading("embed", bars, "demos", "demos/s");
+  const bool bars = !config.quiet && term::stderr_is_terminal();
+  term::ProgressBar loading("embed", bars, "demos", "demos/s");
   const std::vector<Demo> demos = load_dataset(
       config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
   loading.finish();
@@ -79,7 +79,7 @@ void run(const EvaluateConfig& config) {
   Tally all;
   std::vector<double> policy_ms, step_ms;
   nlohmann::json runs = nlohmann::json::array();
-  cli::ProgressBar progress("evaluate", bars, "rollouts", "rollouts/s");
+  term::ProgressBar progress("evaluate", bars, "rollouts", "rollouts/s");
   const int total = static_cast<int>(demos.size()) * config.rollouts;
   std::uint64_t seed = config.seed;
   for (const Demo& demo : demos) {

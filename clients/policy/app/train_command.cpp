@@ -8,7 +8,7 @@
 #include <set>
 #include <string>
 
-#include "clients/cli/progress_bar.h"
+#include "clients/term/progress_bar.h"
 #include "clients/policy/app/commands.h"
 #include "clients/policy/demo_dataset.h"
 #include "clients/policy/goal_labels.h"
@@ -36,9 +36,9 @@ void run(const TrainConfig& config) {
   validate(config.decompose);
   const int threads = set_torch_threads(config.threads);
   auto encoder = encode::make_encoder(config.encoder);
-  const bool bars = !config.quiet && cli::stderr_is_terminal();
+  const bool bars = !config.quiet && term::stderr_is_terminal();
 
-  cli::ProgressBar loading("embed", bars, "demos", "demos/s");
+  term::ProgressBar loading("embed", bars, "demos", "demos/s");
   const std::vector<Demo> demos = load_dataset(
       config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
   loading.finish();
@@ -59,7 +59,7 @@ void run(const TrainConfig& config) {
       threads);
   std::fflush(stdout);
 
-  cli::ProgressBar progress("train", bars, "steps", "steps/s");
+  term::ProgressBar progress("train", bars, "steps", "steps/s");
   const TrainResult result = train_policy(policy, data, config.train, [&](int step, double loss) {
     progress.set_detail(fmt::format("loss {:.5f}", loss));
     progress.update(step, config.train.steps);
