@@ -21,7 +21,8 @@ target_link_libraries(uvd_policy
 
 add_executable(uvd-policy
   app/main.cpp
+  app/policy_options.cpp
   app/train_command.cpp
   app/evaluate_command.cpp
 )
-target_link_libraries(uvd-policy PRIVATE uvd_policy uvd_term CLI11::CLI11 fmt::fmt)
+target_link_libraries(uvd-policy PRIVATE uvd_policy uvd_term uvd_options uvd_proto CLI11::CLI11 fmt::fmt)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every program's --print-config is TOML (Python's tomllib reads it) that --config reads back to
-# the same configuration: uvdd and each uvd-sim subcommand, at their defaults and with strings
+# the same configuration: uvdd and each uvd-sim and uvd-policy subcommand, at their defaults and with strings
 # holding `"` and `\`. Usage: print_config_cli_test.sh BIN_DIR
 set -euo pipefail
 bin=$1
@@ -33,6 +33,13 @@ grep -qx 'bot-core = \[\]' "$dir/uvdd.toml"
 for sub in render generate quality record rollout policy; do
   round_trip "sim_$sub" "$bin/uvd-sim" "$sub"
 done
+for sub in train evaluate; do
+  round_trip "policy_$sub" "$bin/uvd-policy" "$sub"
+done
+# A subcommand's own default (evaluate starts from initial states no demo used).
+[[ $(toml_value "$dir/policy_train.toml" seed) == 0 ]] || { echo "train: seed default"; exit 1; }
+[[ $(toml_value "$dir/policy_evaluate.toml" seed) == 1000000 ]] ||
+  { echo "evaluate: seed default"; exit 1; }
 
 round_trip uvdd_quotes "$bin/uvdd" -- --prefix 'LAB"1\'
 [[ $(toml_value "$dir/uvdd_quotes.toml" prefix) == 'LAB"1\' ]] || { echo "uvdd: prefix changed"; exit 1; }

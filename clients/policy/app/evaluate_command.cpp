@@ -7,36 +7,21 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "clients/term/progress_bar.h"
 #include "clients/policy/app/commands.h"
+#include "clients/policy/app/policy_options.h"
 #include "clients/policy/demo_dataset.h"
 #include "clients/policy/goal_labels.h"
 #include "clients/policy/policy_model.h"
 #include "clients/policy/rollout.h"
+#include "clients/term/progress_bar.h"
 #include "daemon/encode/encoder.h"
 #include "sim/subtask.h"
 
 namespace uvd::policy {
 namespace {
-
-struct EvaluateConfig {
-  std::string model;
-  std::string data;
-  std::string goals;  // empty = the model's label method
-  std::string encoder = "pixel";
-  int rollouts = 2;
-  std::uint64_t seed = 1000000;
-  int max_steps = 600;
-  DecomposeParams decompose;
-  RelayParams relay;
-  int threads = 0;
-  std::string json;
-  bool quiet = false;
-};
 
 struct Tally {
   int rollouts = 0;
@@ -60,13 +45,16 @@ double percentile(std::vector<double> values, double q) {
   return values[static_cast<std::size_t>(q * (values.size() - 1))];
 }
 
-void run(const EvaluateConfig& config) {
+void run(const PolicyConfig& config) {
+  require(config.model, "model");
+  require(config.data, "data");
+  const DecomposeParams decompose = decompose_params(config);
   const int threads = set_torch_threads(config.threads);
   auto encoder = encode::make_encoder(config.encoder);
   PolicyModel model = load_policy_model(config.model, *encoder);
   const LabelMethod goals =
       parse_label_method(config.goals.empty() ? model.card.labels : config.goals, "--goals");
-  validate(config.decompose);
+  validate(decompose);
   const bool bars = !config.quiet && term::stderr_is_terminal();
   term::ProgressBar loading("embed", bars, "demos", "demos/s");
   const std::vector<Demo> demos = load_dataset(
@@ -86,14 +74,14 @@ void run(const EvaluateConfig& config) {
     if (demo.width != demos.front().width || demo.height != demos.front().height) {
       throw std::invalid_argument(demo.folder + ": image size differs from the first demo's");
     }
-    const std::vector<int> subgoals = demo_subgoals(demo, goals, config.decompose, seed);
+    const std::vector<int> subgoals = demo_subgoals(demo, goals, decompose, seed);
     const RelayGoals relay_goal = relay_goals(demo.embeddings, subgoals);
     for (int k = 0; k < config.rollouts; ++k, ++seed) {
       RolloutSpec spec;
       spec.order = sim::parse_task_order(demo.order_text());
       spec.seed = seed;
       spec.max_steps = config.max_steps;
-      spec.relay = config.relay;
+      spec.relay = relay_params(config);
       const RolloutResult r =
           rollout_policy(env, renderer, *encoder, model.policy, relay_goal, spec);
       by_order[demo.order_text()].add(r);
@@ -151,36 +139,10 @@ void run(const EvaluateConfig& config) {
 }  // namespace
 
 void add_evaluate_command(CLI::App& app) {
-  auto config = std::make_shared<EvaluateConfig>();
-  CLI::App* cmd = app.add_subcommand(
-      "evaluate",
-      "Roll the policy out in the kitchen (in-process), conditioned on each demo of a dataset");
-  cmd->add_option("--model", config->model, "Model folder written by `train`")->required();
-  cmd->add_option("--data", config->data, "Dataset of conditioning demos (with index.json)")
-      ->required();
-  cmd->add_option("--goals", config->goals,
-                  "Subgoals to relay: final|uvd|uniform:W|random|oracle (default: the model's "
-                  "label method)");
-  cmd->add_option("--encoder", config->encoder, "Frozen encoder (must match the model's)")
-      ->capture_default_str();
-  cmd->add_option("--rollouts", config->rollouts, "Rollouts per conditioning demo")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 10000));
-  cmd->add_option("--seed", config->seed, "Initial state of the first rollout (then +1 each)")
-      ->capture_default_str();
-  cmd->add_option("--max-steps", config->max_steps, "Step limit per rollout")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
-  cmd->add_option("--epsilon", config->relay.epsilon, "Goal relay: normalised distance threshold")
-      ->capture_default_str();
-  cmd->add_option("--delta", config->relay.delta, "Goal relay: budget tolerance (steps)")
-      ->capture_default_str();
-  cmd->add_option("--threads", config->threads, "Torch threads (0 = one per core)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 256));
-  cmd->add_option("--json", config->json, "Also write the result as JSON here");
-  cmd->add_flag("--quiet", config->quiet, "No progress bars");
-  cmd->callback([config] { run(*config); });
+  add_policy_command(
+      app, "evaluate",
+      "Roll the policy out in the kitchen (in-process), conditioned on each demo of a dataset",
+      run);
 }
 
 }  // namespace uvd::policy

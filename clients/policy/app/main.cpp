@@ -4,22 +4,22 @@
 #include <stdexcept>
 
 #include "clients/policy/app/commands.h"
+#include "daemon/options/last_resort.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"uvd-policy: goal-conditioned behaviour cloning on frozen embeddings (libtorch)"};
-  app.require_subcommand(1);
-  uvd::policy::add_train_command(app);
-  uvd::policy::add_evaluate_command(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "uvd-policy: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "uvd-policy: error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return uvd::options::run_main("uvd-policy", [&] {
+    CLI::App app{"uvd-policy: goal-conditioned behaviour cloning on frozen embeddings (libtorch)"};
+    app.require_subcommand(1);
+    uvd::policy::add_train_command(app);
+    uvd::policy::add_evaluate_command(app);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e) == 0 ? 0 : 2;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "uvd-policy: error: " << e.what() << "\n";
+      return 2;
+    }
+    return 0;
+  });
 }

@@ -1,0 +1,177 @@
+/// @file The option table of uvd-policy and the subcommands it declares.
+
+#include "clients/policy/app/policy_options.h"
+
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+
+#include "daemon/options/decompose_options.h"
+#include "daemon/options/option_table.h"
+#include "proto_lcm/channels.h"
+#include "proto_lcm/lcm_url.h"
+
+namespace uvd::policy {
+namespace {
+
+using C = PolicyConfig;
+
+constexpr options::DecomposeFields<PolicyConfig> kDecomposeFields{&C::min_interval, &C::gamma,
+                                                                  &C::window, &C::normalize};
+
+constexpr std::uint64_t kMaxSeed = UINT64_MAX / 2;
+
+options::OptionTable<PolicyConfig> build_table() {
+  using options::flag;
+  using options::number;
+  using options::text;
+  const TrainOptions train;
+  const RelayParams relay;
+  return options::join_tables<PolicyConfig>({
+      {
+          text("data", &C::data, "", "folder", "Dataset folder written by `uvd-sim generate`"),
+          text("out", &C::out, "", "folder", "Model folder to write"),
+          text("model", &C::model, "", "folder", "Model folder written by `uvd-policy train`"),
+          text("labels", &C::labels, "uvd", "final|uvd|uniform:W|random|oracle",
+               "Goal labels for training"),
+          text("goals", &C::goals, "", "final|uvd|uniform:W|random|oracle",
+               "Subgoals to relay (empty = the model's label method)"),
+          text("encoder", &C::encoder, "pixel", "pixel|onnx:PATH",
+               "Frozen visual encoder (must match the model's)"),
+          number("steps", &C::steps, train.steps, 1, 10000000, "Optimiser steps"),
+          number("batch-size", &C::batch_size, train.batch_size, 2, 65536, "Samples per step"),
+          number("lr", &C::learning_rate, train.learning_rate, 1e-12, 10.0,
+                 "Initial AdamW learning rate (cosine decay to 0)"),
+          number("weight-decay", &C::weight_decay, train.weight_decay, 0.0, 10.0,
+                 "AdamW weight decay"),
+          number("max-grad-norm", &C::max_grad_norm, train.max_grad_norm, 1e-12, 1e12,
+                 "Gradient norm clipping"),
+          number("seed", &C::seed, train.seed, 0, kMaxSeed,
+                 "Seed (weights, batches, random labels)"),
+      },
+      options::decompose_options(kDecomposeFields),
+      {
+          number("rollouts", &C::rollouts, 2, 1, 10000, "Rollouts per conditioning demo"),
+          number("max-steps", &C::max_steps, 600, 1, 100000, "Step limit per rollout"),
+          // Bounds as uvdd's --epsilon and --delta.
+          number("epsilon", &C::epsilon, relay.epsilon, 1e-9, 10.0,
+                 "Goal relay: normalised distance under which a subgoal is reached"),
+          number("delta", &C::delta, relay.delta, 0, 1000000,
+                 "Goal relay: budget tolerance (steps)"),
+          number("threads", &C::threads, 0, 0, 256, "Torch threads (0 = one per core)"),
+          text("json", &C::json, "", "path", "Also write the result as JSON here"),
+          text("lcm-url", &C::lcm_url, proto::default_lcm_url(), "LCM URL",
+               "LCM provider URL (keep ttl=0 on one host)"),
+          text("prefix", &C::prefix, proto::kDefaultPrefix, "channel prefix",
+               "uvdd's channel prefix"),
+          text("stream", &C::stream, "sim0", "stream id",
+               "Stream whose observations and goals the policy answers"),
+          number("goal-timeout-ms", &C::goal_timeout_ms, 3000, 1, 60000,
+                 "Wait this long for uvdd's goal of an observation or a task's subgoals"),
+          number("max-actions", &C::max_actions, std::int64_t{0}, std::int64_t{0},
+                 std::int64_t{1} << 40, "Stop after this many actions (0 = until SIGINT/SIGTERM)"),
+          flag("quiet", &C::quiet, false, "No progress bars, fewer lines"),
+      },
+  });
+}
+
+/// One subcommand's share of the table, and the options it gives another default.
+struct CommandOptions {
+  std::string command;
+  std::vector<std::string> names;
+  options::OptionTable<PolicyConfig> own_defaults;
+};
+
+std::vector<CommandOptions> build_commands() {
+  using options::number;
+  return {
+      {"train",
+       {"data", "out", "labels", "encoder", "steps", "batch-size", "lr", "weight-decay",
+        "max-grad-norm", "seed", "min-interval", "gamma", "window", "normalize", "threads",
+        "quiet"},
+       {}},
+      {"evaluate",
+       {"model", "data", "goals", "encoder", "rollouts", "seed", "max-steps", "min-interval",
+        "gamma", "window", "normalize", "epsilon", "delta", "threads", "json", "quiet"},
+       // Initial states far from the seeds `uvd-sim generate` starts demonstrations from.
+       {number("seed", &C::seed, std::uint64_t{1000000}, 0, kMaxSeed,
+               "Initial state of the first rollout (then +1 each)")}},
+      {"run",
+       {"model", "stream", "encoder", "lcm-url", "prefix", "threads", "goal-timeout-ms",
+        "max-actions", "quiet"},
+       {}},
+  };
+}
+
+}  // namespace
+
+const options::OptionTable<PolicyConfig>& policy_option_table() {
+  static const options::OptionTable<PolicyConfig> table = build_table();
+  return table;
+}
+
+options::OptionTable<PolicyConfig> policy_command_options(const std::string& command) {
+  static const std::vector<CommandOptions> commands = build_commands();
+  for (const CommandOptions& c : commands) {
+    if (c.command != command) continue;
+    options::OptionTable<PolicyConfig> table;
+    for (const std::string& name : c.names) {
+      bool own = false;
+      for (const auto& option : c.own_defaults) {
+        if (option.name == name) {
+          table.push_back(option);
+          own = true;
+        }
+      }
+      if (!own) table.push_back(options::find_option(policy_option_table(), name));
+    }
+    return table;
+  }
+  throw std::logic_error("uvd-policy: no command '" + command + "'");
+}
+
+DecomposeParams decompose_params(const PolicyConfig& config) {
+  return options::decompose_params(config, kDecomposeFields);
+}
+
+TrainOptions train_options(const PolicyConfig& config) {
+  TrainOptions train;
+  train.steps = config.steps;
+  train.batch_size = config.batch_size;
+  train.learning_rate = config.learning_rate;
+  train.weight_decay = config.weight_decay;
+  train.max_grad_norm = config.max_grad_norm;
+  train.seed = config.seed;
+  return train;
+}
+
+RelayParams relay_params(const PolicyConfig& config) {
+  RelayParams relay;
+  relay.epsilon = config.epsilon;
+  relay.delta = config.delta;
+  return relay;
+}
+
+void require(const std::string& value, const std::string& name) {
+  if (value.empty()) throw std::invalid_argument("--" + name + ": required");
+}
+
+void add_policy_command(CLI::App& app, const std::string& command, const std::string& description,
+                        void (*run)(const PolicyConfig&)) {
+  const options::OptionTable<PolicyConfig> table = policy_command_options(command);
+  auto config = std::make_shared<PolicyConfig>(options::default_config(table));
+  CLI::App* cmd = app.add_subcommand(command, description);
+  options::add_options(*cmd, *config, table);
+  options::add_config_file_options(*cmd);
+  cmd->callback([cmd, config, table, command, run] {
+    options::apply_config_file(*cmd);
+    if (options::print_config_requested(*cmd)) {
+      std::cout << options::format_config("uvd-policy " + command, table, *config);
+    } else {
+      run(*config);
+    }
+  });
+}
+
+}  // namespace uvd::policy

@@ -1,0 +1,73 @@
+#pragma once
+/// @file uvd-policy's configuration: one table (name, default, bounds, doc; daemon/options) drives
+/// the flags of every subcommand, --help, validation, --config and --print-config.
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "clients/policy/trainer.h"
+#include "daemon/core/decompose.h"
+#include "daemon/core/goal_relay.h"
+#include "daemon/options/option.h"
+
+namespace uvd::policy {
+
+/// Every option of every uvd-policy subcommand (each subcommand declares the ones it uses).
+struct PolicyConfig {
+  std::string data;          ///< Dataset folder (with index.json).
+  std::string out;           ///< Model folder `train` writes.
+  std::string model;         ///< Model folder `train` wrote.
+  std::string labels;        ///< Goal labels for training.
+  std::string goals;         ///< Subgoals `evaluate` relays (empty = the model's labels).
+  std::string encoder;       ///< Frozen encoder spec: pixel | onnx:PATH.
+  int steps = 0;             ///< Optimiser steps.
+  int batch_size = 0;        ///< Samples per step.
+  double learning_rate = 0;  ///< Initial AdamW learning rate.
+  double weight_decay = 0;   ///< AdamW weight decay.
+  double max_grad_norm = 0;  ///< Gradient norm clipping.
+  std::uint64_t seed = 0;    ///< train: weights, batches, labels; evaluate: first initial state.
+  int min_interval = 0;      ///< Decomposition: minimal frames between subgoals.
+  double gamma = 0;          ///< Decomposition: RBF bandwidth.
+  int window = 0;            ///< Decomposition: look-back window (0 = none).
+  bool normalize = false;    ///< Decomposition: normalise each distance curve.
+  int rollouts = 0;          ///< Rollouts per conditioning demo.
+  int max_steps = 0;         ///< Step limit per rollout.
+  double epsilon = 0;        ///< Goal relay: normalised distance threshold.
+  int delta = 0;             ///< Goal relay: budget tolerance (steps).
+  int threads = 0;           ///< Torch intra-op threads (0 = one per core).
+  std::string json;          ///< Also write the result as JSON here.
+  std::string lcm_url;       ///< LCM URL.
+  std::string prefix;        ///< uvdd channel prefix.
+  std::string stream;        ///< Stream whose observations and goals the policy follows.
+  int goal_timeout_ms = 0;   ///< run: wait this long for a goal or the task's subgoals.
+  std::int64_t max_actions = 0;  ///< run: stop after this many actions (0 = until a signal).
+  bool quiet = false;            ///< No progress bars, fewer lines.
+};
+
+/// Every option, in --help order (a subcommand may give an option its own default: see
+/// add_policy_command).
+const options::OptionTable<PolicyConfig>& policy_option_table();
+
+/// The options of subcommand `command` ("train", "evaluate", "run"), in --help order, with that
+/// subcommand's defaults. Throws std::logic_error for an unknown command.
+options::OptionTable<PolicyConfig> policy_command_options(const std::string& command);
+
+/// The decomposition parameters of `config` (min-interval, gamma, window, normalize).
+DecomposeParams decompose_params(const PolicyConfig& config);
+/// The optimisation settings of `config` (steps, batch size, lr, weight decay, clipping, seed).
+TrainOptions train_options(const PolicyConfig& config);
+/// The goal relay settings of `config` (epsilon, delta; budgeted, as uvdd by default).
+RelayParams relay_params(const PolicyConfig& config);
+
+/// Throws std::invalid_argument "--NAME: required" if `value` is empty (text options have no
+/// "required" of their own: a config file may supply them).
+void require(const std::string& value, const std::string& name);
+
+/// Declares subcommand `command` (see policy_command_options) plus --config FILE and
+/// --print-config; it runs `run` on the effective config unless --print-config was asked for.
+void add_policy_command(CLI::App& app, const std::string& command, const std::string& description,
+                        void (*run)(const PolicyConfig&));
+
+}  // namespace uvd::policy
