@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole system on built-in defaults, inside a private network namespace (run it through
 # tests/e2e/netns_run.sh): uvdd starts, the sim records a four-subtask demo over the bus, the
-# daemon announces subgoals, a rollout follows that task (policy process = scripted expert)
+# daemon announces subgoals, a rollout follows that task (actions from the scripted expert,
+# `uvd-sim expert`, a separate process)
 # while the sim prints rewards and subgoal switches, and a report folder appears.
 # Usage: deploy/demo_system.sh BIN_DIR OUT_DIR [--short]
 #   --short: two subtasks and no real-time pacing (the CI version).
@@ -39,7 +40,7 @@ trap cleanup EXIT
 "$bin/uvdd" --lcm-url "$url" --data-dir "$out/uvd-data" --log-level info \
   >"$out/logs/uvdd.log" 2>&1 &
 pids+=($!)
-"$bin/uvd-sim" policy --lcm-url "$url" --quiet >"$out/logs/policy.log" 2>&1 &
+"$bin/uvd-sim" expert --lcm-url "$url" --quiet >"$out/logs/expert.log" 2>&1 &
 pids+=($!)
 
 echo "== 1/2 record: the scripted expert demonstrates $order (seed 0) =="
@@ -47,7 +48,7 @@ echo "== 1/2 record: the scripted expert demonstrates $order (seed 0) =="
   --episode demo-kitchen --report "$out/report" | tee "$out/logs/record.log"
 
 echo "== 2/2 rollout: a new initial state (seed 7) follows task demo-kitchen; actions come"
-echo "        from the policy process over LCM =="
+echo "        from the scripted expert's process (uvd-sim expert) over LCM =="
 "$bin/uvd-sim" rollout --lcm-url "$url" --order "$order" --seed 7 --rate "$rate" \
   --task demo-kitchen --episode rollout-kitchen --report "$out/report" --quiet \
   | tee "$out/logs/rollout.log"
@@ -60,6 +61,6 @@ echo
 echo "== summary =="
 grep -h "uvdd announced\|ground-truth completions" "$out/logs/record.log" | sed 's/^record: /  /'
 tail -n 1 "$out/logs/rollout.log" | sed 's/^rollout: /  rollout: /'
-echo "  policy: $(tail -n 1 "$out/logs/policy.log" | sed 's/^policy: //')"
+echo "  expert: $(tail -n 1 "$out/logs/expert.log" | sed 's/^expert: //')"
 printf '  wall time of the system run: %d.%01d s\n' $((elapsed_ms / 1000)) $((elapsed_ms % 1000 / 100))
 echo "report: $out/report/ (curves.png, subgoals.png, subgoals_vs_ground_truth.png, reward_trace.png, report.json, rollout.json, demo/)"

@@ -35,6 +35,6 @@ add_executable(uvd-sim
   app/quality_command.cpp
   app/record_command.cpp
   app/rollout_command.cpp
-  app/policy_command.cpp
+  app/expert_command.cpp
 )
 target_link_libraries(uvd-sim PRIVATE uvd_sim uvd_client uvd_term uvd_options uvd_proto CLI11::CLI11)

@@ -15,7 +15,7 @@ void add_quality_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 /// `uvd-sim rollout`: the sim on the bus, stepping with actions from a policy process.
 void add_rollout_command(CLI::App& app);
-/// `uvd-sim policy`: a policy process (the scripted expert standing in) on the bus.
-void add_policy_command(CLI::App& app);
+/// `uvd-sim expert`: the scripted expert (the demonstrator) answering a rollout on the bus.
+void add_expert_command(CLI::App& app);
 
 }  // namespace uvd::sim

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
     uvd::sim::add_quality_command(app);
     uvd::sim::add_record_command(app);
     uvd::sim::add_rollout_command(app);
-    uvd::sim::add_policy_command(app);
+    uvd::sim::add_expert_command(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

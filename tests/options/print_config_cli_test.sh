@@ -30,7 +30,7 @@ round_trip() {
 
 round_trip uvdd "$bin/uvdd"
 grep -qx 'bot-core = \[\]' "$dir/uvdd.toml"
-for sub in render generate quality record rollout policy; do
+for sub in render generate quality record rollout expert; do
   round_trip "sim_$sub" "$bin/uvd-sim" "$sub"
 done
 for sub in train evaluate; do

@@ -1,6 +1,7 @@
-/// @file `uvd-sim policy`: a policy process on the bus. Until a learned policy exists the
-/// scripted expert stands in: it mirrors the sim from each observation's privileged state and
-/// answers with an action; it also follows uvdd's goal for the stream (logged).
+/// @file `uvd-sim expert`: the scripted demonstrator as a process on the bus, answering a
+/// rollout's observations in place of a policy. It mirrors the sim from each observation's
+/// privileged state (qpos, task order, grasped part), which a learned policy never sees
+/// (`uvd-policy run`), and answers with the expert's action; it logs uvdd's goal for the stream.
 
 #include <atomic>
 #include <csignal>
@@ -30,9 +31,9 @@ std::atomic<bool> stop_requested{false};
 extern "C" void on_signal(int) { stop_requested = true; }
 
 /// Answers every observation of the configured stream with the expert's action.
-class ExpertPolicy {
+class ExpertProcess {
  public:
-  ExpertPolicy(bus::Bus& bus, const SimConfig& config)
+  ExpertProcess(bus::Bus& bus, const SimConfig& config)
       : bus_(bus), config_(config), channels_(config.prefix) {}
 
   void on_observation(const uvd::sim_observation_t& obs, const bus::Received&) {
@@ -42,7 +43,7 @@ class ExpertPolicy {
       const auto seed = static_cast<std::uint64_t>(obs.seed);
       expert_.emplace(parse_task_order(obs.task_order), expert_seed(seed));
       goal_index_ = -1;
-      std::printf("policy: new rollout '%s' (%s, seed %llu)\n", obs.episode.c_str(),
+      std::printf("expert: new rollout '%s' (%s, seed %llu)\n", obs.episode.c_str(),
                   obs.task_order.c_str(), static_cast<unsigned long long>(seed));
     }
     std::optional<Subtask> grasped;
@@ -67,7 +68,7 @@ class ExpertPolicy {
   void on_goal(const uvd::goal_t& goal) {
     if (goal.stream != config_.stream || goal.episode != episode_) return;
     if (goal.next_goal_index != goal_index_ && !config_.quiet) {
-      std::printf("policy: conditioned on subgoal g%d of %d (frame %d of the demo)\n",
+      std::printf("expert: uvdd's goal is subgoal g%d of %d (frame %d of the demo)\n",
                   goal.next_goal_index, goal.num_goals, goal.goal_frame);
     }
     goal_index_ = goal.next_goal_index;
@@ -89,27 +90,28 @@ class ExpertPolicy {
 void run(const SimConfig& config) {
   auto bus = bus::make_lcm_bus(config.lcm_url);
   client::Client client(*bus, config.prefix);
-  ExpertPolicy policy(*bus, config);
+  ExpertProcess expert(*bus, config);
   const bus::Subscription observations = bus->subscribe(
-      proto::Channels(config.prefix).observation, &ExpertPolicy::on_observation, &policy, 100);
-  client.on_goal([&policy](const uvd::goal_t& goal) { policy.on_goal(goal); });
+      proto::Channels(config.prefix).observation, &ExpertProcess::on_observation, &expert, 100);
+  client.on_goal([&expert](const uvd::goal_t& goal) { expert.on_goal(goal); });
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  std::printf("policy: scripted expert serving stream '%s' (Ctrl-C to stop)\n",
+  std::printf("expert: scripted expert serving stream '%s' (Ctrl-C to stop)\n",
               config.stream.c_str());
   std::fflush(stdout);
   while (!stop_requested) {
     client.handle(100);
     std::fflush(stdout);
   }
-  std::printf("policy: stopped after %d actions\n", policy.answered());
+  std::printf("expert: stopped after %d actions\n", expert.answered());
 }
 
 }  // namespace
 
-void add_policy_command(CLI::App& app) {
-  add_sim_command(app, "policy",
-                  "Policy process on the bus (the scripted expert stands in for a learned one)",
+void add_expert_command(CLI::App& app) {
+  add_sim_command(app, "expert",
+                  "The scripted expert on the bus, answering a rollout's observations (reads the "
+                  "sim's privileged state; the demonstrator, not a learned policy)",
                   kOptions, run);
 }
 
