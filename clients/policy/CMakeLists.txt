@@ -13,6 +13,7 @@ add_library(uvd_policy
   trainer.cpp
   policy_model.cpp
   rollout.cpp
+  table_sweep.cpp
 )
 target_include_directories(uvd_policy PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uvd_policy
@@ -24,5 +25,6 @@ add_executable(uvd-policy
   app/policy_options.cpp
   app/train_command.cpp
   app/evaluate_command.cpp
+  app/table_command.cpp
 )
-target_link_libraries(uvd-policy PRIVATE uvd_policy uvd_term uvd_options uvd_proto CLI11::CLI11 fmt::fmt)
+target_link_libraries(uvd-policy PRIVATE uvd_policy uvd_report uvd_term uvd_options uvd_proto CLI11::CLI11 fmt::fmt)

@@ -95,6 +95,21 @@ Demo load_demo(const std::string& folder, encode::Encoder& encoder) {
   return demo;
 }
 
+Demo embed_episode(const sim::Episode& episode, const std::string& name, encode::Encoder& encoder) {
+  if (episode.size() == 0) throw std::invalid_argument(name + ": empty episode");
+  Demo demo;
+  demo.folder = name;
+  for (sim::Subtask s : episode.order) demo.order.push_back(sim::subtask_name(s));
+  demo.seed = episode.seed;
+  demo.completions = episode.completion_frames();
+  demo.actions = episode.actions;
+  demo.proprio = episode.proprio;
+  demo.width = episode.frames.front().cols;
+  demo.height = episode.frames.front().rows;
+  demo.embeddings = encoder.encode(episode.frames);
+  return demo;
+}
+
 std::vector<Demo> load_dataset(const std::string& dir, encode::Encoder& encoder,
                                const LoadProgress& progress) {
   const fs::path index_path = fs::path(dir) / "index.json";

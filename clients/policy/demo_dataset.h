@@ -10,6 +10,7 @@
 
 #include "daemon/core/embeddings.h"
 #include "daemon/encode/encoder.h"
+#include "sim/episode.h"
 
 namespace uvd::policy {
 
@@ -37,6 +38,10 @@ struct Demo {
 /// Reads one episode folder (meta.json, actions.npy, proprio.npy and frames/ or video.mp4) and
 /// embeds its frames. Throws std::invalid_argument naming the file and the reason.
 Demo load_demo(const std::string& folder, encode::Encoder& encoder);
+
+/// An episode recorded in-process (run_expert_episode), embedded like load_demo would embed its
+/// saved frames; `name` stands in for the folder in messages.
+Demo embed_episode(const sim::Episode& episode, const std::string& name, encode::Encoder& encoder);
 
 /// Called after each demo is loaded with (loaded, total).
 using LoadProgress = std::function<void(int done, int total)>;

@@ -3,6 +3,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs freetype)
 find_package(fmt REQUIRED)
 
 add_library(uvd_report
+  bar_chart.cpp
   contact_sheet.cpp
   decomposition_report.cpp
   plot.cpp

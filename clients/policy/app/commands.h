@@ -10,4 +10,7 @@ void add_train_command(CLI::App& app);
 /// `uvd-policy evaluate`: in-process rollouts conditioned on a dataset's demonstrations.
 void add_evaluate_command(CLI::App& app);
 
+/// `uvd-policy table`: the paper's Table I (in-domain / out-of-domain) in the kitchen.
+void add_table_command(CLI::App& app);
+
 }  // namespace uvd::policy

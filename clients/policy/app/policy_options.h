@@ -44,6 +44,14 @@ struct PolicyConfig {
   int goal_timeout_ms = 0;   ///< run: wait this long for a goal or the task's subgoals.
   std::int64_t max_actions = 0;  ///< run: stop after this many actions (0 = until a signal).
   bool quiet = false;            ///< No progress bars, fewer lines.
+  std::string tasks;             ///< table: the task set (every order of it is a task).
+  std::string methods;           ///< table: label methods, comma-separated (the rows).
+  int partitions = 0;            ///< table: partition seeds.
+  int held_out = 0;              ///< table: out-of-domain orders per partition.
+  int demos_per_order = 0;       ///< table: training demonstrations per training order.
+  int width = 0;                 ///< table: camera image width.
+  int height = 0;                ///< table: camera image height.
+  std::string timing;            ///< table: the demonstrator's timing (human|regular).
 };
 
 /// Every option, in --help order (a subcommand may give an option its own default: see

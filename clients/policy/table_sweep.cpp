@@ -1,0 +1,293 @@
+#include "clients/policy/table_sweep.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+#include "clients/policy/demo_dataset.h"
+#include "clients/policy/policy_model.h"
+#include "clients/policy/rollout.h"
+#include "clients/policy/training_set.h"
+#include "sim/episode.h"
+#include "sim/kitchen_env.h"
+#include "sim/renderer.h"
+
+namespace uvd::policy {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kConditioningAttempts = 10;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Seeds: demonstrations, conditioning demonstrations and rollouts never share an initial state.
+std::uint64_t training_demo_seed(const SweepSpec& s, int order, int n) {
+  return s.seed + 1000ull * static_cast<std::uint64_t>(order) + static_cast<std::uint64_t>(n);
+}
+std::uint64_t conditioning_demo_seed(const SweepSpec& s, int order) {
+  return s.seed + 1000ull * static_cast<std::uint64_t>(order) + 900;
+}
+std::uint64_t rollout_seed(const SweepSpec& s, int order, int k) {
+  return s.seed + 1000000ull + 1000ull * static_cast<std::uint64_t>(order) +
+         static_cast<std::uint64_t>(k);
+}
+
+double ratio(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
+
+MeanStd mean_std(const std::vector<double>& values) {
+  MeanStd m;
+  if (values.empty()) return m;
+  m.mean = std::accumulate(values.begin(), values.end(), 0.0) / values.size();
+  double var = 0;
+  for (double v : values) var += (v - m.mean) * (v - m.mean);
+  m.std = std::sqrt(var / values.size());
+  return m;
+}
+
+// Every order's demonstrations: demos[order][0..N-1] train, conditioning[order] conditions.
+struct DemoSet {
+  std::vector<std::vector<Demo>> training;
+  std::vector<Demo> conditioning;
+};
+
+DemoSet record_demos(const SweepSpec& spec, const std::vector<std::vector<sim::Subtask>>& orders,
+                     encode::Encoder& encoder, SweepResult& result, const SweepProgress& progress) {
+  sim::KitchenEnv env;
+  sim::Renderer renderer(env.model(), spec.width, spec.height);
+  const int per_order = spec.demos_per_order + 1;
+  const int total = static_cast<int>(orders.size()) * per_order;
+  DemoSet set;
+  set.training.resize(orders.size());
+  int done = 0;
+  for (std::size_t o = 0; o < orders.size(); ++o) {
+    for (int n = 0; n < per_order; ++n) {
+      const bool conditioning = n == spec.demos_per_order;
+      // A failed demonstration teaches failure: it is dropped (and counted). Every order needs
+      // its conditioning demonstration, so that one is re-drawn from the next seeds.
+      for (int attempt = 0; attempt < kConditioningAttempts; ++attempt) {
+        sim::EpisodeSpec episode_spec;
+        episode_spec.order = orders[o];
+        episode_spec.seed = conditioning
+                                ? conditioning_demo_seed(spec, static_cast<int>(o)) + attempt
+                                : training_demo_seed(spec, static_cast<int>(o), n);
+        episode_spec.max_steps = spec.demo_max_steps;
+        episode_spec.expert = spec.expert;
+        const sim::Episode episode = sim::run_expert_episode(env, renderer, episode_spec);
+        ++result.demos;
+        result.demo_frames += episode.size();
+        if (episode.success()) {
+          Demo demo =
+              embed_episode(episode, sim::default_episode_id(orders[o], episode.seed), encoder);
+          (conditioning ? set.conditioning : set.training[o]).push_back(std::move(demo));
+          break;
+        }
+        ++result.failed_demos;
+        if (!conditioning) break;
+        if (attempt + 1 == kConditioningAttempts) {
+          throw std::runtime_error("sweep: the expert failed every conditioning demo of " +
+                                   sim::format_task_order(orders[o]));
+        }
+      }
+      if (progress) progress("demos", ++done, total);
+    }
+  }
+  return set;
+}
+
+struct Tally {
+  int rollouts = 0, successes = 0, subtasks = 0, completed = 0;
+  void add(const RolloutResult& r) {
+    ++rollouts;
+    successes += r.success ? 1 : 0;
+    subtasks += static_cast<int>(r.completion.size());
+    completed += r.completed;
+  }
+};
+
+}  // namespace
+
+double SweepCell::id_success() const { return ratio(id_successes, id_rollouts); }
+double SweepCell::id_completion() const { return ratio(id_completed, id_subtasks); }
+double SweepCell::ood_success() const { return ratio(ood_successes, ood_rollouts); }
+double SweepCell::ood_completion() const { return ratio(ood_completed, ood_subtasks); }
+
+void validate(const SweepSpec& s) {
+  const int orders = static_cast<int>(sim::all_orders(s.task_set).size());
+  if (s.task_set.empty()) throw std::invalid_argument("sweep.tasks: empty task set");
+  if (s.partitions < 1) throw std::invalid_argument("sweep.partitions: must be >= 1");
+  if (s.held_out < 1 || s.held_out >= orders) {
+    throw std::invalid_argument("sweep.held_out: must be in [1, " + std::to_string(orders - 1) +
+                                "] for " + std::to_string(orders) + " orders");
+  }
+  if (s.demos_per_order < 1) throw std::invalid_argument("sweep.demos_per_order: must be >= 1");
+  if (s.rollouts_per_order < 1) {
+    throw std::invalid_argument("sweep.rollouts_per_order: must be >= 1");
+  }
+  if (s.methods.empty()) throw std::invalid_argument("sweep.methods: none given");
+  if (s.rollout_max_steps < 1) throw std::invalid_argument("sweep.rollout_max_steps: must be >= 1");
+  validate(s.train);
+  validate(s.decompose);
+}
+
+std::vector<int> training_order_indices(int num_orders, int held_out, std::uint64_t seed,
+                                        int partition) {
+  std::vector<int> indices(num_orders);
+  std::iota(indices.begin(), indices.end(), 0);
+  std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(partition) + 1);
+  std::shuffle(indices.begin(), indices.end(), rng);
+  indices.resize(num_orders - held_out);
+  std::sort(indices.begin(), indices.end());
+  return indices;
+}
+
+namespace {
+
+// Rolls out one trained policy on every order (own kitchen and renderer: it runs on its own
+// thread while the next policy trains) and fills the cell's counts.
+void evaluate_cell(const SweepSpec& spec, const std::vector<std::vector<sim::Subtask>>& orders,
+                   const DemoSet& demos, const std::set<int>& in_domain, const LabelMethod& method,
+                   std::uint64_t label_seed, Policy& policy, encode::Encoder& encoder,
+                   SweepCell& cell, std::vector<double>& policy_ms) {
+  sim::KitchenEnv env;
+  sim::Renderer renderer(env.model(), spec.width, spec.height);
+  Tally id, ood;
+  for (std::size_t o = 0; o < orders.size(); ++o) {
+    const Demo& condition = demos.conditioning[o];
+    const RelayGoals goals = relay_goals(
+        condition.embeddings, demo_subgoals(condition, method, spec.decompose, label_seed));
+    for (int k = 0; k < spec.rollouts_per_order; ++k) {
+      RolloutSpec rollout;
+      rollout.order = orders[o];
+      rollout.seed = rollout_seed(spec, static_cast<int>(o), k);
+      rollout.max_steps = spec.rollout_max_steps;
+      rollout.relay = spec.relay;
+      const RolloutResult r = rollout_policy(env, renderer, encoder, policy, goals, rollout);
+      (in_domain.count(static_cast<int>(o)) ? id : ood).add(r);
+      policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
+    }
+  }
+  cell.id_rollouts = id.rollouts;
+  cell.id_successes = id.successes;
+  cell.id_subtasks = id.subtasks;
+  cell.id_completed = id.completed;
+  cell.ood_rollouts = ood.rollouts;
+  cell.ood_successes = ood.successes;
+  cell.ood_subtasks = ood.subtasks;
+  cell.ood_completed = ood.completed;
+}
+
+SweepRow summarize(const std::string& method, const std::vector<SweepCell>& cells) {
+  SweepRow row;
+  row.method = method;
+  std::vector<double> ids, idc, oods, oodc;
+  for (const SweepCell& c : cells) {
+    if (c.method != method) continue;
+    ids.push_back(c.id_success());
+    idc.push_back(c.id_completion());
+    oods.push_back(c.ood_success());
+    oodc.push_back(c.ood_completion());
+  }
+  row.id_success = mean_std(ids);
+  row.id_completion = mean_std(idc);
+  row.ood_success = mean_std(oods);
+  row.ood_completion = mean_std(oodc);
+  return row;
+}
+
+}  // namespace
+
+SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
+                      const SweepProgress& progress, const CellDone& cell_done) {
+  validate(spec);
+  const auto start = Clock::now();
+  const std::vector<std::vector<sim::Subtask>> orders = sim::all_orders(spec.task_set);
+  const int num_orders = static_cast<int>(orders.size());
+  SweepResult result;
+  const DemoSet demos = record_demos(spec, orders, encoder, result, progress);
+  result.demo_seconds = seconds_since(start);
+
+  const Demo& any = demos.conditioning.front();
+  PolicyDims dims;
+  dims.embedding_dim = static_cast<int>(any.embeddings.cols());
+  dims.proprio_dim = static_cast<int>(any.proprio.cols());
+  dims.action_dim = static_cast<int>(any.actions.cols());
+
+  // One cell per (method, partition). While cell i's rollouts run on a second thread, cell i+1
+  // trains on this one (the two use different cores; every result is the same as in sequence).
+  const int num_cells = static_cast<int>(spec.methods.size()) * spec.partitions;
+  result.cells.resize(num_cells);
+  std::vector<std::set<int>> in_domain(spec.partitions);
+  for (int p = 0; p < spec.partitions; ++p) {
+    const std::vector<int> idx = training_order_indices(num_orders, spec.held_out, spec.seed, p);
+    in_domain[p] = std::set<int>(idx.begin(), idx.end());
+  }
+  std::vector<std::vector<double>> policy_ms_of(num_cells);
+  std::future<double> pending;  // the running rollouts; returns their seconds
+  std::unique_ptr<Policy> evaluating;
+  int pending_cell = -1;
+  const auto finish_pending = [&] {
+    if (!pending.valid()) return;
+    result.rollout_seconds += pending.get();
+    evaluating.reset();
+    if (cell_done) cell_done(result.cells[pending_cell]);
+  };
+  const int total_steps = num_cells * spec.train.steps;
+  for (int c = 0; c < num_cells; ++c) {
+    const LabelMethod& method = spec.methods[c / spec.partitions];
+    const int p = c % spec.partitions;
+    SweepCell& cell = result.cells[c];
+    cell.method = method.name();
+    cell.partition = p;
+    std::vector<Demo> training;
+    for (int o = 0; o < num_orders; ++o) {
+      const std::string name = sim::format_task_order(orders[o]);
+      if (in_domain[p].count(o)) {
+        cell.training_orders.push_back(name);
+        training.insert(training.end(), demos.training[o].begin(), demos.training[o].end());
+      } else {
+        cell.held_out_orders.push_back(name);
+      }
+    }
+    TrainOptions train = spec.train;
+    train.seed = spec.train.seed + static_cast<std::uint64_t>(p);
+    const TrainingSet data = make_training_set(training, method, spec.decompose, train.seed);
+    auto policy = std::make_unique<Policy>(dims, train.seed);
+    const TrainResult trained = train_policy(*policy, data, train, [&](int step, double) {
+      if (progress) progress("train", c * spec.train.steps + step, total_steps);
+    });
+    cell.final_loss = final_loss(trained.losses);
+    cell.train_seconds = trained.seconds;
+    result.train_seconds += trained.seconds;
+
+    finish_pending();
+    evaluating = std::move(policy);
+    pending_cell = c;
+    pending =
+        std::async(std::launch::async, [&, c, p, label_seed = train.seed, net = evaluating.get()] {
+          const auto rollouts_start = Clock::now();
+          evaluate_cell(spec, orders, demos, in_domain[p], spec.methods[c / spec.partitions],
+                        label_seed, *net, encoder, result.cells[c], policy_ms_of[c]);
+          return seconds_since(rollouts_start);
+        });
+  }
+  finish_pending();
+  for (const std::vector<double>& ms : policy_ms_of) {
+    result.policy_ms.insert(result.policy_ms.end(), ms.begin(), ms.end());
+  }
+  for (const LabelMethod& method : spec.methods) {
+    result.rows.push_back(summarize(method.name(), result.cells));
+  }
+  result.wall_seconds = seconds_since(start);
+  return result;
+}
+
+}  // namespace uvd::policy
