@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # The whole system on built-in defaults, inside a private network namespace (run it through
-# tests/e2e/netns_run.sh): uvdd starts, the sim records a four-subtask demo over the bus, the
-# daemon announces subgoals, a rollout follows that task (actions from the scripted expert,
-# `uvd-sim expert`, a separate process)
-# while the sim prints rewards and subgoal switches, and a report folder appears.
+# tests/e2e/netns_run.sh): a small GCBC+UVD policy is trained on scripted demonstrations of the
+# task order, uvdd starts, the sim records a four-subtask demo over the bus, the daemon announces
+# subgoals, and a rollout from a new initial state follows that task with actions from the
+# learned policy (`uvd-policy run`, a separate process that sees only the camera, the
+# proprioception and uvdd's goal) while the sim prints rewards and subgoal switches; a report
+# folder appears.
 # Usage: deploy/demo_system.sh BIN_DIR OUT_DIR [--short]
-#   --short: two subtasks and no real-time pacing (the CI version).
+#   --short: two subtasks, a policy trained for a few steps only (it exercises the path, it is
+#   not expected to succeed) and no real-time pacing (the CI version).
 set -euo pipefail
 bin=$1
 out=$2
@@ -16,9 +19,15 @@ if [[ "${UVD_IN_NETNS:-}" != 1 ]]; then
 fi
 order=microwave,kettle,bottom_burner,light_switch
 rate=15
+demos=8        # training demonstrations of the order (human timing, as the recorded demo)
+train_steps=400
+max_steps=600  # rollout step limit
 if [[ "$short" == --short ]]; then
   order=microwave,light_switch
   rate=0
+  demos=2
+  train_steps=5
+  max_steps=60
 fi
 # Only ever clear a folder that an earlier demo run made.
 if [[ -d "$out" && -n "$(ls -A "$out")" && ! -f "$out/logs/uvdd.log" ]]; then
@@ -37,21 +46,30 @@ cleanup() {
 }
 trap cleanup EXIT
 
+echo "== 1/3 train: a GCBC+UVD policy on $demos scripted demonstrations of $order =="
+train_start=$(date +%s%N)
+"$bin/uvd-sim" generate --tasks "$order" --one-order --seeds "$demos" --seed 1000 \
+  --out "$out/train-data" --quiet | tee "$out/logs/generate.log"
+"$bin/uvd-policy" train --data "$out/train-data" --out "$out/policy" --labels uvd \
+  --steps "$train_steps" --batch-size 256 --quiet | tee "$out/logs/train.log"
+train_ms=$((($(date +%s%N) - train_start) / 1000000))
+
 "$bin/uvdd" --lcm-url "$url" --data-dir "$out/uvd-data" --log-level info \
   >"$out/logs/uvdd.log" 2>&1 &
 pids+=($!)
-"$bin/uvd-sim" expert --lcm-url "$url" --quiet >"$out/logs/expert.log" 2>&1 &
+"$bin/uvd-policy" run --lcm-url "$url" --model "$out/policy" --stream sim0 --quiet \
+  >"$out/logs/policy.log" 2>&1 &
 pids+=($!)
 
-echo "== 1/2 record: the scripted expert demonstrates $order (seed 0) =="
+echo "== 2/3 record: the scripted expert demonstrates $order (seed 0) =="
 "$bin/uvd-sim" record --lcm-url "$url" --order "$order" --seed 0 --rate "$rate" \
   --episode demo-kitchen --report "$out/report" | tee "$out/logs/record.log"
 
-echo "== 2/2 rollout: a new initial state (seed 7) follows task demo-kitchen; actions come"
-echo "        from the scripted expert's process (uvd-sim expert) over LCM =="
+echo "== 3/3 rollout: a new initial state (seed 7) follows task demo-kitchen; actions come"
+echo "        from the learned policy's process (uvd-policy run) over LCM =="
 "$bin/uvd-sim" rollout --lcm-url "$url" --order "$order" --seed 7 --rate "$rate" \
-  --task demo-kitchen --episode rollout-kitchen --report "$out/report" --quiet \
-  | tee "$out/logs/rollout.log"
+  --max-steps "$max_steps" --task demo-kitchen --episode rollout-kitchen --report "$out/report" \
+  --quiet | tee "$out/logs/rollout.log"
 
 cleanup
 trap - EXIT
@@ -61,6 +79,9 @@ echo
 echo "== summary =="
 grep -h "uvdd announced\|ground-truth completions" "$out/logs/record.log" | sed 's/^record: /  /'
 tail -n 1 "$out/logs/rollout.log" | sed 's/^rollout: /  rollout: /'
-echo "  expert: $(tail -n 1 "$out/logs/expert.log" | sed 's/^expert: //')"
+printf '  policy: GCBC+UVD, trained on %d demonstrations for %d steps; data and training took %d.%01d s\n' \
+  "$demos" "$train_steps" $((train_ms / 1000)) $((train_ms % 1000 / 100))
+echo "  policy process: $(tail -n 1 "$out/logs/policy.log" | sed 's/^policy: //')"
 printf '  wall time of the system run: %d.%01d s\n' $((elapsed_ms / 1000)) $((elapsed_ms % 1000 / 100))
+echo "policy: $out/policy/ (card.json, loss_curve.png)"
 echo "report: $out/report/ (curves.png, subgoals.png, subgoals_vs_ground_truth.png, reward_trace.png, report.json, rollout.json, demo/)"

@@ -17,13 +17,16 @@
 namespace uvd::sim {
 namespace {
 
-const std::vector<std::string> kOptions = {"tasks", "seeds",  "seed",      "width",  "height",
-                                           "out",   "format", "max-steps", "timing", "quiet"};
+const std::vector<std::string> kOptions = {"tasks",  "seeds",     "seed",   "width",
+                                           "height", "out",       "format", "max-steps",
+                                           "timing", "one-order", "quiet"};
 
 void run(const SimConfig& config) {
   if (config.out.empty()) throw std::invalid_argument("--out: required (dataset folder)");
   const VideoFormat format = parse_video_format(config.format, "--format");
-  const auto orders = all_orders(parse_task_order(config.tasks));
+  const std::vector<Subtask> tasks = parse_task_order(config.tasks);
+  const auto orders =
+      config.one_order ? std::vector<std::vector<Subtask>>{tasks} : all_orders(tasks);
   const int total = static_cast<int>(orders.size()) * config.seeds;
   const ExpertParams expert =
       ExpertParams::with_timing(parse_expert_timing(config.timing, "--timing"));
@@ -62,7 +65,8 @@ void run(const SimConfig& config) {
 
 void add_generate_command(CLI::App& app) {
   add_sim_command(app, "generate",
-                  "Write scripted demonstrations: every order of --tasks x --seeds episodes",
+                  "Write scripted demonstrations: every order of --tasks (or just the order given, "
+                  "--one-order) x --seeds episodes",
                   kOptions, run);
 }
 

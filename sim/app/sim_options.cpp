@@ -68,6 +68,8 @@ options::OptionTable<SimConfig> build_table() {
           number("rate", &C::rate, 15.0, 0.0, 1000.0,
                  "Control steps per second on the bus (0 = as fast as the loop goes)"),
           flag("quiet", &C::quiet, false, "No progress bar, fewer lines"),
+          flag("one-order", &C::one_order, false,
+               "Every episode does --tasks in the order given (no permutations)"),
       },
   });
 }

@@ -42,6 +42,7 @@ struct SimConfig {
   std::string report;         ///< Rollout: write a report folder here (empty = none).
   double rate = 0;            ///< Control steps per second on the bus (0 = as fast as possible).
   bool quiet = false;         ///< No progress bar, fewer lines.
+  bool one_order = false;     ///< generate: --tasks is the one order (no permutations).
 };
 
 /// Every option, in --help order.
