@@ -10,6 +10,7 @@ add_library(uvdd_lib
   outputs.cpp
   stop_signal.cpp
   stream_processor.cpp
+  subgoal_list.cpp
   task_store.cpp
   work_queue.cpp
 )

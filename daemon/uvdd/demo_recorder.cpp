@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "daemon/bus/bus.h"
+#include "daemon/uvdd/subgoal_list.h"
 #include "proto_lcm/error_code.h"
 
 namespace uvd::uvdd {
@@ -72,47 +73,32 @@ uvd::subgoals_t DemoRecorder::subgoals(bool final) const {
     // rejects is the embeddings themselves (a non-finite or too large value).
     throw proto::ProtocolError(proto::ErrorCode::kBadEmbedding, e.what());
   }
-  const std::vector<int> row_budgets = budgets(rows);
   const double elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
-  uvd::subgoals_t out{};
+  uvd::subgoals_t out = subgoal_list(record(rows, 0));
   out.utime = bus::now_utime();
-  out.episode = episode_;
   out.is_final = final;
   out.stored = false;
-  out.encoder = encoder_;
-  out.num_frames = num_frames();
-  out.dim = dim_;
-  out.min_interval = params_.min_interval;
-  out.gamma = params_.gamma;
-  out.window = params_.window.value_or(0);
-  out.normalize = params_.normalize;
-  out.num_subgoals = static_cast<int>(rows.size());
-  out.subgoals = rows;
-  out.budgets = row_budgets;
-  for (const int row : rows) {
-    out.subgoal_frames.push_back(frame_indices_[row]);
-    out.embeddings.emplace_back(embeddings_.begin() + static_cast<std::ptrdiff_t>(row) * dim_,
-                                embeddings_.begin() + static_cast<std::ptrdiff_t>(row + 1) * dim_);
-    out.thumbnails.push_back(thumbnails_[row]);
-  }
-  out.missing_frames.assign(missing_.begin(), missing_.end());
-  out.num_missing = static_cast<int>(out.missing_frames.size());
   out.num_dropped = dropped_;
   out.decompose_ms = elapsed_ms;
   return out;
 }
 
-uvd::task_t DemoRecorder::task(const uvd::subgoals_t& s, std::int64_t created_utime) const {
+uvd::task_t DemoRecorder::task(const uvd::subgoals_t& final_subgoals,
+                               std::int64_t created_utime) const {
+  return record(final_subgoals.subgoals, created_utime);
+}
+
+uvd::task_t DemoRecorder::record(const std::vector<int>& rows, std::int64_t created_utime) const {
   uvd::task_t t{};
   t.created_utime = created_utime;
   t.id = episode_;
   t.encoder = encoder_;
-  t.min_interval = s.min_interval;
-  t.gamma = s.gamma;
-  t.window = s.window;
-  t.normalize = s.normalize;
+  t.min_interval = params_.min_interval;
+  t.gamma = params_.gamma;
+  t.window = params_.window.value_or(0);
+  t.normalize = params_.normalize;
   t.num_frames = num_frames();
   t.dim = dim_;
   t.embeddings.reserve(frame_indices_.size());
@@ -120,13 +106,13 @@ uvd::task_t DemoRecorder::task(const uvd::subgoals_t& s, std::int64_t created_ut
     t.embeddings.emplace_back(embeddings_.begin() + static_cast<std::ptrdiff_t>(r) * dim_,
                               embeddings_.begin() + static_cast<std::ptrdiff_t>(r + 1) * dim_);
   t.frame_indices = frame_indices_;
-  t.labels = relabel(s.subgoals, num_frames());
-  t.num_subgoals = s.num_subgoals;
-  t.subgoals = s.subgoals;
-  t.budgets = s.budgets;
-  t.thumbnails = s.thumbnails;
-  t.num_missing = s.num_missing;
-  t.missing_frames = s.missing_frames;
+  t.labels = relabel(rows, num_frames());
+  t.num_subgoals = static_cast<int>(rows.size());
+  t.subgoals = rows;
+  t.budgets = budgets(rows);
+  for (const int row : rows) t.thumbnails.push_back(thumbnails_[row]);
+  t.missing_frames.assign(missing_.begin(), missing_.end());
+  t.num_missing = static_cast<int>(t.missing_frames.size());
   return t;
 }
 

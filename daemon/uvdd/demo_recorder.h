@@ -42,7 +42,7 @@ class DemoRecorder {
   /// Throws proto::ProtocolError: kEmptyDemo if there are no frames, kBadEmbedding if the
   /// decomposition rejects them (a NaN or Inf value).
   uvd::subgoals_t subgoals(bool final) const;
-  /// The task record of the finished demo, from a final subgoal list.
+  /// The task record of the finished demo, from its final subgoal list.
   uvd::task_t task(const uvd::subgoals_t& final_subgoals, std::int64_t created_utime) const;
 
   /// The episode id.
@@ -51,6 +51,9 @@ class DemoRecorder {
   int num_frames() const { return static_cast<int>(frame_indices_.size()); }
 
  private:
+  // The record of what was recorded with subgoal rows `rows` (what the lists are built from).
+  uvd::task_t record(const std::vector<int>& rows, std::int64_t created_utime) const;
+
   std::string episode_;
   std::string encoder_;
   int dim_;
