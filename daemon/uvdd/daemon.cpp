@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "daemon/uvdd/ids.h"
+#include "daemon/uvdd/subgoal_list.h"
 #include "proto_lcm/image_codec.h"
 #include "proto_lcm/modes.h"
 
@@ -196,6 +197,9 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
     case uvd::control_t::COMMAND_LIST_TASKS:
       publish_tasks();
       return;
+    case uvd::control_t::COMMAND_GET_TASK:
+      publish_task_subgoals(control, where);
+      return;
     case uvd::control_t::COMMAND_DELETE_TASK: {
       if (auto problem = task_id_problem(control.task_id)) {
         outputs_.error(context, ErrorCode::kBadTaskId, "task_id: " + *problem);
@@ -229,6 +233,29 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
   if (processor == nullptr) return;
   if (queue_.push(processor->lane(), ControlJob{control, where.channel}) != PushResult::kQueued)
     outputs_.error(context, ErrorCode::kShuttingDown, "command refused: uvdd is shutting down");
+}
+
+void Daemon::publish_task_subgoals(const uvd::control_t& control, const bus::Received& where) {
+  // Errors name the task in the episode field: the task id is the demo's episode id.
+  const ErrorContext context{control.stream, control.task_id, -1, where.channel};
+  if (auto problem = task_id_problem(control.task_id)) {
+    outputs_.error(context, ErrorCode::kBadTaskId, "task_id: " + *problem);
+    return;
+  }
+  if (!control.stream.empty()) {
+    if (auto problem = stream_id_problem(control.stream)) {
+      outputs_.error(context, ErrorCode::kBadStream, "stream: " + *problem);
+      return;
+    }
+  }
+  // The store keeps every task in memory: no disk I/O on the bus thread.
+  const std::shared_ptr<const StoredTask> task = tasks_.get(control.task_id);
+  if (!task) {
+    outputs_.error(context, ErrorCode::kUnknownTask,
+                   fmt::format("task_id: no task '{}' in the library", control.task_id));
+    return;
+  }
+  outputs_.subgoals(stored_task_subgoals(task->record, control.stream));
 }
 
 void Daemon::publish_tasks() {

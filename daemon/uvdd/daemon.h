@@ -53,6 +53,8 @@ class Daemon {
   void enqueue_frame(StreamProcessor& processor, uvd::frame_t frame, const bus::Received& where);
   StreamProcessor* processor_for(const std::string& stream, const ErrorContext& where);
   void publish_tasks();
+  // GET_TASK: the stored task's final subgoal list, or an error naming task_id.
+  void publish_task_subgoals(const uvd::control_t& control, const bus::Received& where);
   void worker_loop();
 
   Config config_;
