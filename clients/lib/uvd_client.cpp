@@ -24,10 +24,16 @@ const std::set<proto::ErrorCode> kDemoFatalCodes = {
     proto::ErrorCode::kDemoAbandoned, proto::ErrorCode::kBadStream,
     proto::ErrorCode::kTooManyStreams};
 
-bool ends_demo(const uvd::error_t& e) {
+// Daemon error codes that answer GET_TASK instead of its subgoals.
+const std::set<proto::ErrorCode> kGetTaskFatalCodes = {proto::ErrorCode::kUnknownTask,
+                                                       proto::ErrorCode::kBadTaskId};
+
+bool has_code(const uvd::error_t& e, const std::set<proto::ErrorCode>& codes) {
   const auto code = proto::error_code_from_wire(e.code);
-  return code && kDemoFatalCodes.count(*code) != 0;
+  return code && codes.count(*code) != 0;
 }
+
+bool ends_demo(const uvd::error_t& e) { return has_code(e, kDemoFatalCodes); }
 
 template <typename T>
 void push_bounded(std::deque<T>& queue, const T& item) {
@@ -209,6 +215,14 @@ void Client::request_tasks() {
   send_control(std::move(c));
 }
 
+void Client::request_task_subgoals(const std::string& task_id) {
+  uvd::control_t c{};
+  c.command = uvd::control_t::COMMAND_GET_TASK;
+  c.num_frames = -1;
+  c.task_id = task_id;
+  send_control(std::move(c));
+}
+
 void Client::on_goal(std::function<void(const uvd::goal_t&)> cb) {
   inbox_->goal_cb = std::move(cb);
 }
@@ -287,6 +301,34 @@ uvd::subgoals_t Client::wait_final_subgoals(const std::string& stream, const std
         return failure.has_value();
       },
       timeout, "the subgoals of demo " + episode);
+  if (failure) throw ClientError(describe(*failure), failure);
+  uvd::subgoals_t out = inbox_->finals[key];
+  inbox_->finals.erase(key);
+  return out;
+}
+
+uvd::subgoals_t Client::fetch_task_subgoals(const std::string& task_id,
+                                            std::chrono::milliseconds timeout) {
+  // The answer echoes the request's empty stream; demo lists always have one.
+  const std::pair<std::string, std::string> key{"", task_id};
+  const auto refuses_it = [&](const uvd::error_t& e) {
+    return e.channel == channels_.control && e.episode == task_id && e.frame_index < 0 &&
+           has_code(e, kGetTaskFatalCodes);
+  };
+  // What the inbox kept from earlier requests (maybe another client's) may be stale: the task
+  // may have been recorded, deleted or recorded again since.
+  inbox_->finals.erase(key);
+  while (inbox_->take_error(refuses_it)) {
+  }
+  request_task_subgoals(task_id);
+  std::optional<uvd::error_t> failure;
+  pump_until(
+      [&] {
+        if (inbox_->finals.count(key) != 0) return true;
+        failure = inbox_->take_error(refuses_it);
+        return failure.has_value();
+      },
+      timeout, "the subgoals of task " + task_id);
   if (failure) throw ClientError(describe(*failure), failure);
   uvd::subgoals_t out = inbox_->finals[key];
   inbox_->finals.erase(key);

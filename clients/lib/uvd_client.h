@@ -121,6 +121,9 @@ class Client {
   void delete_task(const std::string& task_id);
   /// Asks the daemon to publish its task list.
   void request_tasks();
+  /// Asks the daemon to publish stored task `task_id`'s final subgoal list (GET_TASK); the
+  /// answer arrives on the subgoals channel with episode == task_id.
+  void request_task_subgoals(const std::string& task_id);
 
   // Receiving: callbacks (replace any earlier one of the same kind).
 
@@ -151,6 +154,13 @@ class Client {
   /// discarded) or nothing arrived within `timeout`.
   uvd::subgoals_t wait_final_subgoals(const std::string& stream, const std::string& episode,
                                       std::chrono::milliseconds timeout = std::chrono::seconds(30));
+  /// The subgoals of stored task `task_id` (sends GET_TASK): what its demo's final list had
+  /// (subgoals, subgoal_frames, budgets, embeddings, thumbnails, missing frames), with
+  /// is_final and stored true. Works for any task the daemon stored, also one recorded before
+  /// this client or the daemon started. Throws ClientError if the daemon refused the id
+  /// (unknown_task, bad_task_id) or nothing arrived within `timeout`.
+  uvd::subgoals_t fetch_task_subgoals(const std::string& task_id,
+                                      std::chrono::milliseconds timeout = std::chrono::seconds(5));
   /// The next task list (call request_tasks() first). Throws ClientError on timeout.
   uvd::task_list_t wait_tasks(std::chrono::milliseconds timeout = std::chrono::seconds(5));
   /// The next status heartbeat. Throws ClientError on timeout.

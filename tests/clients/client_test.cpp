@@ -16,12 +16,16 @@ using uvdd::testing::Harness;
 
 cv::Mat scene(int t) { return encode::testing::scene_frame(t, 40, 160, 120); }
 
-void record(Harness& h, const std::string& id) {
+uvd::subgoals_t record_demo(Harness& h, const std::string& id) {
   h.client->begin_demo("cam0", id);
   for (int t = 0; t < 120; ++t)
     h.client->send_frame("cam0", id, t, Role::kDemo, scene(t), Encoding::kPng);
   h.client->end_demo("cam0", id, 120);
-  const uvd::subgoals_t s = h.client->wait_final_subgoals("cam0", id);
+  return h.client->wait_final_subgoals("cam0", id);
+}
+
+void record(Harness& h, const std::string& id) {
+  const uvd::subgoals_t s = record_demo(h, id);
   ASSERT_TRUE(s.stored);
   ASSERT_EQ(s.num_frames, 120);
 }
@@ -106,11 +110,68 @@ TEST(Client, RefusalsCarryTheDaemonsError) {
   }
 }
 
+TEST(Client, APolicyStartedAfterTheDemoFetchesTheTasksSubgoals) {
+  Harness h("client_fetch");
+  const uvd::subgoals_t demo = record_demo(h, "t1");
+  ASSERT_TRUE(demo.stored);
+  ASSERT_GE(demo.num_subgoals, 2);
+
+  Client policy(*h.bus, h.config.prefix);  // created after END_DEMO: it saw no subgoal list
+  const uvd::subgoals_t got = policy.fetch_task_subgoals("t1");
+  EXPECT_EQ(got.episode, "t1");
+  EXPECT_TRUE(got.is_final);
+  EXPECT_TRUE(got.stored);
+  EXPECT_EQ(got.encoder, demo.encoder);
+  EXPECT_EQ(got.dim, demo.dim);
+  EXPECT_EQ(got.subgoals, demo.subgoals);
+  EXPECT_EQ(got.subgoal_frames, demo.subgoal_frames);
+  EXPECT_EQ(got.budgets, demo.budgets);
+  EXPECT_EQ(got.embeddings, demo.embeddings);
+  // Every client hears every answer: the harness's client kept the one above, yet asking gets
+  // it a fresh answer, not that kept one (the task might have been recorded again meanwhile).
+  EXPECT_GT(h.client->fetch_task_subgoals("t1").utime, got.utime);
+}
+
+TEST(Client, FetchingATaskTheDaemonDoesNotHaveThrowsItsError) {
+  Harness h("client_fetch_unknown");
+  record(h, "t1");
+  Client policy(*h.bus, h.config.prefix);
+  try {
+    policy.fetch_task_subgoals("t9");
+    FAIL() << "no ClientError";
+  } catch (const ClientError& e) {
+    ASSERT_TRUE(e.error);
+    EXPECT_EQ(e.error->code, "unknown_task");
+    EXPECT_EQ(e.error->episode, "t9");
+    EXPECT_NE(std::string(e.what()).find("task_id: no task 't9'"), std::string::npos) << e.what();
+  }
+  try {
+    policy.fetch_task_subgoals("");
+    FAIL() << "no ClientError";
+  } catch (const ClientError& e) {
+    ASSERT_TRUE(e.error);
+    EXPECT_EQ(e.error->code, "bad_task_id");
+    EXPECT_EQ(e.error->text, "task_id: is empty");
+  }
+  // A refusal of another id, arriving while it waits, does not answer a fetch.
+  policy.request_task_subgoals("t8");
+  EXPECT_EQ(policy.fetch_task_subgoals("t1").episode, "t1");
+  // Nor does one kept from before the task existed: the harness's client heard t9 refused.
+  record(h, "t9");
+  EXPECT_EQ(h.client->fetch_task_subgoals("t9").episode, "t9");
+}
+
 TEST(Client, WaitingForNothingTimesOut) {
   auto bus = bus::make_lcm_bus("memq://");
   Client client(*bus);
   EXPECT_THROW(client.wait_goal("arm", "r", 0, std::chrono::milliseconds(50)), ClientError);
   EXPECT_THROW(client.wait_status(std::chrono::milliseconds(50)), ClientError);
+  try {
+    client.fetch_task_subgoals("t1", std::chrono::milliseconds(50));
+    FAIL() << "no ClientError";
+  } catch (const ClientError& e) {
+    EXPECT_FALSE(e.error);
+  }
 }
 
 TEST(Client, DestroyedBeforeTheSharedBusHandlesItsGoalHearsNothing) {
