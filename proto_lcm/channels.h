@@ -13,7 +13,7 @@ struct Channels {
   std::string frame;        ///< in: uvd.frame_t
   std::string control;      ///< in: uvd.control_t
   std::string embedding;    ///< out: uvd.embedding_t, one per decoded frame
-  std::string subgoals;     ///< out: uvd.subgoals_t, provisional and final
+  std::string subgoals;     ///< out: uvd.subgoals_t, provisional, final and GET_TASK answers
   std::string goal;         ///< out: uvd.goal_t, one per live frame
   std::string status;       ///< out: uvd.status_t, 1 Hz
   std::string error;        ///< out: uvd.error_t, one per rejected input
