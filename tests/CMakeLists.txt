@@ -8,6 +8,7 @@ include(GoogleTest)
 #   daemon  uvdd in-process over LCM memq:// (its parts, the client library against it)
 #   sim     MuJoCo and EGL (slow)
 #   e2e     real processes on real LCM in a network namespace
+#   policy  the learned policy (libtorch): tests/policy, and e2e tests of it carry it as well
 # Tests that need Debian's torch add the label `python` (tests/encode).
 function(add_test_folder folder label)
   add_subdirectory(${folder})

@@ -33,7 +33,7 @@ grep -qx 'bot-core = \[\]' "$dir/uvdd.toml"
 for sub in render generate quality record rollout expert; do
   round_trip "sim_$sub" "$bin/uvd-sim" "$sub"
 done
-for sub in train evaluate; do
+for sub in train evaluate run; do
   round_trip "policy_$sub" "$bin/uvd-policy" "$sub"
 done
 # A subcommand's own default (evaluate starts from initial states no demo used).

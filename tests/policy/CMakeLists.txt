@@ -2,3 +2,17 @@
 add_executable(policy_test policy_test.cpp)
 target_link_libraries(policy_test PRIVATE uvd_policy GTest::gtest_main)
 gtest_discover_tests(policy_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
+
+# The step the policy process and the in-process evaluator share; what the policy process
+# accepts from uvdd.
+add_executable(policy_step_test policy_step_test.cpp)
+target_link_libraries(policy_step_test PRIVATE uvd_policy GTest::gtest_main)
+gtest_discover_tests(policy_step_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
+add_executable(policy_process_test policy_process_test.cpp)
+target_link_libraries(policy_process_test PRIVATE uvd_policy_process GTest::gtest_main)
+gtest_discover_tests(policy_process_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
+
+# `uvd-policy run` refuses a model trained with another encoder (real model, memq://).
+add_test(NAME policy_run_refuses_other_encoder
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_refuses_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(policy_run_refuses_other_encoder PROPERTIES TIMEOUT 300)

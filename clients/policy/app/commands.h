@@ -9,5 +9,7 @@ namespace uvd::policy {
 void add_train_command(CLI::App& app);
 /// `uvd-policy evaluate`: in-process rollouts conditioned on a dataset's demonstrations.
 void add_evaluate_command(CLI::App& app);
+/// `uvd-policy run`: the policy as a process on the bus, answering a rollout's observations.
+void add_run_command(CLI::App& app);
 
 }  // namespace uvd::policy

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     uvd::policy::add_train_command(app);
     uvd::policy::add_evaluate_command(app);
+    uvd::policy::add_run_command(app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
