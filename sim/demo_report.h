@@ -2,6 +2,7 @@
 /// @file Report figures of the main-job demo: the recorded demo's distance curves and its
 /// subgoals next to the ground-truth completion frames; a rollout's reward trace.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,7 +33,9 @@ struct RolloutStep {
   double normalized_distance = 0.0;    ///< dn to the current subgoal.
   bool switched = false;               ///< The relay moved on after this step.
   bool action_timeout = false;         ///< No action arrived: the robot held still.
-  int completed = 0;                   ///< Ground-truth subtasks of the order complete.
+  std::optional<std::array<float, Action::kSize>> action;  ///< The policy's (none on a timeout).
+  int policy_goal_index = -1;  ///< The subgoal the policy says it was conditioned on.
+  int completed = 0;           ///< Ground-truth subtasks of the order complete.
 };
 
 /// Draws the reward and normalised distance against the step with subgoal switches and

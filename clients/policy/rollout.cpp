@@ -38,6 +38,7 @@ RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
                              encode::Encoder& encoder, Policy& policy, const RelayGoals& goals,
                              const RolloutSpec& spec) {
   if (spec.order.empty()) throw std::invalid_argument("rollout: empty task order");
+  PolicyStep policy_step(encoder, policy);
   GoalRelay relay(goals.subgoals, goals.budgets, spec.relay);
   env.reset(spec.seed);
   RolloutResult result;
@@ -48,18 +49,18 @@ RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
   };
   while (result.steps < spec.max_steps && !all_done()) {
     const cv::Mat frame = renderer.render(env.model(), env.data());
+    const uvd::image_data_t image = wire_image(frame);
     const auto start = Clock::now();
-    const Embedding observation = encoder.encode_one(frame);
+    const Embedding observation = policy_step.embed(image);
     const RelayStep relayed = relay.observe(observation);
     result.goal_switches += relayed.switched ? 1 : 0;
-    const int goal = std::min(relayed.next_goal_index, relay.num_goals() - 1);
-    const Eigen::VectorXf proprio = env.proprio();
-    const auto policy_start = Clock::now();
-    const Eigen::VectorXf action =
-        policy.act(observation, goals.subgoals.row(goal).transpose(), proprio);
-    result.policy_ms.push_back(ms_since(policy_start));
+    const StepAction step =
+        policy_step.act(observation, env.proprio(), goals.subgoals, relayed.next_goal_index);
+    result.policy_ms.push_back(step.policy_ms);
     result.step_ms.push_back(ms_since(start));
-    env.step(sim::Action::from_array(action.data()));
+    result.actions.push_back(step.action);
+    result.goal_indices.push_back(step.goal_index);
+    env.step(sim::Action::from_array(step.action.data()));
     ++result.steps;
   }
   for (sim::Subtask s : spec.order) {

@@ -1,13 +1,15 @@
 #pragma once
 /// @file In-process evaluation building block: the learned policy drives the kitchen, following a
-/// demonstration's subgoals by goal relaying. The policy sees only the camera frame's embedding,
-/// the proprioception and the goal embedding; completion is read by the evaluator only.
+/// demonstration's subgoals by goal relaying. The policy sees only what it sees on the bus (the
+/// camera frame through the wire codec, embedded; the proprioception; the goal embedding) and
+/// runs the same PolicyStep as `uvd-policy run`; completion is read by the evaluator only.
 
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "clients/policy/policy.h"
+#include "clients/policy/policy_step.h"
 #include "daemon/core/goal_relay.h"
 #include "daemon/encode/encoder.h"
 #include "sim/kitchen_env.h"
@@ -30,7 +32,7 @@ struct RolloutSpec {
   std::vector<sim::Subtask> order;  ///< Subtasks that must complete (evaluation only).
   std::uint64_t seed = 0;           ///< Initial state of the kitchen.
   int max_steps = 600;              ///< Step limit.
-  RelayParams relay;                ///< Goal relay settings (the daemon's defaults).
+  RelayParams relay;                ///< Goal relay settings (default: uvdd's defaults).
 };
 
 /// What happened.
@@ -40,13 +42,17 @@ struct RolloutResult {
   int completed = 0;                           ///< Subtasks of the order completed.
   bool success = false;                        ///< All of them.
   int goal_switches = 0;                       ///< Relay switches to the next subgoal.
+  std::vector<ActionValues> actions;           ///< The action taken at each step.
+  std::vector<int> goal_indices;               ///< The subgoal each action was conditioned on.
   std::vector<double> policy_ms;               ///< Policy forward pass time per action.
   std::vector<double> step_ms;  ///< Embedding + relay + policy per action (no physics/render).
 };
 
 /// Resets `env` with the spec's seed and runs the policy until every subtask of the order is
-/// complete or the step limit is reached. Each step: render, embed with `encoder`, relay,
-/// policy(embedding, proprioception, current subgoal), env.step.
+/// complete or the step limit is reached. Each step, as on the bus: render, JPEG round trip
+/// (wire_image, decode), embed with `encoder`, relay (as uvdd does for the live frame), the
+/// policy on (embedding, proprioception, subgoal conditioning_goal(next goal)), env.step.
+/// Throws std::invalid_argument if the policy does not fit `encoder` or the kitchen.
 RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
                              encode::Encoder& encoder, Policy& policy, const RelayGoals& goals,
                              const RolloutSpec& spec);

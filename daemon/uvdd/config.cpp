@@ -8,6 +8,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "daemon/core/goal_relay.h"
 #include "daemon/options/decompose_options.h"
 #include "daemon/options/option_table.h"
 #include "daemon/uvdd/ids.h"
@@ -59,9 +60,11 @@ options::OptionTable<Config> build_table() {
                  "default goal mode of live streams"),
           choice("reward-mode", &C::reward_mode, "uvd", proto::reward_mode_names(),
                  "default reward of live streams"),
-          number("epsilon", &C::epsilon, 0.2, 1e-9, 10.0,
+          // The relay's defaults are the core's, as for the in-process evaluator (uvd-policy).
+          number("epsilon", &C::epsilon, RelayParams{}.epsilon, 1e-9, 10.0,
                  "relay and reward: normalised distance under which a goal is reached"),
-          number("delta", &C::delta, 3, 0, 1000000, "relay: budget tolerance, steps"),
+          number("delta", &C::delta, RelayParams{}.delta, 0, 1000000,
+                 "relay: budget tolerance, steps"),
           number("alpha", &C::alpha, 5.0, -1e6, 1e6, "reward: weight of the progress term"),
           number("beta", &C::beta, 3.0, -1e6, 1e6,
                  "reward: bonus for reaching the current subgoal"),

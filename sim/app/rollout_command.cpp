@@ -156,6 +156,8 @@ Action take_action(bus::Bus& bus, ActionInbox& inbox, const KitchenEnv& env,
   }
   const std::array<float, Action::kSize> values = {it->second.dx, it->second.dy, it->second.dz,
                                                    it->second.gripper};
+  step.action = values;
+  step.policy_goal_index = it->second.goal_index;
   const Action action = Action::from_array(values.data());
   inbox.actions.erase(inbox.actions.begin(), std::next(it));
   return action;
@@ -206,6 +208,8 @@ void write_report(const SimConfig& config, const std::string& episode,
                      {"normalized_distance", s.normalized_distance},
                      {"switched", s.switched},
                      {"action_timeout", s.action_timeout},
+                     {"action", s.action ? nlohmann::json(*s.action) : nullptr},
+                     {"policy_goal_index", s.policy_goal_index},
                      {"completed", s.completed}});
   }
   nlohmann::json gt = nlohmann::json::object();
@@ -214,6 +218,8 @@ void write_report(const SimConfig& config, const std::string& episode,
                                {"task", config.task},
                                {"task_order", format_task_order(order)},
                                {"seed", config.seed},
+                               {"width", config.width},
+                               {"height", config.height},
                                {"steps", tally.log.size()},
                                {"return", tally.total_return},
                                {"subgoal_switches", tally.switches},
