@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The learned policy on the bus and in-process take the same actions. A tiny light_switch
+# dataset, a small model (30 steps), uvdd, a recorded two-subtask demo; `uvd-policy run`
+# answers an unpaced 100-step `uvd-sim rollout` (long enough for the relay to switch subgoals);
+# then the in-process evaluator (rollout_policy, via policy_parity_check) runs on the same
+# model, seed and the task's subgoals from uvdd and must take the same actions (1e-4),
+# conditioned on the same subgoals, with the same completion.
+# Run through netns_run.sh (ttl=0, loopback only). Usage: policy_bus_test.sh BIN_DIR CHECK_BIN
+set -euo pipefail
+bin=$1
+check=$2
+if [[ "${UVD_IN_NETNS:-}" != 1 ]]; then
+  echo "policy_bus_test.sh: run me through tests/e2e/netns_run.sh" >&2
+  exit 2
+fi
+dir=$(mktemp -d)
+url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+  rm -rf "$dir"
+}
+trap cleanup EXIT
+
+"$bin/uvd-sim" generate --tasks light_switch --seeds 3 --timing regular --out "$dir/data" --quiet
+"$bin/uvd-policy" train --data "$dir/data" --out "$dir/model" --steps 30 --batch-size 64 --quiet
+
+"$bin/uvdd" --lcm-url "$url" --data-dir "$dir/uvd-data" >"$dir/uvdd.log" 2>&1 &
+pids+=($!)
+# A two-subtask demo, so the relay has several subgoals to switch between.
+"$bin/uvd-sim" record --lcm-url "$url" --order microwave,light_switch --seed 0 --rate 0 \
+  --timing regular --episode demo-ml --quiet >"$dir/record.log"
+"$bin/uvd-policy" run --lcm-url "$url" --model "$dir/model" --stream sim0 >"$dir/policy.log" 2>&1 &
+policy_pid=$!
+pids+=($policy_pid)
+"$bin/uvd-sim" rollout --lcm-url "$url" --order microwave,light_switch --seed 7 --rate 0 \
+  --max-steps 100 --task demo-ml --episode rollout-ml --report "$dir/report" --quiet |
+  tee "$dir/rollout.log"
+kill -TERM "$policy_pid"
+wait "$policy_pid" || { echo "uvd-policy run failed:"; cat "$dir/policy.log"; exit 1; }
+cat "$dir/policy.log"
+grep -q " 0 action timeouts" "$dir/rollout.log" || { echo "the policy process missed actions"; exit 1; }
+steps=$(grep -o "^rollout: [0-9]* steps" "$dir/rollout.log" | grep -o "[0-9]*")
+grep -q "policy: $steps actions answered, 0 errors" "$dir/policy.log" ||
+  { echo "uvd-policy run did not answer all $steps observations"; exit 1; }
+
+grep -q "subgoal switch" "$dir/rollout.log" ||
+  { echo "the relay never switched: the goal index was not exercised"; exit 1; }
+"$check" "$url" "$dir/model" demo-ml "$dir/report/rollout.json"
+echo "policy_bus_test: ok"
