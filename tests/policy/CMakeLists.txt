@@ -11,6 +11,11 @@ gtest_discover_tests(policy_step_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 3
 add_executable(policy_process_test policy_process_test.cpp)
 target_link_libraries(policy_process_test PRIVATE uvd_policy_process GTest::gtest_main)
 gtest_discover_tests(policy_process_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
+# The policy process against a real uvdd in-process over memq://.
+add_executable(policy_process_daemon_test policy_process_daemon_test.cpp)
+target_link_libraries(policy_process_daemon_test
+  PRIVATE uvd_policy_process uvdd_lib uvd_test_media GTest::gtest_main)
+gtest_discover_tests(policy_process_daemon_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 
 # `uvd-policy run` refuses a model trained with another encoder (real model, memq://).
 add_test(NAME policy_run_refuses_other_encoder
