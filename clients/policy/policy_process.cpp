@@ -63,7 +63,6 @@ PolicyProcess::PolicyProcess(bus::Bus& bus, encode::Encoder& encoder, PolicyMode
       step_(encoder, model.policy),
       client_(bus, options_.prefix) {
   client_.on_goal([this](const uvd::goal_t& goal) { on_goal(goal); });
-  client_.on_error([](const uvd::error_t&) {});  // the client keeps them for its waits
   observations_ = bus_.subscribe(channels_.observation, &PolicyProcess::on_observation, this, 100);
 }
 
