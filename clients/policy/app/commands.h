@@ -9,6 +9,8 @@ namespace uvd::policy {
 void add_train_command(CLI::App& app);
 /// `uvd-policy evaluate`: in-process rollouts conditioned on a dataset's demonstrations.
 void add_evaluate_command(CLI::App& app);
+/// `uvd-policy run`: the policy as a process on the bus, answering a rollout's observations.
+void add_run_command(CLI::App& app);
 
 /// `uvd-policy table`: the paper's Table I (in-domain / out-of-domain) in the kitchen.
 void add_table_command(CLI::App& app);
