@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# The main job on built-in defaults: install the Debian packages, build, then run the whole
-# system inside a private network namespace: uvdd starts, the MuJoCo kitchen records a
-# four-subtask demo over the LCM bus, the daemon announces its subgoals, a rollout (policy in a
-# separate process) follows that task while the sim prints rewards and subgoal switches, and a
-# report folder appears (curves, subgoals vs ground truth, reward trace).
+# The main job on built-in defaults: install the Debian packages, build, then, inside a private
+# network namespace: train a small GCBC+UVD policy on scripted demonstrations, start uvdd, record
+# a four-subtask demo over the LCM bus, let the daemon announce its subgoals, and run a rollout
+# whose actions come from the learned policy's own process (`uvd-policy run`) while the sim
+# prints rewards and subgoal switches; a report folder appears (curves, subgoals vs ground
+# truth, reward trace) and the summary says what the learned policy completed.
 # Usage: deploy/demo.sh [--short] [output dir, default out/demo]
-#   --short: two subtasks, no real-time pacing (what CI runs as the sim_demo_short test).
+#   --short: two subtasks, a 5-step policy (exercises the path only), no real-time pacing (what
+#   CI runs as the sim_demo_short test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 short=""

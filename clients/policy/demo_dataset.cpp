@@ -6,8 +6,10 @@
 #include <stdexcept>
 #include <variant>
 
+#include "clients/policy/policy_step.h"
 #include "daemon/encode/frame_source.h"
 #include "daemon/io/npy.h"
+#include "proto_lcm/image_codec.h"
 
 namespace uvd::policy {
 namespace fs = std::filesystem;
@@ -62,6 +64,16 @@ std::vector<cv::Mat> read_frames(const fs::path& folder) {
   return frames;
 }
 
+// Embeds frames as the policy sees them at run time: through the wire codec (JPEG), as the sim
+// sends them to uvdd and to the policy process, so training, relabeling and rollouts embed the
+// same images.
+Embeddings embed_as_on_the_wire(const std::vector<cv::Mat>& frames, encode::Encoder& encoder) {
+  std::vector<cv::Mat> decoded;
+  decoded.reserve(frames.size());
+  for (const cv::Mat& frame : frames) decoded.push_back(proto::decode(wire_image(frame)));
+  return encoder.encode(decoded);
+}
+
 }  // namespace
 
 Demo load_demo(const std::string& folder, encode::Encoder& encoder) {
@@ -91,7 +103,7 @@ Demo load_demo(const std::string& folder, encode::Encoder& encoder) {
   demo.proprio = read_matrix(root / "proprio.npy", steps);
   demo.width = frames.front().cols;
   demo.height = frames.front().rows;
-  demo.embeddings = encoder.encode(frames);
+  demo.embeddings = embed_as_on_the_wire(frames, encoder);
   return demo;
 }
 
@@ -106,7 +118,7 @@ Demo embed_episode(const sim::Episode& episode, const std::string& name, encode:
   demo.proprio = episode.proprio;
   demo.width = episode.frames.front().cols;
   demo.height = episode.frames.front().rows;
-  demo.embeddings = encoder.encode(episode.frames);
+  demo.embeddings = embed_as_on_the_wire(episode.frames, encoder);
   return demo;
 }
 

@@ -36,7 +36,8 @@ struct Demo {
 };
 
 /// Reads one episode folder (meta.json, actions.npy, proprio.npy and frames/ or video.mp4) and
-/// embeds its frames. Throws std::invalid_argument naming the file and the reason.
+/// embeds its frames as they look on the wire (JPEG-encoded and decoded, as the sim sends them
+/// to uvdd and the policy process). Throws std::invalid_argument naming the file and the reason.
 Demo load_demo(const std::string& folder, encode::Encoder& encoder);
 
 /// An episode recorded in-process (run_expert_episode), embedded like load_demo would embed its

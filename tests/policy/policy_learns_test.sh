@@ -14,17 +14,19 @@ train() {
   "$bin/uvd-policy" train --data "$work/data" --out "$work/$1" --labels final --steps "$2" \
     --batch-size 256 --seed 7 --quiet
 }
+# Prints the success rate ("all" row of evaluate's table: rollouts, success, completion).
 evaluate() {
   "$bin/uvd-policy" evaluate --model "$work/$1" --data "$work/data" --goals final --rollouts 1 \
-    --seed 5000 --max-steps 300 --quiet --json "$work/$1.json" | tail -2
-  grep -m1 -o '"success": [0-9.e-]*' "$work/$1.json" | awk '{print $2}'
+    --seed 5000 --max-steps 300 --quiet | tee "$work/$1.log" | awk '$1 == "all" {print $3}'
 }
 train trained 1500
 train untrained 1
-trained=$(evaluate trained | tail -1)
-untrained=$(evaluate untrained | tail -1)
+trained=$(evaluate trained)
+untrained=$(evaluate untrained)
+cat "$work/trained.log" "$work/untrained.log"
 echo "success over 20 rollouts: trained $trained, untrained $untrained"
 awk -v t="$trained" -v u="$untrained" 'BEGIN {
+  if (t == "" || u == "") { print "FAIL: no success rate in evaluate'"'"'s output"; exit 1 }
   if (t < 0.6) { print "FAIL: the trained policy succeeded in fewer than 60% of rollouts"; exit 1 }
   if (u > 0.2) { print "FAIL: the untrained policy succeeded in more than 20% of rollouts"; exit 1 }
   print "PASS" }'

@@ -116,7 +116,15 @@ std::vector<CommandOptions> build_commands() {
         "batch-size", "lr",      "weight-decay", "max-grad-norm", "seed",     "min-interval",
         "gamma",      "window",  "normalize",    "max-steps",     "epsilon",  "delta",
         "threads",    "quiet"},
-       {number("rollouts", &C::rollouts, 1, 1, 10000, "Rollouts per order, method and partition")}},
+       // Sized so the whole table (15 models) fits in 90 minutes on 2 cores: steps cost
+       // ~0.3 s whatever the batch; 96 x 96 frames suffice for the 32 x 32 pixel encoder.
+       {number("rollouts", &C::rollouts, 1, 1, 10000, "Rollouts per order, method and partition"),
+        number("steps", &C::steps, 500, 1, 10000000, "Optimiser steps per model"),
+        number("batch-size", &C::batch_size, 256, 2, 65536, "Samples per step"),
+        number("width", &C::width, 96, 16, 1024, "Camera image width (pixels)"),
+        number("height", &C::height, 96, 16, 1024, "Camera image height (pixels)"),
+        number("max-steps", &C::max_steps, 800, 1, 100000,
+               "Step limit per rollout (human-timed demos of 4 subtasks take 260-530)")}},
       {"run",
        {"model", "stream", "encoder", "lcm-url", "prefix", "threads", "goal-timeout-ms",
         "max-actions", "quiet"},
