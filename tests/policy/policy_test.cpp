@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "clients/policy/goal_labels.h"
 #include "clients/policy/policy_model.h"
+#include "clients/policy/table_sweep.h"
 #include "clients/policy/trainer.h"
 #include "daemon/core/decompose.h"
 #include "daemon/encode/encoder.h"
@@ -140,6 +143,37 @@ TEST(Policy, ChecksInputSizesAndSurvivesSaveAndLoadWithItsCard) {
     EXPECT_NE(what.find(encoder->fingerprint()), std::string::npos) << what;
   }
   fs::remove_all(dir);
+}
+
+TEST(TableSweep, EachPartitionTrainsAllButTheHeldOutOrders) {
+  std::set<std::vector<int>> partitions;
+  for (int p = 0; p < 3; ++p) {
+    const std::vector<int> train = training_order_indices(24, 8, 0, p);
+    ASSERT_EQ(train.size(), 16u);
+    EXPECT_TRUE(std::is_sorted(train.begin(), train.end()));
+    EXPECT_EQ(std::set<int>(train.begin(), train.end()).size(), 16u);
+    EXPECT_GE(train.front(), 0);
+    EXPECT_LT(train.back(), 24);
+    EXPECT_EQ(train, training_order_indices(24, 8, 0, p));  // seeded
+    partitions.insert(train);
+  }
+  EXPECT_EQ(partitions.size(), 3u);  // the partitions differ
+}
+
+TEST(TableSweep, RefusesImpossibleSpecsNamingTheField) {
+  SweepSpec spec;
+  spec.methods = {parse_label_method("uvd", "--methods")};
+  validate(spec);
+  spec.held_out = 24;
+  try {
+    validate(spec);
+    FAIL() << "24 of 24 orders held out was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("held_out"), std::string::npos) << e.what();
+  }
+  spec.held_out = 8;
+  spec.methods.clear();
+  EXPECT_THROW(validate(spec), std::invalid_argument);
 }
 
 }  // namespace

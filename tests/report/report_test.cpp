@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "daemon/encode/pixel_encoder.h"
+#include "daemon/report/bar_chart.h"
 #include "daemon/report/contact_sheet.h"
 #include "daemon/report/decomposition_report.h"
 #include "daemon/report/plot.h"
@@ -76,6 +77,30 @@ TEST(LinePlot, DrawsSeriesMarkersAndLegend) {
   EXPECT_GT(count_colour(img, palette(1)), 200);               // the line and its legend swatch
   EXPECT_GT(count_colour(img, palette(2)), 20);                // the marker
   EXPECT_GT(count_colour(img, cv::Scalar::all(30), 25), 500);  // axes, ticks, text
+}
+
+TEST(BarChart, BarHeightsFollowTheValues) {
+  BarChart chart;
+  chart.title = "t";
+  chart.groups = {"a", "b"};
+  chart.size = {800, 500};
+  chart.series.push_back({"low", {0.1, 0.1}, {}, palette(1)});
+  chart.series.push_back({"high", {0.8, 0.8}, {0.05, 0.05}, palette(2)});
+  const cv::Mat img = render_bar_chart(chart);
+  ASSERT_EQ(img.size(), cv::Size(800, 500));
+  // Two bars each plus the legend swatch; the high bars cover ~8x the low bars' area.
+  const int low = count_colour(img, palette(1));
+  const int high = count_colour(img, palette(2));
+  EXPECT_GT(low, 100);
+  EXPECT_GT(high, 6 * low);
+  EXPECT_LT(high, 10 * low);
+}
+
+TEST(BarChart, RefusesASeriesWithoutOneValuePerGroup) {
+  BarChart chart;
+  chart.groups = {"a", "b"};
+  chart.series.push_back({"short", {0.5}, {}, palette(0)});
+  EXPECT_THROW(render_bar_chart(chart), std::invalid_argument);
 }
 
 TEST(ContactSheet, LaysOutTilesWithCaptions) {

@@ -23,6 +23,13 @@ steps=$(grep -o '"num_steps": [0-9]*' "$dir/png/episode_00001/meta.json" | grep 
 grep -q '"subgoals"' "$dir/a.json"
 grep -q '"subgoals"' "$dir/b.json"
 grep -q "\"num_frames\": $steps" "$dir/a.json" || { echo "decompose saw a different length"; cat "$dir/a.json"; exit 1; }
+# --one-order: every episode does the order as given (no permutations).
+"$bin/uvd-sim" generate --out "$dir/one" --tasks light_switch,microwave --one-order --seeds 2 \
+  --quiet --width 64 --height 64
+orders=$(grep -o '"task_order": "[a-z_,]*"' "$dir/one/index.json" | sort -u)
+[[ "$orders" == '"task_order": "light_switch,microwave"' ]] ||
+  { echo "--one-order wrote other orders: $orders"; exit 1; }
+[[ $(grep -c '"folder"' "$dir/one/index.json") == 2 ]] || { echo "--one-order: not 2 episodes"; exit 1; }
 "$bin/uvd-sim" quality --episodes 2 --tasks light_switch,microwave --width 128 --height 128 \
   --quiet --json "$dir/q.json" | tee "$dir/q.txt"
 grep -q "equally spaced" "$dir/q.txt"
