@@ -18,6 +18,27 @@ double ms_since(Clock::time_point start) {
 
 }  // namespace
 
+void RolloutTally::add(const RolloutResult& r) {
+  ++rollouts;
+  successes += r.success ? 1 : 0;
+  subtasks += static_cast<int>(r.completion.size());
+  completed += r.completed;
+}
+
+double RolloutTally::success() const {
+  return rollouts ? static_cast<double>(successes) / rollouts : 0.0;
+}
+
+double RolloutTally::completion() const {
+  return subtasks ? static_cast<double>(completed) / subtasks : 0.0;
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(q * (values.size() - 1))];
+}
+
 RelayGoals relay_goals(const Embeddings& demo_embeddings, const std::vector<int>& subgoals) {
   if (subgoals.empty()) throw std::invalid_argument("relay goals: no subgoals");
   RelayGoals goals;

@@ -48,6 +48,23 @@ struct RolloutResult {
   std::vector<double> step_ms;  ///< Embedding + relay + policy per action (no physics/render).
 };
 
+/// Success and completion over rollouts.
+struct RolloutTally {
+  int rollouts = 0;   ///< Rollouts counted.
+  int successes = 0;  ///< Of those, rollouts that completed every subtask.
+  int subtasks = 0;   ///< Subtasks asked for, summed over rollouts.
+  int completed = 0;  ///< Of those, subtasks completed.
+
+  void add(const RolloutResult& r);
+  /// successes / rollouts (0 without rollouts).
+  double success() const;
+  /// completed / subtasks (0 without subtasks).
+  double completion() const;
+};
+
+/// The q-quantile (0..1, nearest rank below) of `values`; 0 for none.
+double percentile(std::vector<double> values, double q);
+
 /// Resets `env` with the spec's seed and runs the policy until every subtask of the order is
 /// complete or the step limit is reached. Each step, as on the bus: render, JPEG round trip
 /// (wire_image, decode), embed with `encoder`, relay (as uvdd does for the live frame), the

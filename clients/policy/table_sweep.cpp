@@ -41,8 +41,6 @@ std::uint64_t rollout_seed(const SweepSpec& s, int order, int k) {
          static_cast<std::uint64_t>(k);
 }
 
-double ratio(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
-
 MeanStd mean_std(const std::vector<double>& values) {
   MeanStd m;
   if (values.empty()) return m;
@@ -103,22 +101,7 @@ DemoSet record_demos(const SweepSpec& spec, const std::vector<std::vector<sim::S
   return set;
 }
 
-struct Tally {
-  int rollouts = 0, successes = 0, subtasks = 0, completed = 0;
-  void add(const RolloutResult& r) {
-    ++rollouts;
-    successes += r.success ? 1 : 0;
-    subtasks += static_cast<int>(r.completion.size());
-    completed += r.completed;
-  }
-};
-
 }  // namespace
-
-double SweepCell::id_success() const { return ratio(id_successes, id_rollouts); }
-double SweepCell::id_completion() const { return ratio(id_completed, id_subtasks); }
-double SweepCell::ood_success() const { return ratio(ood_successes, ood_rollouts); }
-double SweepCell::ood_completion() const { return ratio(ood_completed, ood_subtasks); }
 
 void validate(const SweepSpec& s) {
   const int orders = static_cast<int>(sim::all_orders(s.task_set).size());
@@ -159,7 +142,6 @@ void evaluate_cell(const SweepSpec& spec, const std::vector<std::vector<sim::Sub
                    SweepCell& cell, std::vector<double>& policy_ms) {
   sim::KitchenEnv env;
   sim::Renderer renderer(env.model(), spec.width, spec.height);
-  Tally id, ood;
   for (std::size_t o = 0; o < orders.size(); ++o) {
     const Demo& condition = demos.conditioning[o];
     const RelayGoals goals = relay_goals(
@@ -171,18 +153,10 @@ void evaluate_cell(const SweepSpec& spec, const std::vector<std::vector<sim::Sub
       rollout.max_steps = spec.rollout_max_steps;
       rollout.relay = spec.relay;
       const RolloutResult r = rollout_policy(env, renderer, encoder, policy, goals, rollout);
-      (in_domain.count(static_cast<int>(o)) ? id : ood).add(r);
+      (in_domain.count(static_cast<int>(o)) ? cell.in_domain : cell.out_of_domain).add(r);
       policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
     }
   }
-  cell.id_rollouts = id.rollouts;
-  cell.id_successes = id.successes;
-  cell.id_subtasks = id.subtasks;
-  cell.id_completed = id.completed;
-  cell.ood_rollouts = ood.rollouts;
-  cell.ood_successes = ood.successes;
-  cell.ood_subtasks = ood.subtasks;
-  cell.ood_completed = ood.completed;
 }
 
 SweepRow summarize(const std::string& method, const std::vector<SweepCell>& cells) {
@@ -191,10 +165,10 @@ SweepRow summarize(const std::string& method, const std::vector<SweepCell>& cell
   std::vector<double> ids, idc, oods, oodc;
   for (const SweepCell& c : cells) {
     if (c.method != method) continue;
-    ids.push_back(c.id_success());
-    idc.push_back(c.id_completion());
-    oods.push_back(c.ood_success());
-    oodc.push_back(c.ood_completion());
+    ids.push_back(c.in_domain.success());
+    idc.push_back(c.in_domain.completion());
+    oods.push_back(c.out_of_domain.success());
+    oodc.push_back(c.out_of_domain.completion());
   }
   row.id_success = mean_std(ids);
   row.id_completion = mean_std(idc);

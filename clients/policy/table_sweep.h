@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "clients/policy/goal_labels.h"
+#include "clients/policy/rollout.h"
 #include "clients/policy/trainer.h"
 #include "daemon/core/decompose.h"
 #include "daemon/core/goal_relay.h"
@@ -54,15 +55,10 @@ struct SweepCell {
   int partition = 0;                         ///< Partition index.
   std::vector<std::string> training_orders;  ///< In-domain orders.
   std::vector<std::string> held_out_orders;  ///< Out-of-domain orders.
-  int id_rollouts = 0, id_successes = 0, id_subtasks = 0, id_completed = 0;
-  int ood_rollouts = 0, ood_successes = 0, ood_subtasks = 0, ood_completed = 0;
-  double final_loss = 0;     ///< Training loss at the end.
-  double train_seconds = 0;  ///< Optimisation wall time.
-
-  double id_success() const;
-  double id_completion() const;
-  double ood_success() const;
-  double ood_completion() const;
+  RolloutTally in_domain;                    ///< Rollouts of training orders.
+  RolloutTally out_of_domain;                ///< Rollouts of held-out orders.
+  double final_loss = 0;                     ///< Training loss at the end.
+  double train_seconds = 0;                  ///< Optimisation wall time.
 };
 
 /// Mean and standard deviation (population, over partitions) of one metric.

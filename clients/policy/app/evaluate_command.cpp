@@ -23,28 +23,6 @@
 namespace uvd::policy {
 namespace {
 
-struct Tally {
-  int rollouts = 0;
-  int successes = 0;
-  int subtasks = 0;
-  int completed = 0;
-
-  void add(const RolloutResult& r) {
-    ++rollouts;
-    successes += r.success ? 1 : 0;
-    subtasks += static_cast<int>(r.completion.size());
-    completed += r.completed;
-  }
-  double success() const { return rollouts ? static_cast<double>(successes) / rollouts : 0.0; }
-  double completion() const { return subtasks ? static_cast<double>(completed) / subtasks : 0.0; }
-};
-
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<std::size_t>(q * (values.size() - 1))];
-}
-
 void run(const PolicyConfig& config) {
   require(config.model, "model");
   require(config.data, "data");
@@ -63,8 +41,8 @@ void run(const PolicyConfig& config) {
 
   sim::KitchenEnv env;
   sim::Renderer renderer(env.model(), demos.front().width, demos.front().height);
-  std::map<std::string, Tally> by_order;
-  Tally all;
+  std::map<std::string, RolloutTally> by_order;
+  RolloutTally all;
   std::vector<double> policy_ms, step_ms;
   nlohmann::json runs = nlohmann::json::array();
   term::ProgressBar progress("evaluate", bars, "rollouts", "rollouts/s");

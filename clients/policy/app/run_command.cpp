@@ -12,6 +12,7 @@
 #include "clients/policy/app/policy_options.h"
 #include "clients/policy/policy_model.h"
 #include "clients/policy/policy_process.h"
+#include "clients/policy/rollout.h"
 #include "daemon/bus/bus.h"
 #include "daemon/encode/encoder.h"
 
@@ -21,12 +22,6 @@ namespace {
 std::atomic<bool> stop_requested{false};
 
 extern "C" void on_signal(int) { stop_requested = true; }
-
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<std::size_t>(q * static_cast<double>(values.size() - 1))];
-}
 
 void run(const PolicyConfig& config) {
   require(config.model, "model");

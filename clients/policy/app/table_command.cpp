@@ -50,12 +50,12 @@ nlohmann::json result_json(const SweepSpec& spec, const SweepResult& r, const Po
                      {"partition", cell.partition},
                      {"training_orders", cell.training_orders},
                      {"held_out_orders", cell.held_out_orders},
-                     {"id_success", cell.id_success()},
-                     {"id_completion", cell.id_completion()},
-                     {"ood_success", cell.ood_success()},
-                     {"ood_completion", cell.ood_completion()},
-                     {"id_rollouts", cell.id_rollouts},
-                     {"ood_rollouts", cell.ood_rollouts},
+                     {"id_success", cell.in_domain.success()},
+                     {"id_completion", cell.in_domain.completion()},
+                     {"ood_success", cell.out_of_domain.success()},
+                     {"ood_completion", cell.out_of_domain.completion()},
+                     {"id_rollouts", cell.in_domain.rollouts},
+                     {"ood_rollouts", cell.out_of_domain.rollouts},
                      {"final_loss", cell.final_loss},
                      {"train_seconds", cell.train_seconds}});
   }
@@ -157,7 +157,8 @@ void run(const PolicyConfig& config) {
             "table: %-10s partition %d: loss %.4f, trained in %.0f s; in-domain success %.3f "
             "completion %.3f, out-of-domain success %.3f completion %.3f\n",
             cell.method.c_str(), cell.partition, cell.final_loss, cell.train_seconds,
-            cell.id_success(), cell.id_completion(), cell.ood_success(), cell.ood_completion());
+            cell.in_domain.success(), cell.in_domain.completion(), cell.out_of_domain.success(),
+            cell.out_of_domain.completion());
         std::fflush(stdout);
       });
   train_bar.finish();
