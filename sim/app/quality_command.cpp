@@ -17,8 +17,8 @@ namespace uvd::sim {
 namespace {
 
 const std::vector<std::string> kOptions = {
-    "tasks",     "episodes", "seed",      "width",  "height", "encoder", "tolerance", "min-interval",
-    "gamma",     "window",   "normalize", "max-steps", "timing", "json",    "quiet"};
+    "tasks", "episodes", "seed",      "width",     "height", "encoder", "tolerance", "min-interval",
+    "gamma", "window",   "normalize", "max-steps", "timing", "json",    "quiet"};
 
 /// Scores of one method at the tolerance and at twice the tolerance.
 struct MethodScores {
