@@ -24,6 +24,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr int kConditioningAttempts = 10;
+constexpr int kConditioningSeedOffset = 900;  // + attempt (< 100): within the order's 1000 seeds
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -34,7 +35,7 @@ std::uint64_t training_demo_seed(const SweepSpec& s, int order, int n) {
   return s.seed + 1000ull * static_cast<std::uint64_t>(order) + static_cast<std::uint64_t>(n);
 }
 std::uint64_t conditioning_demo_seed(const SweepSpec& s, int order) {
-  return s.seed + 1000ull * static_cast<std::uint64_t>(order) + 900;
+  return s.seed + 1000ull * static_cast<std::uint64_t>(order) + kConditioningSeedOffset;
 }
 std::uint64_t rollout_seed(const SweepSpec& s, int order, int k) {
   return s.seed + 1000000ull + 1000ull * static_cast<std::uint64_t>(order) +
@@ -111,7 +112,11 @@ void validate(const SweepSpec& s) {
     throw std::invalid_argument("sweep.held_out: must be in [1, " + std::to_string(orders - 1) +
                                 "] for " + std::to_string(orders) + " orders");
   }
-  if (s.demos_per_order < 1) throw std::invalid_argument("sweep.demos_per_order: must be >= 1");
+  // Seeds per order: 0..N-1 train, from 900 condition (see conditioning_demo_seed).
+  if (s.demos_per_order < 1 || s.demos_per_order >= kConditioningSeedOffset) {
+    throw std::invalid_argument("sweep.demos_per_order: must be in [1, " +
+                                std::to_string(kConditioningSeedOffset - 1) + "]");
+  }
   if (s.rollouts_per_order < 1) {
     throw std::invalid_argument("sweep.rollouts_per_order: must be >= 1");
   }

@@ -173,6 +173,9 @@ TEST(TableSweep, RefusesImpossibleSpecsNamingTheField) {
     EXPECT_NE(std::string(e.what()).find("held_out"), std::string::npos) << e.what();
   }
   spec.held_out = 8;
+  spec.demos_per_order = 900;  // would share seeds with the conditioning demonstrations
+  EXPECT_THROW(validate(spec), std::invalid_argument);
+  spec.demos_per_order = 4;
   spec.methods.clear();
   EXPECT_THROW(validate(spec), std::invalid_argument);
 }

@@ -79,7 +79,7 @@ options::OptionTable<PolicyConfig> build_table() {
           number("partitions", &C::partitions, 3, 1, 100,
                  "Partition seeds (each trains every method once)"),
           number("held-out", &C::held_out, 8, 1, 1000, "Out-of-domain orders per partition"),
-          number("demos-per-order", &C::demos_per_order, 4, 1, 1000,
+          number("demos-per-order", &C::demos_per_order, 4, 1, 899,
                  "Training demonstrations per training order"),
           number("width", &C::width, 224, 16, 1024, "Camera image width (pixels)"),
           number("height", &C::height, 224, 16, 1024, "Camera image height (pixels)"),
