@@ -8,7 +8,6 @@ add_library(uvdd_lib
   live_follower.cpp
   logging.cpp
   outputs.cpp
-  stop_signal.cpp
   stream_processor.cpp
   subgoal_list.cpp
   task_store.cpp

@@ -8,10 +8,10 @@
 #include "daemon/bus/bus.h"
 #include "daemon/encode/encoder.h"
 #include "daemon/options/last_resort.h"
+#include "daemon/options/stop_signal.h"
 #include "daemon/uvdd/config.h"
 #include "daemon/uvdd/daemon.h"
 #include "daemon/uvdd/logging.h"
-#include "daemon/uvdd/stop_signal.h"
 #include "daemon/uvdd/task_store.h"
 
 int main(int argc, char** argv) {
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     const Config& config = *parsed.config;
     setup_logging(config.log_level);
     try {
-      install_stop_handlers();
+      uvd::options::install_stop_handlers();
       uvd::encode::EncoderOptions encoder_options;
       encoder_options.threads = config.encoder_threads;
       auto encoder = uvd::encode::make_encoder(config.encoder, encoder_options);
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
       auto bus = uvd::bus::make_lcm_bus(config.lcm_url);
       Daemon daemon(config, *bus, *encoder, tasks);
       spdlog::info("uvdd: serving on {}", config.lcm_url);
-      daemon.run(stop_requested);
+      daemon.run(uvd::options::stop_requested);
     } catch (const std::exception& e) {
       spdlog::critical("uvdd: {}", e.what());
       return 1;

@@ -3,8 +3,6 @@
 /// privileged state (qpos, task order, grasped part), which a learned policy never sees
 /// (`uvd-policy run`), and answers with the expert's action; it logs uvdd's goal for the stream.
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -13,6 +11,7 @@
 
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
+#include "daemon/options/stop_signal.h"
 #include "proto_lcm/channels.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
@@ -25,10 +24,6 @@ namespace uvd::sim {
 namespace {
 
 const std::vector<std::string> kOptions = {"lcm-url", "prefix", "stream", "quiet"};
-
-std::atomic<bool> stop_requested{false};
-
-extern "C" void on_signal(int) { stop_requested = true; }
 
 /// Answers every observation of the configured stream with the expert's action.
 class ExpertProcess {
@@ -94,12 +89,11 @@ void run(const SimConfig& config) {
   const bus::Subscription observations = bus->subscribe(
       proto::Channels(config.prefix).observation, &ExpertProcess::on_observation, &expert, 100);
   client.on_goal([&expert](const uvd::goal_t& goal) { expert.on_goal(goal); });
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  options::install_stop_handlers();
   std::printf("expert: scripted expert serving stream '%s' (Ctrl-C to stop)\n",
               config.stream.c_str());
   std::fflush(stdout);
-  while (!stop_requested) {
+  while (!options::stop_requested()) {
     client.handle(100);
     std::fflush(stdout);
   }

@@ -3,8 +3,6 @@
 /// actions answered and the per-action latency (observation received -> action published).
 
 #include <algorithm>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <vector>
 
@@ -15,13 +13,10 @@
 #include "clients/policy/rollout.h"
 #include "daemon/bus/bus.h"
 #include "daemon/encode/encoder.h"
+#include "daemon/options/stop_signal.h"
 
 namespace uvd::policy {
 namespace {
-
-std::atomic<bool> stop_requested{false};
-
-extern "C" void on_signal(int) { stop_requested = true; }
 
 void run(const PolicyConfig& config) {
   require(config.model, "model");
@@ -36,15 +31,15 @@ void run(const PolicyConfig& config) {
   options.goal_timeout = std::chrono::milliseconds(config.goal_timeout_ms);
   options.quiet = config.quiet;
   PolicyProcess process(*bus, *encoder, model, options);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  options::install_stop_handlers();
   std::printf(
       "policy: model %s (labels %s, encoder %s) answering stream '%s' on %sSIM_OBS, %d torch "
       "threads (Ctrl-C to stop)\n",
       config.model.c_str(), model.card.labels.c_str(), encoder->name().c_str(),
       config.stream.c_str(), config.prefix.c_str(), threads);
   std::fflush(stdout);
-  while (!stop_requested && (config.max_actions == 0 || process.answered() < config.max_actions)) {
+  while (!options::stop_requested() &&
+         (config.max_actions == 0 || process.answered() < config.max_actions)) {
     process.poll(100);
     std::fflush(stdout);
   }

@@ -1,10 +1,10 @@
 /// @file Signal handlers that set a flag.
 
-#include "daemon/uvdd/stop_signal.h"
+#include "daemon/options/stop_signal.h"
 
 #include <csignal>
 
-namespace uvd::uvdd {
+namespace uvd::options {
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -24,4 +24,4 @@ void install_stop_handlers() {
 
 bool stop_requested() { return g_stop != 0; }
 
-}  // namespace uvd::uvdd
+}  // namespace uvd::options
