@@ -1,4 +1,4 @@
-/// @file subgoal_list.
+/// @file The subgoal list (uvd.subgoals_t) of a task record.
 
 #include "daemon/uvdd/subgoal_list.h"
 
