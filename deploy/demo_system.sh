@@ -20,7 +20,7 @@ fi
 order=microwave,kettle,bottom_burner,light_switch
 rate=15
 demos=8        # training demonstrations of the order (human timing, as the recorded demo)
-train_steps=400
+train_steps=400 # lr 1e-3 for this short schedule, as `uvd-policy table`
 max_steps=600  # rollout step limit
 if [[ "$short" == --short ]]; then
   order=microwave,light_switch
@@ -51,7 +51,7 @@ train_start=$(date +%s%N)
 "$bin/uvd-sim" generate --tasks "$order" --one-order --seeds "$demos" --seed 1000 \
   --out "$out/train-data" --quiet | tee "$out/logs/generate.log"
 "$bin/uvd-policy" train --data "$out/train-data" --out "$out/policy" --labels uvd \
-  --steps "$train_steps" --batch-size 256 --quiet | tee "$out/logs/train.log"
+  --steps "$train_steps" --batch-size 256 --lr 1e-3 --quiet | tee "$out/logs/train.log"
 train_ms=$((($(date +%s%N) - train_start) / 1000000))
 
 "$bin/uvdd" --lcm-url "$url" --data-dir "$out/uvd-data" --log-level info \

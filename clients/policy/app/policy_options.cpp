@@ -116,15 +116,23 @@ std::vector<CommandOptions> build_commands() {
         "batch-size", "lr",      "weight-decay", "max-grad-norm", "seed",     "min-interval",
         "gamma",      "window",  "normalize",    "max-steps",     "epsilon",  "delta",
         "threads",    "quiet"},
-       // Sized so the whole table (15 models) fits in 90 minutes on 2 cores: steps cost
-       // ~0.3 s whatever the batch; 96 x 96 frames suffice for the 32 x 32 pixel encoder.
+       // The configuration of the README's table, measured at 61.7 min for all 15 models on 2
+       // cores (a step costs ~0.15 s alone, ~0.3 s beside the rollouts). lr 1e-3 (above the
+       // paper's 3e-4: our schedule is ~100x shorter) and regular timing were chosen on the
+       // light-switch task alone, never on the 24 orders: 12 regular demos x 500 steps gave
+       // 25% success there, human-timed ones 8%. 96 x 96 frames suffice for the 32 x 32 pixel
+       // encoder.
        {number("rollouts", &C::rollouts, 1, 1, 10000, "Rollouts per order, method and partition"),
-        number("steps", &C::steps, 500, 1, 10000000, "Optimiser steps per model"),
+        number("steps", &C::steps, 700, 1, 10000000, "Optimiser steps per model"),
         number("batch-size", &C::batch_size, 256, 2, 65536, "Samples per step"),
+        number("lr", &C::learning_rate, 1e-3, 1e-12, 10.0,
+               "Initial AdamW learning rate (cosine decay to 0)"),
         number("width", &C::width, 96, 16, 1024, "Camera image width (pixels)"),
         number("height", &C::height, 96, 16, 1024, "Camera image height (pixels)"),
-        number("max-steps", &C::max_steps, 800, 1, 100000,
-               "Step limit per rollout (human-timed demos of 4 subtasks take 260-530)")}},
+        options::choice("timing", &C::timing, "regular", {"human", "regular"},
+                        "Demonstrator timing: human (speed per movement, pauses) or regular"),
+        number("max-steps", &C::max_steps, 500, 1, 100000,
+               "Step limit per rollout (regular demos of 4 subtasks take ~190, human 260-530)")}},
       {"run",
        {"model", "stream", "encoder", "lcm-url", "prefix", "threads", "goal-timeout-ms",
         "max-actions", "quiet"},
