@@ -33,6 +33,8 @@ struct Demo {
   int size() const { return static_cast<int>(embeddings.rows()); }
   /// Order as "a,b,c".
   std::string order_text() const;
+  /// Whether the demonstrator completed every subtask of its order.
+  bool complete() const { return completions.size() == order.size(); }
 };
 
 /// Reads one episode folder (meta.json, actions.npy, proprio.npy and frames/ or video.mp4) and

@@ -27,3 +27,8 @@ set_tests_properties(policy_run_refuses_other_encoder PROPERTIES TIMEOUT 300)
 add_test(NAME policy_learns
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy_learns_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(policy_learns PROPERTIES TIMEOUT 1800)
+
+# `uvd-policy train` drops demonstrations that failed their task and refuses a dataset of them.
+add_test(NAME policy_train_drops_failed_demos
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_drops_failed_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(policy_train_drops_failed_demos PROPERTIES TIMEOUT 300)

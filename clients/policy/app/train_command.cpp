@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <set>
 #include <string>
@@ -32,9 +33,22 @@ void run(const PolicyConfig& config) {
   const bool bars = !config.quiet && term::stderr_is_terminal();
 
   term::ProgressBar loading("embed", bars, "demos", "demos/s");
-  const std::vector<Demo> demos = load_dataset(
-      config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
+  std::vector<Demo> demos = load_dataset(config.data, *encoder,
+                                         [&](int done, int total) { loading.update(done, total); });
   loading.finish();
+  // A failed demonstration teaches failure (as in `uvd-policy table`): dropped, and said so.
+  const std::size_t loaded = demos.size();
+  demos.erase(
+      std::remove_if(demos.begin(), demos.end(), [](const Demo& d) { return !d.complete(); }),
+      demos.end());
+  if (demos.empty()) {
+    throw std::invalid_argument("--data: none of the " + std::to_string(loaded) +
+                                " demonstrations completed its task order");
+  }
+  if (demos.size() < loaded) {
+    std::printf("train: dropped %zu of %zu demos that did not complete their task order\n",
+                loaded - demos.size(), loaded);
+  }
   const TrainingSet data = make_training_set(demos, labels, decompose, train.seed);
   std::set<std::string> orders;
   for (const Demo& d : demos) orders.insert(d.order_text());
