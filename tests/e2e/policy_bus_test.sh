@@ -28,12 +28,15 @@ trap cleanup EXIT
 
 "$bin/uvdd" --lcm-url "$url" --data-dir "$dir/uvd-data" >"$dir/uvdd.log" 2>&1 &
 pids+=($!)
-# A two-subtask demo, so the relay has several subgoals to switch between.
-"$bin/uvd-sim" record --lcm-url "$url" --order microwave,light_switch --seed 0 --rate 0 \
-  --timing regular --episode demo-ml --quiet >"$dir/record.log"
+# Started before the demo, as in deploy/demo.sh: loading libtorch and the model takes about a
+# second, and a rollout started at once had its first observation go unanswered (seen once in
+# a full ctest run: 99 of 100 actions). The policy ignores the demo's frames (no goal_t for it).
 "$bin/uvd-policy" run --lcm-url "$url" --model "$dir/model" --stream sim0 >"$dir/policy.log" 2>&1 &
 policy_pid=$!
 pids+=($policy_pid)
+# A two-subtask demo, so the relay has several subgoals to switch between.
+"$bin/uvd-sim" record --lcm-url "$url" --order microwave,light_switch --seed 0 --rate 0 \
+  --timing regular --episode demo-ml --quiet >"$dir/record.log"
 "$bin/uvd-sim" rollout --lcm-url "$url" --order microwave,light_switch --seed 7 --rate 0 \
   --max-steps 100 --task demo-ml --episode rollout-ml --report "$dir/report" --quiet |
   tee "$dir/rollout.log"
