@@ -20,7 +20,7 @@ fi
 order=microwave,kettle,bottom_burner,light_switch
 rate=15
 demos=8        # training demonstrations of the order (human timing, as the recorded demo)
-train_steps=400 # lr 1e-3 for this short schedule, as `uvd-policy table`
+train_steps=400  # lr 1e-3 for this short schedule, as `uvd-policy table`
 max_steps=600  # rollout step limit
 if [[ "$short" == --short ]]; then
   order=microwave,light_switch

@@ -19,8 +19,8 @@ class StreamProcessor;
 
 /// A frame waiting to be decoded and embedded.
 struct FrameJob {
-  uvd::frame_t frame;    ///< The frame as received (bot_core images converted).
-  std::string channel;   ///< Channel it arrived on (for error messages).
+  uvd::frame_t frame;        ///< The frame as received (bot_core images converted).
+  std::string channel;       ///< Channel it arrived on (for error messages).
   std::int64_t recv_ns = 0;  ///< Steady-clock receive time.
 };
 
