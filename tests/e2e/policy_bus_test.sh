@@ -30,7 +30,7 @@ trap cleanup EXIT
 pids+=($!)
 # Started before the demo, as in deploy/demo.sh: loading libtorch and the model takes about a
 # second, and a rollout started at once had its first observation go unanswered (seen once in
-# a full ctest run: 99 of 100 actions). The policy ignores the demo's frames (no goal_t for it).
+# a full ctest run: 99 of 100 actions). `record` publishes no observations for it to answer.
 "$bin/uvd-policy" run --lcm-url "$url" --model "$dir/model" --stream sim0 >"$dir/policy.log" 2>&1 &
 policy_pid=$!
 pids+=($policy_pid)
