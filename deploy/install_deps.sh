@@ -8,7 +8,7 @@ packages=(
   # libraries
   libeigen3-dev libcli11-dev libtomlplusplus-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libopencv-dev ffmpeg libssl-dev fonts-dejavu-core
+  libopencv-dev libjpeg62-turbo-dev ffmpeg libssl-dev fonts-dejavu-core
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
   libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   # the learned policy: libtorch's C++ frontend; its matrix products go through the system

@@ -70,7 +70,9 @@ target_link_libraries(uvd_proto PUBLIC uvd_lcm_types)
 # the generated types and OpenCV core/imgproc/imgcodecs, so the client library stays light.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(fmt REQUIRED)
-add_library(uvd_image_codec image_decode.cpp image_codec.cpp)
+# libjpeg directly for JPEG, so that its corrupt-data warnings can be errors (imdecode hides them).
+find_package(JPEG REQUIRED)
+add_library(uvd_image_codec image_decode.cpp image_codec.cpp jpeg_strict.cpp)
 target_include_directories(uvd_image_codec PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uvd_image_codec
-  PUBLIC uvd_lcm_types opencv_core opencv_imgproc opencv_imgcodecs PRIVATE fmt::fmt)
+  PUBLIC uvd_lcm_types opencv_core opencv_imgproc opencv_imgcodecs PRIVATE fmt::fmt JPEG::JPEG)

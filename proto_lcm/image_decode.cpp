@@ -1,4 +1,5 @@
-/// @file Image decoding with OpenCV, with header checks before any pixel is decoded.
+/// @file Image decoding (PNG with OpenCV, JPEG with libjpeg, warnings as errors), with header
+/// checks before any pixel is decoded.
 
 #include "proto_lcm/image_decode.h"
 
@@ -8,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
+
+#include "proto_lcm/jpeg_strict.h"
 
 namespace uvd::proto {
 namespace {
@@ -102,19 +105,23 @@ cv::Mat decode_compressed(PixelFormat format, int width, int height, const std::
   if ((width != 0 && width != header.width) || (height != 0 && height != header.height))
     throw DecodeError(fmt::format("{}: declared size {}x{} does not match the file's {}x{}", name,
                                   width, height, header.width, header.height));
-  const cv::Mat buffer(1, static_cast<int>(size), CV_8UC1, const_cast<std::uint8_t*>(data));
-  cv::Mat bgr;
-  try {
-    bgr = cv::imdecode(buffer, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {
-    throw DecodeError(fmt::format("{}: corrupt ({})", name, e.err));
-  }
-  if (bgr.empty()) throw DecodeError(fmt::format("{}: corrupt or truncated data", name));
-  if (bgr.cols != header.width || bgr.rows != header.height)
-    throw DecodeError(fmt::format("{}: corrupt, decoded {}x{} but the header says {}x{}", name,
-                                  bgr.cols, bgr.rows, header.width, header.height));
   cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  if (png) {
+    const cv::Mat buffer(1, static_cast<int>(size), CV_8UC1, const_cast<std::uint8_t*>(data));
+    cv::Mat bgr;
+    try {
+      bgr = cv::imdecode(buffer, cv::IMREAD_COLOR);
+    } catch (const cv::Exception& e) {
+      throw DecodeError(fmt::format("{}: corrupt ({})", name, e.err));
+    }
+    if (bgr.empty()) throw DecodeError(fmt::format("{}: corrupt or truncated data", name));
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  } else {
+    rgb = decode_jpeg_strict(data, size);  // libjpeg's corrupt-data warnings are errors
+  }
+  if (rgb.cols != header.width || rgb.rows != header.height)
+    throw DecodeError(fmt::format("{}: corrupt, decoded {}x{} but the header says {}x{}", name,
+                                  rgb.cols, rgb.rows, header.width, header.height));
   return rgb;
 }
 

@@ -57,6 +57,55 @@ TEST(Decode, JpegIsCloseToTheOriginal) {
   EXPECT_GT(out.at<cv::Vec3b>(60, 60)[0] + 0, 0);
 }
 
+// The strict libjpeg decoder gives exactly the pixels OpenCV's imdecode gives for a good file.
+TEST(Decode, JpegPixelsAreThoseOfImdecode) {
+  const auto bytes = encode_file(encode::testing::scene_frame(10, 20, 160, 120), ".jpg");
+  const cv::Mat out = decode_image(PixelFormat::kJpeg, 0, 0, 0, bytes.data(), bytes.size());
+  cv::Mat bgr = cv::imdecode(bytes, cv::IMREAD_COLOR), rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  EXPECT_EQ(cv::norm(out, rgb, cv::NORM_INF), 0.0);
+}
+
+// Where the entropy-coded data of a baseline JPEG starts (after the start-of-scan segment).
+std::size_t scan_start(const std::vector<std::uint8_t>& jpeg) {
+  for (std::size_t i = 2; i + 3 < jpeg.size(); ++i) {
+    if (jpeg[i] == 0xFF && jpeg[i + 1] == 0xDA) return i + 2 + (jpeg[i + 2] << 8 | jpeg[i + 3]);
+  }
+  ADD_FAILURE() << "no start of scan";
+  return jpeg.size();
+}
+
+bool imdecode_accepts(const std::vector<std::uint8_t>& bytes) {
+  return !cv::imdecode(bytes, cv::IMREAD_COLOR).empty();
+}
+
+// libjpeg only warns about corrupt or missing entropy-coded data and returns garbage or grey
+// rows, which imdecode passes as a picture; here each is a DecodeError naming the reason.
+TEST(Decode, JpegWithCorruptOrMissingScanDataIsAnError) {
+  const auto good = encode_file(encode::testing::textured_image(96, 64, 5), ".jpg");
+  const std::size_t body = scan_start(good);
+  std::mt19937 rng(11);
+  int imdecode_accepted = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    auto bytes = good;  // random body bytes (no 0xFF, so no marker), the end marker kept
+    for (std::size_t i = body; i + 2 < bytes.size(); ++i)
+      bytes[i] = static_cast<std::uint8_t>(rng() % 255);
+    imdecode_accepted += imdecode_accepts(bytes);
+    const std::string error = error_of(PixelFormat::kJpeg, 0, 0, 0, bytes);
+    EXPECT_NE(error.find("jpeg: corrupt ("), std::string::npos)
+        << "trial " << trial << ": " << error;
+  }
+  EXPECT_GT(imdecode_accepted, 0) << "no case imdecode would have let through";
+
+  // Truncated in the scan, with an end-of-image marker appended.
+  auto truncated =
+      std::vector<std::uint8_t>(good.begin(), good.begin() + body + (good.size() - body) / 2);
+  truncated.insert(truncated.end(), {0xFF, 0xD9});
+  EXPECT_TRUE(imdecode_accepts(truncated));
+  const std::string error = error_of(PixelFormat::kJpeg, 0, 0, 0, truncated);
+  EXPECT_NE(error.find("jpeg: corrupt ("), std::string::npos) << error;
+}
+
 TEST(Decode, DeclaredSizeMismatchIsAnError) {
   const auto bytes = encode_file(encode::testing::textured_image(32, 16, 1), ".png");
   EXPECT_NE(error_of(PixelFormat::kPng, 16, 32, 0, bytes).find("does not match"),
