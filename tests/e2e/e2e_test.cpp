@@ -330,6 +330,24 @@ TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
          f.image.size = static_cast<int>(f.image.data.size());
          client.send_frame(f);
        }},
+      // A JPEG whose scan is random bytes (end marker kept): libjpeg only warns, and imdecode
+      // used to pass the garbage on as a frame.
+      {"decode_failed", "bad5", "jpeg: corrupt (",
+       [&](int i) {
+         uvd::frame_t f{};
+         f.stream = "bad5";
+         f.episode = "b";
+         f.frame_index = i;
+         f.role = uvd::frame_t::ROLE_LIVE;
+         f.image = jpeg;
+         std::vector<std::uint8_t>& d = f.image.data;
+         std::size_t scan = 2;
+         while (scan + 3 < d.size() && !(d[scan] == 0xFF && d[scan + 1] == 0xDA)) ++scan;
+         scan += 2 + (d[scan + 2] << 8 | d[scan + 3]);
+         for (std::size_t k = scan; k + 2 < d.size(); ++k)
+           d[k] = static_cast<std::uint8_t>((k * 37 + i) % 255);
+         client.send_frame(f);
+       }},
       {"malformed_message", "", "cannot decode a frame_t",
        [&](int) { raw->publish(client.channels().frame, uvd::error_t{}); }},
       {"unknown_task", "bad2", "no task 'missing'",
