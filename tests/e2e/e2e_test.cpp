@@ -310,6 +310,16 @@ TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
   client.follow_task("good", "t");
 
   const uvd::image_data_t jpeg = proto::encode(scene(10), uvd::image_data_t::ENCODING_JPEG);
+  // A live frame of stream `stream` carrying that JPEG (the bad inputs below damage it).
+  const auto live_jpeg_frame = [&](const std::string& stream, int i) {
+    uvd::frame_t f{};
+    f.stream = stream;
+    f.episode = "b";
+    f.frame_index = i;
+    f.role = uvd::frame_t::ROLE_LIVE;
+    f.image = jpeg;
+    return f;
+  };
   // Each bad input with the error it must get: code, stream and a piece of the reason.
   struct BadInput {
     std::string code;
@@ -320,12 +330,7 @@ TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
   const std::vector<BadInput> bad = {
       {"decode_failed", "bad", "jpeg: truncated",
        [&](int i) {
-         uvd::frame_t f{};
-         f.stream = "bad";
-         f.episode = "b";
-         f.frame_index = i;
-         f.role = uvd::frame_t::ROLE_LIVE;
-         f.image = jpeg;
+         uvd::frame_t f = live_jpeg_frame("bad", i);
          f.image.data.resize(f.image.data.size() / 3);
          f.image.size = static_cast<int>(f.image.data.size());
          client.send_frame(f);
@@ -334,17 +339,9 @@ TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
       // used to pass the garbage on as a frame.
       {"decode_failed", "bad5", "jpeg: corrupt (",
        [&](int i) {
-         uvd::frame_t f{};
-         f.stream = "bad5";
-         f.episode = "b";
-         f.frame_index = i;
-         f.role = uvd::frame_t::ROLE_LIVE;
-         f.image = jpeg;
+         uvd::frame_t f = live_jpeg_frame("bad5", i);
          std::vector<std::uint8_t>& d = f.image.data;
-         std::size_t scan = 2;
-         while (scan + 3 < d.size() && !(d[scan] == 0xFF && d[scan + 1] == 0xDA)) ++scan;
-         scan += 2 + (d[scan + 2] << 8 | d[scan + 3]);
-         for (std::size_t k = scan; k + 2 < d.size(); ++k)
+         for (std::size_t k = encode::testing::jpeg_scan_start(d); k + 2 < d.size(); ++k)
            d[k] = static_cast<std::uint8_t>((k * 37 + i) % 255);
          client.send_frame(f);
        }},

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <stdexcept>
 
 namespace uvd::encode::testing {
 namespace {
@@ -153,6 +154,13 @@ std::vector<std::string> write_parity_images(const std::string& dir) {
     ++seed;
   }
   return paths;
+}
+
+std::size_t jpeg_scan_start(const std::vector<std::uint8_t>& jpeg) {
+  for (std::size_t i = 2; i + 3 < jpeg.size(); ++i) {
+    if (jpeg[i] == 0xFF && jpeg[i + 1] == 0xDA) return i + 2 + (jpeg[i + 2] << 8 | jpeg[i + 3]);
+  }
+  throw std::invalid_argument("jpeg_scan_start: no start of scan");
 }
 
 }  // namespace uvd::encode::testing

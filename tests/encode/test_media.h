@@ -1,6 +1,8 @@
 #pragma once
 /// @file Test media made with OpenCV: textured photo-like images and a multi-stage scene video.
 
+#include <cstddef>
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -24,5 +26,9 @@ bool write_scene_video(const std::string& path, int frames_per_stage, int width,
 /// Writes the parity image set into `dir`: PNG and JPEG files of several sizes and aspect
 /// ratios (landscape, portrait, smaller than the crop). Returns the paths.
 std::vector<std::string> write_parity_images(const std::string& dir);
+
+/// Where the entropy-coded data of a JPEG starts (just after its start-of-scan segment), for
+/// tests that damage the scan. Throws std::invalid_argument if there is no start of scan.
+std::size_t jpeg_scan_start(const std::vector<std::uint8_t>& jpeg);
 
 }  // namespace uvd::encode::testing

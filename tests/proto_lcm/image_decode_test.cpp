@@ -66,15 +66,6 @@ TEST(Decode, JpegPixelsAreThoseOfImdecode) {
   EXPECT_EQ(cv::norm(out, rgb, cv::NORM_INF), 0.0);
 }
 
-// Where the entropy-coded data of a baseline JPEG starts (after the start-of-scan segment).
-std::size_t scan_start(const std::vector<std::uint8_t>& jpeg) {
-  for (std::size_t i = 2; i + 3 < jpeg.size(); ++i) {
-    if (jpeg[i] == 0xFF && jpeg[i + 1] == 0xDA) return i + 2 + (jpeg[i + 2] << 8 | jpeg[i + 3]);
-  }
-  ADD_FAILURE() << "no start of scan";
-  return jpeg.size();
-}
-
 bool imdecode_accepts(const std::vector<std::uint8_t>& bytes) {
   return !cv::imdecode(bytes, cv::IMREAD_COLOR).empty();
 }
@@ -83,7 +74,7 @@ bool imdecode_accepts(const std::vector<std::uint8_t>& bytes) {
 // rows, which imdecode passes as a picture; here each is a DecodeError naming the reason.
 TEST(Decode, JpegWithCorruptOrMissingScanDataIsAnError) {
   const auto good = encode_file(encode::testing::textured_image(96, 64, 5), ".jpg");
-  const std::size_t body = scan_start(good);
+  const std::size_t body = encode::testing::jpeg_scan_start(good);
   std::mt19937 rng(11);
   int imdecode_accepted = 0;
   for (int trial = 0; trial < 20; ++trial) {
