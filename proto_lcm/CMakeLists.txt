@@ -60,16 +60,17 @@ else()
 endif()
 
 # uvd_proto: the rest of the wire contract in C++: channel names, the default LCM URL, the
-# error codes and the goal/reward mode names. Needs only the generated types.
-add_library(uvd_proto channels.h lcm_url.cpp error_code.cpp modes.cpp)
+# error codes, the goal/reward mode names and the checks of input bytes before decoding. Needs
+# only the generated types.
+find_package(fmt REQUIRED)
+add_library(uvd_proto channels.h lcm_url.cpp error_code.cpp modes.cpp wire_check.cpp)
 target_include_directories(uvd_proto PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(uvd_proto PUBLIC uvd_lcm_types)
+target_link_libraries(uvd_proto PUBLIC uvd_lcm_types PRIVATE fmt::fmt)
 
 # uvd_image_codec: the wire-image codec, uvd.image_data_t / bot_core.image_t <-> OpenCV RGB
 # images (JPEG, PNG, raw with row stride), caps checked before any pixel is decoded. Needs only
 # the generated types and OpenCV core/imgproc/imgcodecs, so the client library stays light.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(fmt REQUIRED)
 # libjpeg directly for JPEG, so that its corrupt-data warnings can be errors (imdecode hides them).
 find_package(JPEG REQUIRED)
 add_library(uvd_image_codec image_decode.cpp image_codec.cpp jpeg_strict.cpp)

@@ -1,0 +1,122 @@
+/// @file The wire checks: a reader over LCM's big-endian encoding that only looks.
+
+#include "proto_lcm/wire_check.h"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+#include <string_view>
+
+namespace uvd::proto {
+namespace {
+
+// LCM puts an 8-byte type fingerprint before a top-level message.
+constexpr std::size_t kFingerprintBytes = 8;
+// The smallest encodings of the repeated structs: image_data_t is encoding, width, height,
+// row_stride and size; image_metadata_t a string (length and its NUL) and n.
+constexpr std::size_t kMinImageData = 1 + 4 * 4;
+constexpr std::size_t kMinImageMetadata = 4 + 1 + 4;
+
+struct Malformed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class WireReader {
+ public:
+  WireReader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+
+  void skip(std::size_t bytes, std::string_view field) {
+    if (bytes > left())
+      throw Malformed(fmt::format("{}: the message ends {} byte(s) early", field, bytes - left()));
+    pos_ += bytes;
+  }
+  std::int32_t int32(std::string_view field) {
+    skip(4, field);
+    const std::uint8_t* p = data_ + pos_ - 4;
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(p[0]) << 24 |
+                                     static_cast<std::uint32_t>(p[1]) << 16 |
+                                     static_cast<std::uint32_t>(p[2]) << 8 | p[3]);
+  }
+  void string(std::string_view field) {
+    const std::int32_t length = int32(field);  // including the terminating NUL
+    if (length < 1) throw Malformed(fmt::format("{}: string length {} is not >= 1", field, length));
+    skip(static_cast<std::size_t>(length), field);
+  }
+  // A declared element count, checked against what is left at `min_bytes` per element.
+  std::int32_t count(std::string_view field, std::size_t min_bytes) {
+    const std::int32_t n = int32(field);
+    if (n < 0) throw Malformed(fmt::format("{}: {} is negative", field, n));
+    if (static_cast<std::uint64_t>(n) * min_bytes > left())
+      throw Malformed(
+          fmt::format("{}: declares {} element(s) of at least {} byte(s), but only {} "
+                      "byte(s) follow",
+                      field, n, min_bytes, left()));
+    return n;
+  }
+  // A byte array: its count, then the bytes.
+  void bytes(std::string_view field) { skip(static_cast<std::size_t>(count(field, 1)), field); }
+
+ private:
+  std::size_t left() const { return size_ - pos_; }
+
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t pos_ = 0;
+};
+
+void image_data(WireReader& r, const std::string& prefix) {
+  r.skip(1 + 3 * 4, prefix + "encoding/width/height/row_stride");
+  r.bytes(prefix + "size");
+}
+
+template <typename Walk>
+WireProblem check(const std::uint8_t* data, std::size_t size, Walk walk) {
+  try {
+    WireReader reader(data, size);
+    reader.skip(kFingerprintBytes, "fingerprint");
+    walk(reader);
+  } catch (const Malformed& e) {
+    return std::string(e.what());
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+WireProblem frame_wire_problem(const std::uint8_t* data, std::size_t size) {
+  return check(data, size, [](WireReader& r) {
+    r.skip(8, "utime");
+    r.string("stream");
+    r.string("episode");
+    r.skip(4 + 1, "frame_index/role");
+    image_data(r, "image.");
+  });
+}
+
+WireProblem control_wire_problem(const std::uint8_t* data, std::size_t size) {
+  return check(data, size, [](WireReader& r) {
+    r.skip(8, "utime");
+    r.string("stream");
+    r.skip(1, "command");
+    r.string("episode");
+    r.skip(4, "num_frames");
+    r.string("task_id");
+    r.skip(1 + 1, "goal_mode/reward_mode");
+    const std::int32_t images = r.count("num_subgoal_images", kMinImageData);
+    for (std::int32_t k = 0; k < images; ++k) image_data(r, fmt::format("subgoal_images[{}].", k));
+  });
+}
+
+WireProblem bot_core_image_wire_problem(const std::uint8_t* data, std::size_t size) {
+  return check(data, size, [](WireReader& r) {
+    r.skip(8 + 4 * 4, "utime/width/height/row_stride/pixelformat");
+    r.bytes("size");
+    const std::int32_t entries = r.count("nmetadata", kMinImageMetadata);
+    for (std::int32_t k = 0; k < entries; ++k) {
+      r.string(fmt::format("metadata[{}].key", k));
+      r.bytes(fmt::format("metadata[{}].n", k));
+    }
+  });
+}
+
+}  // namespace uvd::proto
