@@ -25,6 +25,8 @@ const std::vector<Entry>& table() {
       {ErrorCode::kDemoOutOfOrder, "demo_out_of_order"},
       {ErrorCode::kDemoOverflow, "demo_overflow"},
       {ErrorCode::kDemoIncomplete, "demo_incomplete"},
+      {ErrorCode::kDemoTooLong, "demo_too_long"},
+      {ErrorCode::kDemoTimeout, "demo_timeout"},
       {ErrorCode::kEmptyDemo, "empty_demo"},
       {ErrorCode::kBadEmbedding, "bad_embedding"},
       {ErrorCode::kTaskExists, "task_exists"},

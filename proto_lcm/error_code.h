@@ -24,7 +24,9 @@ enum class ErrorCode {
   kDemoGap,           ///< demo frames never arrived
   kDemoOutOfOrder,    ///< a demo frame arrived after a later one
   kDemoOverflow,      ///< the demo queue was full; the frame is recorded missing
-  kDemoIncomplete,    ///< the finished demo misses frames
+  kDemoIncomplete,    ///< the finished demo misses frames (refused above max-missing-fraction)
+  kDemoTooLong,       ///< a demo frame beyond max-demo-frames
+  kDemoTimeout,       ///< an open demo got no input for demo-idle-timeout: closed without END_DEMO
   kEmptyDemo,         ///< the demo has no frames to decompose
   kBadEmbedding,      ///< NaN or Inf in an embedding
   kTaskExists,        ///< the task id is taken; tasks are never overwritten

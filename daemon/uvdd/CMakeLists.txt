@@ -3,6 +3,8 @@ add_library(uvdd_lib
   config.cpp
   daemon.cpp
   demo_recorder.cpp
+  error_limiter.cpp
+  index_ranges.cpp
   ids.cpp
   latency_stats.cpp
   live_follower.cpp

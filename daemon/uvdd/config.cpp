@@ -46,7 +46,23 @@ options::OptionTable<Config> build_table() {
                  "live frames waiting per stream; beyond it the oldest is dropped and counted"),
           number("demo-queue", &C::demo_queue, 4096, 1, 1000000,
                  "demo frames waiting per stream; beyond it frames are dropped and reported"),
-          number("max-streams", &C::max_streams, 256, 1, 100000, "streams tracked at once"),
+          number("max-streams", &C::max_streams, 256, 1, 100000,
+                 "active streams tracked at once (idle ones are evicted, see "
+                 "stream-idle-timeout)"),
+          number("stream-idle-timeout", &C::stream_idle_timeout, 600.0, 1.0, 1e7,
+                 "seconds without input after which a stream is forgotten (its task too)"),
+          number("max-demo-frames", &C::max_demo_frames, 18000, 1, 10'000'000,
+                 "longest demo recorded, frames (18000 = 10 min at 30 Hz); later frames are "
+                 "refused"),
+          number("max-missing-fraction", &C::max_missing_fraction, 0.25, 0.0, 1.0,
+                 "a finished demo missing a larger share of its frames is not stored"),
+          number("demo-idle-timeout", &C::demo_idle_timeout, 30.0, 0.1, 1e7,
+                 "seconds without input after which an open demo is closed as if END_DEMO came"),
+          number("error-burst", &C::error_burst, 5, 1, 1'000'000,
+                 "errors of one code on one stream published back to back before rate limiting"),
+          number("error-rate", &C::error_rate, 1.0, 0.0, 1e6,
+                 "errors per second of one code on one stream beyond the burst (the rest are "
+                 "counted as suppressed)"),
           number("max-pixels", &C::max_pixels, 40'000'000, 1, 1'000'000'000,
                  "largest accepted image, width * height"),
           number("provisional-interval", &C::provisional_interval, 1.0, 0.0, 3600.0,
@@ -107,6 +123,10 @@ void validate(const Config& config) {
   if (config.lcm_url.empty()) throw std::invalid_argument("lcm-url: is empty");
   if (config.data_dir.empty()) throw std::invalid_argument("data-dir: is empty");
   if (config.encoder.empty()) throw std::invalid_argument("encoder: is empty");
+  if (config.stream_idle_timeout <= config.demo_idle_timeout)
+    throw std::invalid_argument(
+        "stream-idle-timeout: must be longer than demo-idle-timeout (an idle demo is closed "
+        "before its stream is forgotten)");
   for (const char c : config.prefix) {
     if (c <= ' ' || c > '~')
       throw std::invalid_argument("prefix: only printable ASCII without spaces is allowed");

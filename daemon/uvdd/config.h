@@ -27,7 +27,13 @@ struct Config {
   int workers = 0;                    ///< Decode+encode worker threads.
   int live_queue = 0;                 ///< Live frames waiting per stream (newest wins beyond).
   int demo_queue = 0;                 ///< Demo frames waiting per stream (overflow is reported).
-  int max_streams = 0;                ///< Streams tracked at once.
+  int max_streams = 0;                ///< Active streams tracked at once.
+  double stream_idle_timeout = 0;     ///< Seconds without input after which a stream is evicted.
+  int max_demo_frames = 0;            ///< Longest demo recorded, frames (indices 0 .. n - 1).
+  double max_missing_fraction = 0;    ///< Above it a finished demo is refused.
+  double demo_idle_timeout = 0;       ///< Seconds without input after which a demo is closed.
+  int error_burst = 0;                ///< Errors per stream and code published back to back.
+  double error_rate = 0;              ///< Errors per second per stream and code beyond the burst.
   std::int64_t max_pixels = 0;        ///< Largest accepted image, width * height.
   double provisional_interval = 0;    ///< Seconds between provisional subgoal lists (0 = off).
   int thumbnail_size = 0;             ///< Longer side of subgoal thumbnails, pixels.

@@ -9,6 +9,7 @@
 #include "daemon/uvdd/subgoal_list.h"
 #include "proto_lcm/image_codec.h"
 #include "proto_lcm/modes.h"
+#include "proto_lcm/wire_check.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -43,7 +44,16 @@ Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tas
                   proto::goal_mode_from_name(c.goal_mode),
                   proto::reward_mode_from_name(c.reward_mode),
                   c.provisional_interval,
-                  c.thumbnail_size};
+                  c.thumbnail_size,
+                  c.max_demo_frames,
+                  c.max_missing_fraction,
+                  c.demo_idle_timeout};
+}
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 }  // namespace
@@ -53,15 +63,18 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
       bus_(bus),
       encoder_(encoder),
       tasks_(tasks),
-      outputs_(bus, proto::Channels(config.prefix)),
+      outputs_(bus, proto::Channels(config.prefix),
+               ErrorRateLimit{config.error_burst, config.error_rate}),
       services_(make_services(config_, encoder, tasks, outputs_, demos_)),
       queue_(config.live_queue, config.demo_queue),
       started_(std::chrono::steady_clock::now()),
       last_status_(started_) {
   const proto::Channels& ch = outputs_.channels();
-  subscriptions_.push_back(bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue));
-  subscriptions_.push_back(
-      bus_.subscribe(ch.control, &Daemon::on_control, this, kControlChannelQueue));
+  // Input bytes are checked before decoding: decode() allocates what length fields declare.
+  subscriptions_.push_back(bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue,
+                                          proto::frame_wire_problem));
+  subscriptions_.push_back(bus_.subscribe(ch.control, &Daemon::on_control, this,
+                                          kControlChannelQueue, proto::control_wire_problem));
   for (const auto& entry : config_.bot_core) {
     const BotCoreMapping mapping = parse_bot_core_mapping(entry);
     subscriptions_.push_back(bus_.subscribe<bot_core::image_t>(
@@ -69,7 +82,7 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
         [this, stream = mapping.stream](const bot_core::image_t& image, const bus::Received& w) {
           on_bot_core(stream, image, w);
         },
-        kBotCoreChannelQueue));
+        kBotCoreChannelQueue, proto::bot_core_image_wire_problem));
     spdlog::info("serving bot_core.image_t on {} as stream '{}'", mapping.channel, mapping.stream);
   }
   // After the last check of the config, so that a refused config leaves no handler behind.
@@ -106,11 +119,15 @@ StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorCon
     return nullptr;
   }
   auto it = streams_.find(stream);
-  if (it != streams_.end()) return it->second.get();
+  if (it != streams_.end()) {
+    it->second->touch(steady_ns());
+    return it->second.get();
+  }
   if (static_cast<int>(streams_.size()) >= config_.max_streams) {
-    outputs_.error(
-        where, ErrorCode::kTooManyStreams,
-        fmt::format("stream: '{}' would exceed max-streams = {}", stream, config_.max_streams));
+    outputs_.error(where, ErrorCode::kTooManyStreams,
+                   fmt::format("stream: '{}' would exceed max-streams = {} active streams (a "
+                               "stream is forgotten after {} s without input)",
+                               stream, config_.max_streams, config_.stream_idle_timeout));
     return nullptr;
   }
   auto processor = std::make_unique<StreamProcessor>(stream, services_);
@@ -266,6 +283,40 @@ void Daemon::publish_tasks() {
   outputs_.tasks(list);
 }
 
+void Daemon::close_idle_demos() {
+  const std::int64_t now = steady_ns();
+  for (auto& [id, processor] : streams_) {
+    const std::optional<std::string> episode = processor->demo_to_close(now);
+    if (!episode) continue;
+    uvd::control_t end{};
+    end.utime = bus::now_utime();
+    end.stream = id;
+    end.command = uvd::control_t::COMMAND_END_DEMO;
+    end.episode = *episode;
+    end.num_frames = -1;
+    spdlog::warn("stream {}: demo '{}' idle for {} s, closing it", id, *episode,
+                 config_.demo_idle_timeout);
+    queue_.push(processor->lane(), ControlJob{end, outputs_.channels().control, true});
+  }
+}
+
+void Daemon::evict_idle_streams() {
+  const std::int64_t now = steady_ns();
+  const auto timeout_ns = static_cast<std::int64_t>(config_.stream_idle_timeout * 1e9);
+  for (auto it = streams_.begin(); it != streams_.end();) {
+    StreamProcessor& processor = *it->second;
+    // An idle lane has no job waiting or running, and only this thread queues jobs.
+    if (processor.idle_ns(now) < timeout_ns || !queue_.idle(processor.lane())) {
+      ++it;
+      continue;
+    }
+    processor.abandon_demo("stream evicted after stream-idle-timeout");
+    spdlog::info("stream '{}' evicted: no input for {} s", it->first, config_.stream_idle_timeout);
+    it = streams_.erase(it);
+    ++streams_evicted_;
+  }
+}
+
 void Daemon::publish_status() {
   const auto now = std::chrono::steady_clock::now();
   const double period = std::chrono::duration<double>(now - last_status_).count();
@@ -281,12 +332,18 @@ void Daemon::publish_status() {
   for (auto& [id, processor] : streams_)
     status.streams.push_back(processor->status(queue_.depth(processor->lane()), period));
   status.num_streams = static_cast<int>(status.streams.size());
+  status.streams_evicted = streams_evicted_;
+  status.errors_suppressed = outputs_.errors_suppressed();
   outputs_.status(status);
 }
 
 void Daemon::poll(int timeout_ms) {
   bus_.handle(timeout_ms);
-  if (std::chrono::steady_clock::now() - last_status_ >= std::chrono::seconds(1)) publish_status();
+  if (std::chrono::steady_clock::now() - last_status_ >= std::chrono::seconds(1)) {
+    close_idle_demos();
+    evict_idle_streams();
+    publish_status();
+  }
 }
 
 void Daemon::run(const std::function<bool()>& stop) {

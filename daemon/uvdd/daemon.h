@@ -53,6 +53,10 @@ class Daemon {
   void enqueue_frame(StreamProcessor& processor, uvd::frame_t frame, const bus::Received& where);
   StreamProcessor* processor_for(const std::string& stream, const ErrorContext& where);
   void publish_tasks();
+  // Queues an END_DEMO for every demo idle for demo-idle-timeout.
+  void close_idle_demos();
+  // Forgets streams without input for stream-idle-timeout and no job queued or running.
+  void evict_idle_streams();
   // GET_TASK: the stored task's final subgoal list, or an error naming task_id.
   void publish_task_subgoals(const uvd::control_t& control, const bus::Received& where);
   void worker_loop();
@@ -69,6 +73,7 @@ class Daemon {
   std::vector<std::thread> workers_;
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_status_;
+  std::int64_t streams_evicted_ = 0;
   bool shut_down_ = false;
   std::vector<bus::Subscription> subscriptions_;  // last: dropped before what handlers use
 };

@@ -14,27 +14,37 @@
 namespace uvd::uvdd {
 
 DemoRecorder::DemoRecorder(std::string episode, std::string encoder, int dim,
-                           DecomposeParams params)
-    : episode_(std::move(episode)), encoder_(std::move(encoder)), dim_(dim), params_(params) {
+                           DecomposeParams params, int max_frames)
+    : episode_(std::move(episode)),
+      encoder_(std::move(encoder)),
+      dim_(dim),
+      params_(params),
+      max_frames_(max_frames) {
   validate(params_);
 }
 
 std::optional<FrameGap> DemoRecorder::add(int frame_index, const float* embedding,
                                           uvd::image_data_t thumbnail) {
+  if (frame_index >= max_frames_)
+    throw proto::ProtocolError(
+        proto::ErrorCode::kDemoTooLong,
+        fmt::format("frame_index: {} is beyond the longest demo uvdd records (max-demo-frames = "
+                    "{}); the frame is refused",
+                    frame_index, max_frames_));
   if (!frame_indices_.empty() && frame_index <= frame_indices_.back())
     throw proto::ProtocolError(
         proto::ErrorCode::kDemoOutOfOrder,
         fmt::format("frame_index: {} is not after the previous frame {} of the demo", frame_index,
                     frame_indices_.back()));
-  if (missing_.count(frame_index) != 0)
+  if (missing_.contains(frame_index))
     throw proto::ProtocolError(
         proto::ErrorCode::kDemoOutOfOrder,
         fmt::format("frame_index: {} was already reported missing", frame_index));
   std::optional<FrameGap> gap;
-  for (int i = next_index_; i < frame_index; ++i) {
-    if (!missing_.insert(i).second) continue;  // already known (dropped or rejected)
-    if (!gap) gap = FrameGap{i, i};
-    gap->last = i;
+  if (next_index_ < frame_index) {
+    // Indices already known missing (dropped or rejected) are not news.
+    if (auto added = missing_.add(next_index_, frame_index - 1))
+      gap = FrameGap{added->first, added->last};
   }
   next_index_ = frame_index + 1;
   embeddings_.insert(embeddings_.end(), embedding, embedding + dim_);
@@ -44,20 +54,22 @@ std::optional<FrameGap> DemoRecorder::add(int frame_index, const float* embeddin
 }
 
 void DemoRecorder::mark_missing(int frame_index, bool dropped) {
-  if (frame_index < 0) return;
-  if (missing_.insert(frame_index).second && dropped) ++dropped_;
+  if (frame_index < 0 || frame_index >= max_frames_) return;
+  if (missing_.add(frame_index) && dropped) ++dropped_;
 }
 
 std::optional<FrameGap> DemoRecorder::close(int num_frames) {
   int last_known = next_index_ - 1;
-  if (!missing_.empty()) last_known = std::max(last_known, *missing_.rbegin());
-  std::optional<FrameGap> gap;
-  for (int i = last_known + 1; i < num_frames; ++i) {
-    missing_.insert(i);
-    if (!gap) gap = FrameGap{i, i};
-    gap->last = i;
-  }
-  return gap;
+  if (!missing_.empty()) last_known = std::max(last_known, missing_.max());
+  const int end = std::min(num_frames, max_frames_);
+  if (last_known + 1 >= end) return std::nullopt;
+  missing_.add(last_known + 1, end - 1);
+  return FrameGap{last_known + 1, end - 1};
+}
+
+double DemoRecorder::missing_fraction() const {
+  const double expected = static_cast<double>(missing_.count()) + num_frames();
+  return expected > 0 ? static_cast<double>(missing_.count()) / expected : 0.0;
 }
 
 uvd::subgoals_t DemoRecorder::subgoals(bool final) const {
@@ -111,7 +123,7 @@ uvd::task_t DemoRecorder::record(const std::vector<int>& rows, std::int64_t crea
   t.subgoals = rows;
   t.budgets = budgets(rows);
   for (const int row : rows) t.thumbnails.push_back(thumbnails_[row]);
-  t.missing_frames.assign(missing_.begin(), missing_.end());
+  t.missing_frames = missing_.indices();
   t.num_missing = static_cast<int>(t.missing_frames.size());
   return t;
 }

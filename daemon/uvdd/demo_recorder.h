@@ -4,11 +4,11 @@
 
 #include <cstdint>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
 #include "daemon/core/decompose.h"
+#include "daemon/uvdd/index_ranges.h"
 #include "uvd/image_data_t.hpp"
 #include "uvd/subgoals_t.hpp"
 #include "uvd/task_t.hpp"
@@ -24,19 +24,25 @@ struct FrameGap {
 /// Accumulates one demo episode of one stream. Not thread-safe (one worker at a time).
 class DemoRecorder {
  public:
-  /// Records `episode` with the encoder of fingerprint `encoder` and dimension `dim`. Throws
-  /// std::invalid_argument naming the field if `params` is out of bounds.
-  DemoRecorder(std::string episode, std::string encoder, int dim, DecomposeParams params);
+  /// Records `episode` with the encoder of fingerprint `encoder` and dimension `dim`; frame
+  /// indices run from 0 to `max_frames` - 1. Throws std::invalid_argument naming the field if
+  /// `params` is out of bounds.
+  DemoRecorder(std::string episode, std::string encoder, int dim, DecomposeParams params,
+               int max_frames);
 
   /// Adds the embedding of frame `frame_index` with its thumbnail. Returns the frames skipped
   /// since the previous one that were not already known missing (a gap). Throws
-  /// proto::ProtocolError (kDemoOutOfOrder) if `frame_index` is not after the previous frame
-  /// or was reported missing.
+  /// proto::ProtocolError: kDemoTooLong if `frame_index` is not below max_frames,
+  /// kDemoOutOfOrder if it is not after the previous frame or was reported missing.
   std::optional<FrameGap> add(int frame_index, const float* embedding, uvd::image_data_t thumbnail);
-  /// Marks a frame that will never be added: dropped on a full queue or rejected.
+  /// Marks a frame that will never be added: dropped on a full queue or rejected (indices
+  /// outside [0, max_frames) are ignored: they were refused, not lost).
   void mark_missing(int frame_index, bool dropped);
-  /// Frames expected up to `num_frames` (the sender's count) that never arrived at the end.
+  /// Frames expected up to `num_frames` (the sender's count, capped at max_frames) that never
+  /// arrived at the end.
   std::optional<FrameGap> close(int num_frames);
+  /// Share of the expected frames (recorded + missing) that are missing, 0 if none expected.
+  double missing_fraction() const;
 
   /// Decomposes what was recorded; `final` marks the list of a finished demo.
   /// Throws proto::ProtocolError: kEmptyDemo if there are no frames, kBadEmbedding if the
@@ -58,10 +64,11 @@ class DemoRecorder {
   std::string encoder_;
   int dim_;
   DecomposeParams params_;
+  int max_frames_;
   std::vector<float> embeddings_;  // row-major, num_frames x dim
   std::vector<int> frame_indices_;
   std::vector<uvd::image_data_t> thumbnails_;
-  std::set<int> missing_;
+  IndexRanges missing_;
   int dropped_ = 0;
   int next_index_ = 0;  // every index below is recorded or missing
 };

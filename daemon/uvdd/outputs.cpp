@@ -2,14 +2,17 @@
 
 #include "daemon/uvdd/outputs.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
+#include <chrono>
 
 #include "uvd/error_t.hpp"
 
 namespace uvd::uvdd {
 
-Outputs::Outputs(bus::Bus& bus, proto::Channels channels)
-    : bus_(bus), channels_(std::move(channels)) {}
+Outputs::Outputs(bus::Bus& bus, proto::Channels channels, ErrorRateLimit error_limit)
+    : bus_(bus), channels_(std::move(channels)), limiter_(error_limit) {}
 
 template <typename Message>
 void Outputs::send(const std::string& channel, const Message& message) {
@@ -21,6 +24,11 @@ void Outputs::send(const std::string& channel, const Message& message) {
 }
 
 void Outputs::error(const ErrorContext& where, ErrorCode code, const std::string& text) {
+  const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::steady_clock::now().time_since_epoch())
+                          .count();
+  const std::optional<std::int64_t> suppressed = limiter_.admit(where.stream, code, now_ns);
+  if (!suppressed) return;
   uvd::error_t message{};
   message.utime = bus::now_utime();
   message.stream = where.stream;
@@ -28,10 +36,15 @@ void Outputs::error(const ErrorContext& where, ErrorCode code, const std::string
   message.frame_index = where.frame_index;
   message.channel = where.channel;
   message.code = std::string(proto::wire_name(code));
-  message.text = text;
+  message.text = *suppressed == 0
+                     ? text
+                     : fmt::format(
+                           "{} ({} more {} error(s) of this stream suppressed since the "
+                           "previous one)",
+                           text, *suppressed, message.code);
   ++errors_;
   spdlog::warn("rejected: stream '{}' episode '{}' frame {}: {}: {}", where.stream, where.episode,
-               where.frame_index, message.code, text);
+               where.frame_index, message.code, message.text);
   send(channels_.error, message);
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "daemon/bus/bus.h"
+#include "daemon/uvdd/error_limiter.h"
 #include "proto_lcm/channels.h"
 #include "proto_lcm/error_code.h"
 #include "uvd/embedding_t.hpp"
@@ -31,10 +32,13 @@ struct ErrorContext {
 /// Thread-safe.
 class Outputs {
  public:
-  /// Publishes on `bus` with the channel names of `channels`.
-  Outputs(bus::Bus& bus, proto::Channels channels);
+  /// Publishes on `bus` with the channel names of `channels`; errors are limited to
+  /// `error_limit` per stream and code.
+  Outputs(bus::Bus& bus, proto::Channels channels, ErrorRateLimit error_limit = {});
 
-  /// One rejected input: logs it and publishes an error_t whose code is wire_name(code).
+  /// One rejected input: logs it and publishes an error_t whose code is wire_name(code), unless
+  /// the stream had too many errors of that code lately (then it is only counted; the next one
+  /// published says how many were suppressed).
   void error(const ErrorContext& where, ErrorCode code, const std::string& text);
   /// An embedding.
   void embedding(const uvd::embedding_t& message);
@@ -49,6 +53,8 @@ class Outputs {
 
   /// Error messages published so far.
   std::int64_t errors() const { return errors_.load(); }
+  /// Errors suppressed by the rate limit so far.
+  std::int64_t errors_suppressed() const { return limiter_.suppressed(); }
   /// The channel names.
   const proto::Channels& channels() const { return channels_; }
 
@@ -59,6 +65,7 @@ class Outputs {
   bus::Bus& bus_;
   proto::Channels channels_;
   std::atomic<std::int64_t> errors_{0};
+  ErrorLimiter limiter_;
 };
 
 }  // namespace uvd::uvdd

@@ -9,6 +9,7 @@
 #include <exception>
 
 #include "daemon/uvdd/ids.h"
+#include "daemon/uvdd/subgoal_list.h"
 #include "proto_lcm/error_code.h"
 #include "proto_lcm/image_codec.h"
 #include "uvd/control_t.hpp"
@@ -40,8 +41,23 @@ void ActiveDemos::release(const std::string& episode) {
 }
 
 StreamProcessor::StreamProcessor(std::string stream, Services& services)
-    : stream_(std::move(stream)), services_(services) {
+    : stream_(std::move(stream)), services_(services), last_input_ns_(steady_ns()) {
   lane_.processor = this;
+}
+
+void StreamProcessor::set_open_demo(std::optional<std::string> episode) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  open_demo_ = std::move(episode);
+  idle_close_queued_ = false;
+}
+
+std::optional<std::string> StreamProcessor::demo_to_close(std::int64_t now_ns) {
+  if (static_cast<double>(idle_ns(now_ns)) < services_.demo_idle_timeout_s * 1e9)
+    return std::nullopt;
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!open_demo_ || idle_close_queued_) return std::nullopt;
+  idle_close_queued_ = true;
+  return open_demo_;
 }
 
 void StreamProcessor::error(const ErrorContext& where, ErrorCode code, const std::string& text) {
@@ -212,6 +228,7 @@ void StreamProcessor::run_control(const ControlJob& job) {
               "RESET: the demo being recorded was discarded, not stored");
         services_.demos.release(demo_->episode());
         demo_.reset();
+        set_open_demo(std::nullopt);
       }
       spdlog::info("stream {}: reset", stream_);
       break;
@@ -251,16 +268,30 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
     services_.demos.release(demo_->episode());
   }
   demo_.emplace(episode, services_.encoder.fingerprint(), services_.encoder.dim(),
-                services_.decompose);
+                services_.decompose, services_.max_demo_frames);
+  set_open_demo(episode);
   take_dropped_demo_frames();
   last_provisional_ns_ = steady_ns();
   spdlog::info("stream {}: recording demo '{}'", stream_, episode);
+}
+
+bool StreamProcessor::repeat_stored_demo(const ControlJob& job) {
+  if (demo_) return false;
+  const std::shared_ptr<const StoredTask> task = services_.tasks.get(job.control.episode);
+  if (!task) return false;
+  services_.outputs.subgoals(stored_task_subgoals(task->record, stream_));
+  spdlog::info("stream {}: END_DEMO '{}' repeated: the stored task's subgoals sent again", stream_,
+               job.control.episode);
+  return true;
 }
 
 void StreamProcessor::end_demo(const ControlJob& job) {
   const std::string& episode = job.control.episode;
   const ErrorContext where{stream_, episode, -1, job.channel};
   if (!demo_ || demo_->episode() != episode) {
+    // An idle close finds the demo gone if END_DEMO or RESET came meanwhile. END_DEMO is
+    // idempotent: a sender that missed the answer may repeat it.
+    if (job.idle_close || repeat_stored_demo(job)) return;
     error(where, ErrorCode::kNoDemo,
           fmt::format("episode: no demo '{}' is being recorded on this stream", episode));
     return;
@@ -268,8 +299,15 @@ void StreamProcessor::end_demo(const ControlJob& job) {
   take_dropped_demo_frames();
   DemoRecorder demo = std::move(*demo_);
   demo_.reset();
+  set_open_demo(std::nullopt);
   services_.demos.release(episode);
-  if (auto gap = demo.close(job.control.num_frames))
+  const int num_frames = job.control.num_frames;
+  if (num_frames > services_.max_demo_frames)
+    error(where, ErrorCode::kDemoTooLong,
+          fmt::format("num_frames: {} is beyond max-demo-frames = {}; frames from {} on were not "
+                      "recorded",
+                      num_frames, services_.max_demo_frames, services_.max_demo_frames));
+  if (auto gap = demo.close(num_frames))
     error(where, ErrorCode::kDemoGap,
           gap_text(*gap) + " at the end of the demo; recorded as missing");
 
@@ -281,18 +319,35 @@ void StreamProcessor::end_demo(const ControlJob& job) {
     return;
   }
   list.stream = stream_;
-  try {
-    services_.tasks.put(demo.task(list, list.utime));
-    list.stored = true;
-  } catch (const std::exception& e) {
-    error(where, ErrorCode::kStorageFailed,
-          fmt::format("task '{}' not stored: {}", episode, e.what()));
+  const double missing = demo.missing_fraction();
+  const bool too_incomplete = missing > services_.max_missing_fraction;
+  if (!too_incomplete) {
+    try {
+      services_.tasks.put(demo.task(list, list.utime));
+      list.stored = true;
+    } catch (const std::exception& e) {
+      error(where, ErrorCode::kStorageFailed,
+            fmt::format("task '{}' not stored: {}", episode, e.what()));
+    }
   }
-  if (list.num_missing > 0)
+  if (job.idle_close)
+    error(where, ErrorCode::kDemoTimeout,
+          fmt::format("END_DEMO never arrived: no input for {} s (demo-idle-timeout), so the demo "
+                      "was closed with the {} frames received{}",
+                      services_.demo_idle_timeout_s, list.num_frames,
+                      list.stored ? " and stored" : "; it was not stored"));
+  if (too_incomplete) {
+    error(where, ErrorCode::kDemoIncomplete,
+          fmt::format("demo refused, not stored: {} of {} frames ({:.1f}%) are missing ({} dropped "
+                      "on a full queue), more than max-missing-fraction = {}",
+                      list.num_missing, list.num_missing + list.num_frames, 100 * missing,
+                      list.num_dropped, services_.max_missing_fraction));
+  } else if (list.num_missing > 0) {
     error(where, ErrorCode::kDemoIncomplete,
           fmt::format("{} frame(s) missing ({} dropped on a full queue); the subgoals use the "
                       "{} frames received",
                       list.num_missing, list.num_dropped, list.num_frames));
+  }
   services_.outputs.subgoals(list);
   if (list.stored) {
     uvd::task_list_t tasks{};
@@ -405,6 +460,7 @@ void StreamProcessor::abandon_demo(const std::string& why) {
                demo_->num_frames(), why);
   services_.demos.release(demo_->episode());
   demo_.reset();
+  set_open_demo(std::nullopt);
 }
 
 uvd::stream_status_t StreamProcessor::status(int queue_depth, double period_s) {

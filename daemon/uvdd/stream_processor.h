@@ -53,6 +53,9 @@ struct Services {
   std::int8_t default_reward_mode;  ///< control_t::REWARD_MODE_* used for REWARD_MODE_DEFAULT.
   double provisional_interval_s;    ///< Seconds between provisional lists (0 = off).
   int thumbnail_size;               ///< Longer side of thumbnails.
+  int max_demo_frames;              ///< Longest demo, frames.
+  double max_missing_fraction;      ///< Above it a finished demo is refused.
+  double demo_idle_timeout_s;       ///< An open demo idle this long is closed.
 };
 
 /// One stream: its queue lane, counters and state. run() is called by one worker at a time;
@@ -66,6 +69,13 @@ class StreamProcessor {
   /// Runs one job (a frame or a control command). Never throws.
   void run(Job& job) noexcept;
 
+  /// Some input for this stream arrived at steady time `now_ns` (it is not idle).
+  void touch(std::int64_t now_ns) { last_input_ns_ = now_ns; }
+  /// Nanoseconds since the last input, at steady time `now_ns`.
+  std::int64_t idle_ns(std::int64_t now_ns) const { return now_ns - last_input_ns_; }
+  /// The episode of the open demo if it has been idle for demo_idle_timeout_s at `now_ns` and
+  /// was not returned before (the caller queues its idle close); else nullopt.
+  std::optional<std::string> demo_to_close(std::int64_t now_ns);
   /// The frame was received (before queueing).
   void count_received() { ++received_; }
   /// A live frame was dropped because a newer one arrived.
@@ -102,6 +112,10 @@ class StreamProcessor {
   // Marks the frames the bus thread refused (count_dropped_demo) missing in the demo being
   // recorded, if they are its frames.
   void take_dropped_demo_frames();
+  // Sets (or clears) the demo the bus thread sees as open.
+  void set_open_demo(std::optional<std::string> episode);
+  // Publishes the stored task's list again for a repeated END_DEMO; false if there is none.
+  bool repeat_stored_demo(const ControlJob& job);
   void error(const ErrorContext& where, ErrorCode code, const std::string& text);
 
   std::string stream_;
@@ -115,6 +129,7 @@ class StreamProcessor {
   std::atomic<std::int64_t> dropped_{0};
   std::int64_t decoded_at_last_status_ = 0;
   int auto_index_ = 0;
+  std::atomic<std::int64_t> last_input_ns_;
 
   // Worker state: used only by run() (one worker at a time per stream) and by abandon_demo()
   // once the workers have stopped, so the slow work on it (decomposing, storing, publishing)
@@ -130,7 +145,9 @@ class StreamProcessor {
   std::int8_t role_ = 0;
   std::string episode_;
   std::string task_id_;
-  int goal_index_ = -1;  // -1 until a task is followed
+  std::optional<std::string> open_demo_;  // the demo being recorded, if any
+  bool idle_close_queued_ = false;        // demo_to_close() returned open_demo_
+  int goal_index_ = -1;                   // -1 until a task is followed
   int num_goals_ = 0;
   double normalized_distance_ = 0;
   double reward_ = 0;

@@ -89,6 +89,11 @@ void WorkQueue::stop() {
   ready_cv_.notify_all();
 }
 
+bool WorkQueue::idle(const Lane& lane) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return !lane.scheduled && lane.jobs.empty();
+}
+
 int WorkQueue::depth(const Lane& lane) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return static_cast<int>(lane.jobs.size());

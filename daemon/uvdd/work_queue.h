@@ -26,8 +26,9 @@ struct FrameJob {
 
 /// A control command, ordered with the stream's frames.
 struct ControlJob {
-  uvd::control_t control;  ///< The command.
-  std::string channel;     ///< Channel it arrived on.
+  uvd::control_t control;   ///< The command.
+  std::string channel;      ///< Channel it arrived on.
+  bool idle_close = false;  ///< An END_DEMO the daemon made because the demo went idle.
 };
 
 /// One unit of work for a stream.
@@ -66,6 +67,8 @@ class WorkQueue {
   void stop();
   /// Jobs waiting in `lane`.
   int depth(const Lane& lane) const;
+  /// True if `lane` has no job waiting or running (only the pushing thread can change that).
+  bool idle(const Lane& lane) const;
 
  private:
   mutable std::mutex mutex_;

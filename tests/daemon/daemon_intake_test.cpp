@@ -45,6 +45,7 @@ TEST(DaemonIntake, LiveStreamIsServedWhileALongDemoIsFinalised) {
     c.workers = 2;               // one for the long demo, one for the live stream
     c.demo_queue = 2 * kBatch;   // no demo frame is ever dropped
     c.provisional_interval = 0;  // only the finalisation is measured
+    c.max_demo_frames = kLongDemoFrames;
   });
 
   // A short task for the live stream to follow.

@@ -235,9 +235,13 @@ TEST(Daemon, TaskOfAnotherEncoderIsRefused) {
 
 TEST(Daemon, DemoQueueOverflowIsReportedNeverSilent) {
   // One worker and room for one waiting demo frame; memq hands the daemon all frames at once.
+  // Every error is published and the demo is stored however much of it is lost, so that each
+  // drop can be matched with its error.
   Harness h("overflow", [](Config& c) {
     c.demo_queue = 1;
     c.workers = 1;
+    c.error_burst = 1'000'000;
+    c.max_missing_fraction = 1.0;
   });
   const int frames = 3 * kStage;
   h.client->begin_demo("cam0", "flood");

@@ -16,6 +16,8 @@ namespace {
 
 using proto::ErrorCode;
 
+constexpr int kMaxFrames = 1000;
+
 // The code of the ProtocolError `f` throws (fails the test if it throws none).
 template <typename F>
 std::optional<ErrorCode> code_thrown(F f) {
@@ -33,7 +35,7 @@ TEST(DemoRecorder, SubgoalsAreTheCoreDecompositionOfTheRecordedRows) {
   params.num_subtasks = 4;
   params.dim = 16;
   const SyntheticDemo demo = synthetic_demo(params);
-  DemoRecorder recorder("d", "fp", 16, DecomposeParams{});
+  DemoRecorder recorder("d", "fp", 16, DecomposeParams{}, kMaxFrames);
   for (int t = 0; t < demo.embeddings.rows(); ++t)
     EXPECT_FALSE(recorder.add(t, demo.embeddings.row(t).data(), {}));
   const uvd::subgoals_t s = recorder.subgoals(true);
@@ -51,7 +53,7 @@ TEST(DemoRecorder, SubgoalsAreTheCoreDecompositionOfTheRecordedRows) {
 
 TEST(DemoRecorder, GapsDropsAndTailAreReportedOnce) {
   const float e[2] = {1, 2};
-  DemoRecorder recorder("d", "fp", 2, DecomposeParams{});
+  DemoRecorder recorder("d", "fp", 2, DecomposeParams{}, kMaxFrames);
   EXPECT_FALSE(recorder.add(0, e, {}));
   recorder.mark_missing(2, true);  // dropped on a full queue
   const auto gap = recorder.add(4, e, {});
@@ -71,15 +73,49 @@ TEST(DemoRecorder, GapsDropsAndTailAreReportedOnce) {
   EXPECT_EQ(s.subgoal_frames.back(), 4);
 }
 
+TEST(DemoRecorder, IndicesAreBoundedAndAHugeGapCostsNothing) {
+  const float e[2] = {1, 2};
+  DemoRecorder recorder("d", "fp", 2, DecomposeParams{}, std::numeric_limits<int>::max());
+  EXPECT_FALSE(recorder.add(0, e, {}));
+  // The largest index the wire allows: one range, not 2^31 entries.
+  const auto gap = recorder.add(std::numeric_limits<int>::max() - 1, e, {});
+  ASSERT_TRUE(gap);
+  EXPECT_EQ(gap->first, 1);
+  EXPECT_EQ(gap->last, std::numeric_limits<int>::max() - 2);
+  EXPECT_GT(recorder.missing_fraction(), 0.999);
+
+  DemoRecorder bounded("d", "fp", 2, DecomposeParams{}, kMaxFrames);
+  EXPECT_EQ(code_thrown([&] { bounded.add(kMaxFrames, e, {}); }), ErrorCode::kDemoTooLong);
+  EXPECT_TRUE(bounded.add(kMaxFrames - 4, e, {}));
+  bounded.mark_missing(kMaxFrames + 5, true);                        // refused, not lost
+  const auto tail = bounded.close(std::numeric_limits<int>::max());  // capped at kMaxFrames
+  ASSERT_TRUE(tail);
+  EXPECT_EQ(tail->first, kMaxFrames - 3);
+  EXPECT_EQ(tail->last, kMaxFrames - 1);
+  EXPECT_EQ(bounded.subgoals(true).num_missing, kMaxFrames - 1);
+  EXPECT_EQ(bounded.subgoals(true).num_dropped, 0);
+  EXPECT_NEAR(bounded.missing_fraction(), (kMaxFrames - 1.0) / kMaxFrames, 1e-12);
+}
+
+TEST(DemoRecorder, TailUpToTheBoundIsMissing) {
+  const float e[2] = {1, 2};
+  DemoRecorder recorder("d", "fp", 2, DecomposeParams{}, kMaxFrames);
+  EXPECT_FALSE(recorder.add(0, e, {}));
+  const auto tail = recorder.close(std::numeric_limits<int>::max());
+  ASSERT_TRUE(tail);
+  EXPECT_EQ(tail->first, 1);
+  EXPECT_EQ(tail->last, kMaxFrames - 1);
+}
+
 TEST(DemoRecorder, EmptyDemoHasNoSubgoals) {
-  DemoRecorder recorder("d", "fp", 2, DecomposeParams{});
+  DemoRecorder recorder("d", "fp", 2, DecomposeParams{}, kMaxFrames);
   EXPECT_EQ(code_thrown([&] { recorder.subgoals(true); }), ErrorCode::kEmptyDemo);
 }
 
 TEST(DemoRecorder, NonFiniteEmbeddingIsABadEmbeddingNotAnEmptyDemo) {
   for (const float bad :
        {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
-    DemoRecorder recorder("d", "fp", 2, DecomposeParams{});
+    DemoRecorder recorder("d", "fp", 2, DecomposeParams{}, kMaxFrames);
     const float good[2] = {1, 2};
     const float broken[2] = {0, bad};
     for (int t = 0; t < 40; ++t) recorder.add(t, t == 25 ? broken : good, {});
@@ -96,7 +132,7 @@ TEST(DemoRecorder, NonFiniteEmbeddingIsABadEmbeddingNotAnEmptyDemo) {
 TEST(DemoRecorder, BadParametersAreRefusedWhenRecordingStarts) {
   DecomposeParams params;
   params.gamma = 0;
-  EXPECT_THROW(DemoRecorder("d", "fp", 2, params), std::invalid_argument);
+  EXPECT_THROW(DemoRecorder("d", "fp", 2, params, kMaxFrames), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,59 @@
+/// @file ErrorLimiter.
+
+#include "daemon/uvdd/error_limiter.h"
+
+#include <algorithm>
+
+namespace uvd::uvdd {
+namespace {
+
+// Buckets kept before the forgettable ones are dropped; stream ids are at most this long in
+// the key (longer ones are bad ids anyway).
+constexpr std::size_t kPruneAbove = 4096;
+constexpr std::size_t kKeyLength = 64;
+
+}  // namespace
+
+bool ErrorLimiter::refill(Bucket& bucket, std::int64_t now_ns) const {
+  const double elapsed_s = static_cast<double>(now_ns - bucket.refilled_ns) * 1e-9;
+  bucket.tokens =
+      std::min<double>(limit_.burst, bucket.tokens + std::max(0.0, elapsed_s) * limit_.per_second);
+  bucket.refilled_ns = now_ns;
+  return bucket.tokens >= limit_.burst && bucket.suppressed == 0;
+}
+
+std::optional<std::int64_t> ErrorLimiter::admit(const std::string& stream, proto::ErrorCode code,
+                                                std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (buckets_.size() > kPruneAbove) {
+    for (auto it = buckets_.begin(); it != buckets_.end();)
+      it = refill(it->second, now_ns) ? buckets_.erase(it) : std::next(it);
+  }
+  auto [it, inserted] = buckets_.try_emplace({stream.substr(0, kKeyLength), code});
+  Bucket& bucket = it->second;
+  if (inserted) {
+    bucket.tokens = limit_.burst;
+    bucket.refilled_ns = now_ns;
+  } else {
+    refill(bucket, now_ns);
+  }
+  if (bucket.tokens < 1.0) {
+    ++bucket.suppressed;
+    ++suppressed_;
+    return std::nullopt;
+  }
+  bucket.tokens -= 1.0;
+  return std::exchange(bucket.suppressed, 0);
+}
+
+std::int64_t ErrorLimiter::suppressed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return suppressed_;
+}
+
+std::size_t ErrorLimiter::buckets() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return buckets_.size();
+}
+
+}  // namespace uvd::uvdd

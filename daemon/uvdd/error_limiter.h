@@ -1,0 +1,52 @@
+#pragma once
+/// @file Rate limiting of repeated errors: a token bucket per stream and error code, counting
+/// what it holds back.
+
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "proto_lcm/error_code.h"
+
+namespace uvd::uvdd {
+
+/// How many errors of one code on one stream go out.
+struct ErrorRateLimit {
+  int burst = 5;            ///< Published back to back.
+  double per_second = 1.0;  ///< Published per second beyond the burst.
+};
+
+/// Decides which errors are published. Thread-safe; memory stays bounded whatever the ids.
+class ErrorLimiter {
+ public:
+  /// Limits every (stream, code) pair to `limit`.
+  explicit ErrorLimiter(ErrorRateLimit limit) : limit_(limit) {}
+
+  /// Called for each error at steady time `now_ns`: nullopt if it is to be suppressed, else
+  /// how many errors of the same stream and code were suppressed since the last published one.
+  std::optional<std::int64_t> admit(const std::string& stream, proto::ErrorCode code,
+                                    std::int64_t now_ns);
+  /// Errors suppressed since start.
+  std::int64_t suppressed() const;
+  /// (stream, code) pairs remembered now.
+  std::size_t buckets() const;
+
+ private:
+  struct Bucket {
+    double tokens = 0;
+    std::int64_t refilled_ns = 0;
+    std::int64_t suppressed = 0;
+  };
+  // Refills `bucket` up to now_ns; true if it is full and owes no suppressed count (forgettable).
+  bool refill(Bucket& bucket, std::int64_t now_ns) const;
+
+  ErrorRateLimit limit_;
+  mutable std::mutex mutex_;
+  std::map<std::pair<std::string, proto::ErrorCode>, Bucket> buckets_;
+  std::int64_t suppressed_ = 0;
+};
+
+}  // namespace uvd::uvdd

@@ -1,0 +1,43 @@
+/// @file ErrorLimiter: a burst, then the rate, per stream and code, with the suppressed counted.
+
+#include "daemon/uvdd/error_limiter.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace uvd::uvdd {
+namespace {
+
+using proto::ErrorCode;
+constexpr std::int64_t kSecond = 1'000'000'000;
+
+TEST(ErrorLimiter, BurstThenRateWithTheSuppressedCountOnTheNextOne) {
+  ErrorLimiter limiter({3, 2.0});
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, 0), 0);
+  for (int k = 0; k < 10; ++k)
+    EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, 1000), std::nullopt);
+  // Another code and another stream have their own budgets.
+  EXPECT_EQ(limiter.admit("s", ErrorCode::kDecodeFailed, 1000), 0);
+  EXPECT_EQ(limiter.admit("t", ErrorCode::kNoTask, 1000), 0);
+  // Half a second refills one token at 2 per second.
+  EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, kSecond / 2), 10);
+  EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, kSecond / 2), std::nullopt);
+  EXPECT_EQ(limiter.suppressed(), 11);
+  // A long quiet spell refills the burst, no more.
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(limiter.admit("s", ErrorCode::kNoTask, 100 * kSecond));
+  EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, 100 * kSecond), std::nullopt);
+}
+
+TEST(ErrorLimiter, MemoryStaysBoundedUnderAFloodOfIds) {
+  ErrorLimiter limiter({1, 1.0});
+  // Distinct ids, each quiet afterwards: forgotten once their bucket is full again.
+  for (int k = 0; k < 100000; ++k)
+    EXPECT_EQ(limiter.admit("junk" + std::to_string(k), ErrorCode::kBadStream,
+                            static_cast<std::int64_t>(k) * kSecond),
+              0);
+  EXPECT_LE(limiter.buckets(), 4097u);
+}
+
+}  // namespace
+}  // namespace uvd::uvdd
