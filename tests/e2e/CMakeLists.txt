@@ -12,6 +12,15 @@ add_dependencies(e2e_test uvdd uvd)
 set_target_properties(e2e_test PROPERTIES CROSSCOMPILING_EMULATOR ${NETNS_RUN})
 gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
+# Hostile and faulty input over the bus, one test per finding of the hardening issue.
+add_executable(hardening_test hardening_test.cpp)
+target_link_libraries(hardening_test PRIVATE uvd_client uvd_test_media GTest::gtest_main)
+target_compile_definitions(hardening_test PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>"
+                                                  UVD_BIN="$<TARGET_FILE:uvd>")
+add_dependencies(hardening_test uvdd uvd)
+set_target_properties(hardening_test PROPERTIES CROSSCOMPILING_EMULATOR ${NETNS_RUN})
+gtest_discover_tests(hardening_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
 # lcm-spy under xvfb-run: finds the project's types and decodes live traffic (screenshot in
 # the build directory).
 add_executable(xwd_to_png xwd_to_png.cpp)

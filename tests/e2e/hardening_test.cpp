@@ -1,0 +1,336 @@
+/// @file Hostile and faulty input over the real bus (inside the private network namespace):
+/// each test is one finding of the hardening issue, sent as an attacker or a faulty sender on
+/// the same network would, while a good stream must keep being served.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <lcm/lcm-cpp.hpp>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bot_core/image_t.hpp"
+#include "clients/lib/uvd_client.h"
+#include "proto_lcm/image_codec.h"
+#include "tests/e2e/e2e_fixture.h"
+
+namespace uvd::e2e {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int kMaxInt = std::numeric_limits<int>::max();
+
+template <typename Message>
+std::vector<std::uint8_t> encoded(const Message& m) {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+void put_int32(std::vector<std::uint8_t>& bytes, std::size_t at, std::int32_t value) {
+  if (at + 4 > bytes.size()) throw std::out_of_range("put_int32: past the end");
+  const auto v = static_cast<std::uint32_t>(value);
+  const std::uint8_t big_endian[4] = {static_cast<std::uint8_t>(v >> 24),
+                                      static_cast<std::uint8_t>(v >> 16),
+                                      static_cast<std::uint8_t>(v >> 8),
+                                      static_cast<std::uint8_t>(v)};
+  std::copy(big_endian, big_endian + 4, bytes.begin() + static_cast<std::ptrdiff_t>(at));
+}
+
+class Hardening : public E2e {
+ protected:
+  // Records task "t" on stream cam0 through the uvd CLI and makes stream "good" follow it.
+  void record_task_and_follow(client::Client& client) {
+    const std::string demo = write_frames("demo", range(3 * kStage));
+    ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo t --fps 60 --wait")).first,
+              0);
+    client.on_error([this](const uvd::error_t& e) { errors_.push_back(e); });
+    client.on_goal([this](const uvd::goal_t& g) {
+      if (g.stream == "good") good_goals_.push_back(Clock::now());
+    });
+    client.follow_task("good", "t");
+  }
+
+  // Sends the good stream at 30 Hz for `frames` frames, calling `attack(i)` before frame i;
+  // then waits for the outstanding goals. Returns the goals received.
+  int serve_good_stream(client::Client& client, int frames,
+                        const std::function<void(int)>& attack) {
+    good_goals_.clear();
+    const auto start = Clock::now();
+    for (int i = 0; i < frames; ++i) {
+      attack(i);
+      const auto due = start + std::chrono::microseconds(33333) * i;
+      while (Clock::now() < due) client.handle(1);
+      client.send_frame("good", "g", i, client::Role::kLive, scene(i % (3 * kStage)));
+    }
+    const auto deadline = Clock::now() + std::chrono::seconds(5);
+    while (static_cast<int>(good_goals_.size()) < frames && Clock::now() < deadline)
+      client.handle(50);
+    return static_cast<int>(good_goals_.size());
+  }
+
+  // The longest time between two goals of the good stream, seconds.
+  double longest_good_gap_s() const {
+    double gap = 0;
+    for (std::size_t k = 1; k < good_goals_.size(); ++k)
+      gap =
+          std::max(gap, std::chrono::duration<double>(good_goals_[k] - good_goals_[k - 1]).count());
+    return gap;
+  }
+
+  // Pumps until an error with `code` on `stream` whose text contains `mention` arrives.
+  const uvd::error_t* wait_error(client::Client& client, const std::string& code,
+                                 const std::string& stream, const std::string& mention,
+                                 std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
+    const auto deadline = Clock::now() + timeout;
+    for (;;) {
+      for (const auto& e : errors_)
+        if (e.code == code && e.stream == stream && e.text.find(mention) != std::string::npos)
+          return &e;
+      if (Clock::now() >= deadline) return nullptr;
+      client.handle(20);
+    }
+  }
+
+  std::string errors_with(const std::string& code) const {
+    std::string out;
+    for (const auto& e : errors_)
+      if (e.code == code) out += "\n  stream '" + e.stream + "': " + e.text;
+    return out;
+  }
+
+  std::vector<uvd::error_t> errors_;
+  std::vector<Clock::time_point> good_goals_;
+};
+
+// Finding 1: a demo frame with frame_index 2^31-1 (or END_DEMO with num_frames 2^31-1) made a
+// worker list every skipped index as missing: the daemon froze for 51 s and died of bad_alloc.
+TEST_F(Hardening, HugeFrameIndexAndNumFramesAreRefusedWhileTheDaemonServes) {
+  start_daemon();
+  client::Client client({kUrl, prefix_});
+  record_task_and_follow(client);
+  const double rss_before = daemon_rss_mib();
+  const int served = serve_good_stream(client, 60, [&](int i) {
+    if (i == 5) {
+      client.begin_demo("atk", "huge");
+      client.send_frame("atk", "huge", 0, client::Role::kDemo, scene(0));
+      client.send_frame("atk", "huge", kMaxInt, client::Role::kDemo, scene(1));
+    }
+    if (i == 20) {
+      client.begin_demo("atk2", "huge2");
+      client.send_frame("atk2", "huge2", 0, client::Role::kDemo, scene(0));
+      client.end_demo("atk2", "huge2", kMaxInt);
+    }
+  });
+  EXPECT_EQ(served, 60);
+  EXPECT_LT(longest_good_gap_s(), 0.5);
+  EXPECT_TRUE(wait_error(client, "demo_too_long", "atk", "frame_index: 2147483647"))
+      << errors_with("demo_too_long");
+  EXPECT_TRUE(wait_error(client, "demo_too_long", "atk2", "num_frames: 2147483647"))
+      << errors_with("demo_too_long");
+  // The tail up to the bound is missing: far more than max-missing-fraction, so not stored.
+  EXPECT_TRUE(wait_error(client, "demo_incomplete", "atk2", "refused"))
+      << errors_with("demo_incomplete");
+  const uvd::status_t status = client.wait_status();
+  EXPECT_GE(status.uptime_s, 1.0);
+  const double rss_after = daemon_rss_mib();
+  std::printf("daemon RSS %.1f MiB before, %.1f MiB after\n", rss_before, rss_after);
+  EXPECT_LT(rss_after - rss_before, 100.0);
+}
+
+// Finding 2: length fields trusted before the message is checked. Each of these froze the
+// daemon's bus thread for 12-21 s while it allocated up to 2.2 GB.
+TEST_F(Hardening, LengthFieldsBeyondTheMessageAreRefusedBeforeDecoding) {
+  start_daemon({"--bot-core", "ATK_CAM=atkcam"});
+  client::Client client({kUrl, prefix_});
+  record_task_and_follow(client);
+  lcm::LCM raw(kUrl);
+  ASSERT_TRUE(raw.good());
+
+  uvd::frame_t frame{};
+  frame.stream = "atk";
+  frame.episode = "e";
+  frame.role = uvd::frame_t::ROLE_LIVE;
+  frame.image.encoding = uvd::image_data_t::ENCODING_JPEG;
+  frame.image.data.assign(10000, 0xff);
+  frame.image.size = 10000;
+  std::vector<std::uint8_t> big_frame = encoded(frame);
+  put_int32(big_frame, big_frame.size() - 10000 - 4, kMaxInt);  // image.size
+
+  bot_core::image_t image{};
+  image.pixelformat = bot_core::image_t::PIXEL_FORMAT_MJPEG;
+  image.data.assign(10000, 0xff);
+  image.size = 10000;
+  const std::vector<std::uint8_t> bot_core_bytes = encoded(image);
+  std::vector<std::uint8_t> big_image = bot_core_bytes;
+  put_int32(big_image, 8 + 8 + 4 * 4, kMaxInt);  // size
+  std::vector<std::uint8_t> many_metadata = bot_core_bytes;
+  put_int32(many_metadata, many_metadata.size() - 4, 20'000'000);  // nmetadata
+
+  uvd::control_t control{};
+  control.stream = "atk";
+  control.command = uvd::control_t::COMMAND_SET_TASK;
+  std::vector<std::uint8_t> many_images = encoded(control);
+  put_int32(many_images, many_images.size() - 4, 20'000'000);  // num_subgoal_images
+
+  struct Attack {
+    std::string channel;
+    const std::vector<std::uint8_t>* bytes;
+    std::string mention;
+  };
+  const std::vector<Attack> attacks = {
+      {client.channels().frame, &big_frame, "image.size: declares 2147483647"},
+      {"ATK_CAM", &big_image, "size: declares 2147483647"},
+      {"ATK_CAM", &many_metadata, "nmetadata: declares 20000000"},
+      {client.channels().control, &many_images, "num_subgoal_images: declares 20000000"},
+  };
+  const double rss_before = daemon_rss_mib();
+  const int served = serve_good_stream(client, 90, [&](int i) {
+    if (i % 10 == 5) {
+      const Attack& a = attacks[(i / 10) % attacks.size()];
+      raw.publish(a.channel, a.bytes->data(), static_cast<unsigned>(a.bytes->size()));
+    }
+  });
+  EXPECT_EQ(served, 90);
+  EXPECT_LT(longest_good_gap_s(), 0.5);
+  for (const Attack& a : attacks)
+    EXPECT_TRUE(wait_error(client, "malformed_message", "", a.mention))
+        << "no malformed_message naming '" << a.mention << "'" << errors_with("malformed_message");
+  const double rss_after = daemon_rss_mib();
+  std::printf("daemon RSS %.1f MiB before, %.1f MiB after; longest gap between good goals %.3f s\n",
+              rss_before, rss_after, longest_good_gap_s());
+  EXPECT_LT(rss_after - rss_before, 100.0);
+}
+
+// Finding 6: once max-streams ids were seen (junk ids create streams too), every new camera
+// was refused until restart.
+TEST_F(Hardening, ANewCameraIsServedOnceAFloodOfJunkStreamIdsHasGoneIdle) {
+  start_daemon({"--max-streams", "30", "--stream-idle-timeout", "2", "--demo-idle-timeout", "1"});
+  client::Client client({kUrl, prefix_});
+  record_task_and_follow(client);  // cam0 and good are two streams
+  for (int k = 0; k < 40; ++k)
+    client.send_frame("junk" + std::to_string(k), "x", 0, client::Role::kEmbedOnly, scene(0));
+  ASSERT_TRUE(wait_error(client, "too_many_streams", "junk39", "max-streams = 30"))
+      << errors_with("too_many_streams");
+  client.follow_task("newcam", "t");
+  ASSERT_TRUE(wait_error(client, "too_many_streams", "newcam", "max-streams"));
+
+  // Once idle for stream-idle-timeout, they are forgotten, and the heartbeat says so.
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  uvd::status_t status{};
+  do {
+    status = client.wait_status();
+  } while (status.streams_evicted < 30 && Clock::now() < deadline);
+  EXPECT_GE(status.streams_evicted, 30);
+  EXPECT_LE(status.num_streams, 2);
+  errors_.clear();
+  client.follow_task("newcam", "t");
+  client.send_frame("newcam", "r", 0, client::Role::kLive, scene(0));
+  const uvd::goal_t goal = client.wait_goal("newcam", "r", 0);
+  EXPECT_EQ(goal.task_id, "t");
+  EXPECT_EQ(errors_with("too_many_streams"), "");
+}
+
+// Finding 7: demos without bounds: no length cap, a demo missing 37 % of its frames was
+// stored, and an open demo whose END_DEMO was lost never timed out.
+TEST_F(Hardening, DemosAreBoundedInLengthMissingShareAndIdleTime) {
+  start_daemon({"--max-demo-frames", "50", "--demo-idle-timeout", "1.5"});
+  client::Client client({kUrl, prefix_});
+  client.on_error([this](const uvd::error_t& e) { errors_.push_back(e); });
+
+  // Too long: frames from 50 on are refused; the first 50 are the task.
+  client.begin_demo("cam1", "long");
+  for (int t = 0; t < 60; ++t) client.send_frame("cam1", "long", t, client::Role::kDemo, scene(t));
+  client.end_demo("cam1", "long", 60);
+  const uvd::subgoals_t long_list = client.wait_final_subgoals("cam1", "long");
+  EXPECT_TRUE(long_list.stored);
+  EXPECT_EQ(long_list.num_frames, 50);
+  EXPECT_EQ(long_list.num_missing, 0);
+  EXPECT_TRUE(wait_error(client, "demo_too_long", "cam1", "frame_index: 50 is beyond"))
+      << errors_with("demo_too_long");
+
+  // 37 % missing: refused, not stored.
+  client.begin_demo("cam2", "holes");
+  int sent = 0;
+  for (int t = 0; t < 40; ++t) {
+    if (t % 8 < 3) continue;  // 3 of every 8 never sent
+    client.send_frame("cam2", "holes", t, client::Role::kDemo, scene(t));
+    ++sent;
+  }
+  client.end_demo("cam2", "holes", 40);
+  const uvd::subgoals_t holes = client.wait_final_subgoals("cam2", "holes");
+  EXPECT_FALSE(holes.stored);
+  EXPECT_EQ(holes.num_missing, 40 - sent);
+  EXPECT_TRUE(wait_error(client, "demo_incomplete", "cam2", "more than max-missing-fraction"))
+      << errors_with("demo_incomplete");
+
+  // END_DEMO lost: closed after demo-idle-timeout, stored with what arrived, and reported.
+  client.begin_demo("cam3", "lost-end");
+  for (int t = 0; t < 30; ++t)
+    client.send_frame("cam3", "lost-end", t, client::Role::kDemo, scene(t));
+  const auto start = Clock::now();
+  const uvd::subgoals_t closed =
+      client.wait_final_subgoals("cam3", "lost-end", std::chrono::seconds(10));
+  const double waited_s = std::chrono::duration<double>(Clock::now() - start).count();
+  EXPECT_TRUE(closed.stored);
+  EXPECT_EQ(closed.num_frames, 30);
+  EXPECT_GE(waited_s, 1.0);
+  EXPECT_TRUE(wait_error(client, "demo_timeout", "cam3", "END_DEMO never arrived"))
+      << errors_with("demo_timeout");
+  // The sender may repeat END_DEMO: the answer is the stored task's list, not an error.
+  client.end_demo("cam3", "lost-end", 30);
+  const uvd::subgoals_t again = client.wait_final_subgoals("cam3", "lost-end");
+  EXPECT_TRUE(again.stored);
+  EXPECT_EQ(again.subgoals, closed.subgoals);
+  EXPECT_EQ(errors_with("no_demo"), "");
+
+  client.request_tasks();
+  std::vector<std::string> ids;
+  for (const auto& t : client.wait_tasks().tasks) ids.push_back(t.id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"long", "lost-end"}));
+}
+
+// Finding 8: a live stream with no task got one error per frame (459 per second at 500 Hz).
+TEST_F(Hardening, RepeatedErrorsAreRateLimitedAndCounted) {
+  start_daemon({"--error-burst", "5", "--error-rate", "2"});
+  client::Client client({kUrl, prefix_});
+  int no_task = 0;
+  std::string last_text;
+  client.on_error([&](const uvd::error_t& e) {
+    if (e.stream == "notask" && e.code == "no_task") {
+      ++no_task;
+      last_text = e.text;
+    }
+  });
+  const cv::Mat small = scene(0)(cv::Rect(0, 0, 16, 16)).clone();
+  const int frames = 600;  // 3 s at 200 Hz
+  const auto start = Clock::now();
+  for (int i = 0; i < frames; ++i) {
+    while (Clock::now() < start + std::chrono::microseconds(5000) * i) client.handle(1);
+    client.send_frame("notask", "r", i, client::Role::kLive, small, client::Encoding::kRgb8);
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  while (client.handle(300) > 0) {
+  }
+  const uvd::status_t status = client.wait_status();
+  const auto s = std::find_if(status.streams.begin(), status.streams.end(),
+                              [](const uvd::stream_status_t& x) { return x.stream == "notask"; });
+  ASSERT_TRUE(s != status.streams.end());
+  std::printf("%d no_task errors published for %lld rejected frames in %.1f s; %lld suppressed\n",
+              no_task, static_cast<long long>(s->rejected), seconds,
+              static_cast<long long>(status.errors_suppressed));
+  // The burst, then 2 per second.
+  EXPECT_GE(no_task, 5);
+  EXPECT_LE(no_task, 5 + static_cast<int>(2 * seconds) + 2);
+  EXPECT_GT(s->rejected, frames / 2);  // every frame still counts as rejected
+  EXPECT_EQ(status.errors_suppressed + no_task, s->rejected);
+  EXPECT_NE(last_text.find("suppressed since the previous one"), std::string::npos) << last_text;
+}
+
+}  // namespace
+}  // namespace uvd::e2e
