@@ -55,6 +55,12 @@ void write_all(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
     throw StorageError(fmt::format("{}: close failed: {}", path.string(), errno_text()));
 }
 
+// Removes a file that must not stay (a temporary of a failed write); a failure is logged.
+void remove_quietly(const fs::path& path) {
+  if (::unlink(path.c_str()) != 0 && errno != ENOENT)
+    spdlog::warn("tasks: cannot remove {}: {}", path.string(), errno_text());
+}
+
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
 }
@@ -177,11 +183,15 @@ std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
   // Task ids never start with '.', so temporary names cannot collide with a task file.
   const fs::path temporary =
       directory_ / fmt::format(".{}.{}{}", record.id, ++write_counter_, kTemporaryExtension);
-  write_all(temporary, bytes);
+  try {
+    write_all(temporary, bytes);
+  } catch (const StorageError&) {
+    remove_quietly(temporary);  // a full disk gets its space back at once
+    throw;
+  }
   if (::rename(temporary.c_str(), final_path.c_str()) != 0) {
     const std::string reason = errno_text();
-    std::error_code ec;
-    fs::remove(temporary, ec);
+    remove_quietly(temporary);
     throw StorageError(fmt::format("{}: rename failed: {}", final_path.string(), reason));
   }
   fsync_path(directory_, O_RDONLY | O_DIRECTORY | O_CLOEXEC);

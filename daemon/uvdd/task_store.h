@@ -51,7 +51,8 @@ class TaskStore {
   explicit TaskStore(const std::filesystem::path& data_dir);
 
   /// Writes a task atomically (temporary file, fsync, rename, fsync of the directory) and
-  /// makes it visible. Throws std::invalid_argument for a bad record, StorageError on I/O.
+  /// makes it visible. Throws std::invalid_argument for a bad record, StorageError on I/O (the
+  /// temporary file is removed at once, so a full disk gets its space back).
   std::shared_ptr<const StoredTask> put(uvd::task_t record);
   /// The task with this id, or null.
   std::shared_ptr<const StoredTask> get(const std::string& id) const;

@@ -4,9 +4,12 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -127,6 +130,42 @@ TEST(TaskStore, CorruptFilesAreSkippedAndLeftoverTemporariesRemoved) {
   EXPECT_TRUE(store.contains("good"));
   EXPECT_FALSE(fs::exists(tasks / ".good.7.tmp"));
   EXPECT_THROW(TaskStore::read_file(tasks / "cut.task"), StorageError);
+}
+
+std::vector<std::string> files_in(const fs::path& directory) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(directory))
+    names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// A write that fails half way (here: the file-size limit, EFBIG, as a full disk gives ENOSPC)
+// removes its temporary file at once, and the next write that fits succeeds.
+TEST(TaskStore, AFailedWriteRemovesItsTemporaryFile) {
+  TempDir dir;
+  TaskStore store(dir.path);
+  store.put(make_task("before"));
+  const uvd::task_t large = make_task("large", 4000, 64);  // about 1 MB
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // write() fails instead of a signal
+  rlimit limited = saved;
+  limited.rlim_cur = 256 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
+  std::string failure;
+  try {
+    store.put(large);
+  } catch (const StorageError& e) {
+    failure = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(failure.find("write failed: File too large"), std::string::npos) << failure;
+  EXPECT_EQ(files_in(dir.path / "tasks"), std::vector<std::string>{"before.task"});
+  EXPECT_FALSE(store.contains("large"));
+  store.put(large);
+  EXPECT_EQ(files_in(dir.path / "tasks"), (std::vector<std::string>{"before.task", "large.task"}));
 }
 
 std::vector<char> read_all(int fd) {
