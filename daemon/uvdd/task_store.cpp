@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
 
 #include "daemon/uvdd/ids.h"
 
@@ -53,6 +54,18 @@ void write_all(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
   }
   if (::close(fd) != 0)
     throw StorageError(fmt::format("{}: close failed: {}", path.string(), errno_text()));
+}
+
+// Why `directory` cannot be written (a read-only mount, no permission), or nothing if it can.
+std::optional<std::string> write_problem(const fs::path& directory) {
+  if (::access(directory.c_str(), W_OK) == 0) return std::nullopt;
+  return errno_text();
+}
+
+// Throws StorageError if `directory` cannot be written; `what` says what was refused.
+void require_writable(const fs::path& directory, const std::string& what) {
+  if (auto problem = write_problem(directory))
+    throw StorageError(fmt::format("{}: read-only ({}): {}", directory.string(), *problem, what));
 }
 
 // Removes a file that must not stay (a temporary of a failed write); a failure is logged.
@@ -132,12 +145,17 @@ TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / "tasks") 
   fs::create_directories(directory_, ec);
   if (ec)
     throw StorageError(fmt::format("{}: cannot create: {}", directory_.string(), ec.message()));
+  const std::optional<std::string> read_only = write_problem(directory_);
   for (const auto& entry : fs::directory_iterator(directory_, ec)) {
     const fs::path& path = entry.path();
     if (path.extension() == kTemporaryExtension) {
       // A write that never reached its rename: the task was never announced.
-      spdlog::warn("tasks: removing unfinished write {}", path.string());
-      fs::remove(path, ec);
+      if (read_only) {
+        spdlog::warn("tasks: leaving unfinished write {} (read-only; never loaded)", path.string());
+      } else {
+        spdlog::warn("tasks: removing unfinished write {}", path.string());
+        remove_quietly(path);
+      }
       continue;
     }
     if (path.extension() != kExtension) continue;
@@ -153,6 +171,11 @@ TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / "tasks") 
   }
   if (ec) throw StorageError(fmt::format("{}: cannot list: {}", directory_.string(), ec.message()));
   spdlog::info("tasks: {} loaded from {}", tasks_.size(), directory_.string());
+  if (read_only)
+    spdlog::warn(
+        "tasks: {} is read-only ({}): serving its {} tasks; new tasks cannot be stored "
+        "and none can be deleted",
+        directory_.string(), *read_only, tasks_.size());
 }
 
 uvd::task_t TaskStore::read_file(const fs::path& path) {
@@ -180,6 +203,7 @@ std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(record.getEncodedSize()));
   record.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
   const fs::path final_path = path_of(record.id);
+  require_writable(directory_, "new tasks cannot be stored");
   // Task ids never start with '.', so temporary names cannot collide with a task file.
   const fs::path temporary =
       directory_ / fmt::format(".{}.{}{}", record.id, ++write_counter_, kTemporaryExtension);
@@ -213,6 +237,7 @@ bool TaskStore::remove(const std::string& id) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = tasks_.find(id);
   if (it == tasks_.end()) return false;
+  require_writable(directory_, fmt::format("task '{}' cannot be deleted", id));
   const fs::path path = path_of(id);
   if (::unlink(path.c_str()) != 0 && errno != ENOENT)
     throw StorageError(fmt::format("{}: cannot delete: {}", path.string(), errno_text()));

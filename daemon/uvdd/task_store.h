@@ -46,19 +46,23 @@ uvd::task_info_t task_info(const uvd::task_t& record);
 class TaskStore {
  public:
   /// Opens (creating if needed) `data_dir`/tasks, removes leftover temporary files and loads
-  /// every task; unreadable ones are logged and skipped. Throws StorageError if the directory
-  /// cannot be created or read.
+  /// every task; unreadable ones are logged and skipped. A directory that cannot be written
+  /// (read-only mount, no permission) is served read-only: its tasks are loaded, its leftover
+  /// temporaries left in place (they are never loaded), and a warning is logged. Throws
+  /// StorageError if the directory cannot be created or read.
   explicit TaskStore(const std::filesystem::path& data_dir);
 
   /// Writes a task atomically (temporary file, fsync, rename, fsync of the directory) and
   /// makes it visible. Throws std::invalid_argument for a bad record, StorageError on I/O (the
-  /// temporary file is removed at once, so a full disk gets its space back).
+  /// temporary file is removed at once, so a full disk gets its space back) or if the
+  /// directory is read-only (the message names the directory and says "read-only").
   std::shared_ptr<const StoredTask> put(uvd::task_t record);
   /// The task with this id, or null.
   std::shared_ptr<const StoredTask> get(const std::string& id) const;
   /// True if a task with this id exists.
   bool contains(const std::string& id) const;
-  /// Deletes a task (file and memory); false if there was none. Throws StorageError on I/O.
+  /// Deletes a task (file and memory); false if there was none. Throws StorageError on I/O or
+  /// if the directory is read-only (the task stays).
   bool remove(const std::string& id);
   /// Summaries of every task, sorted by id.
   std::vector<uvd::task_info_t> list() const;

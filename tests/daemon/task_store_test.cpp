@@ -4,14 +4,20 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/mount.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -166,6 +172,74 @@ TEST(TaskStore, AFailedWriteRemovesItsTemporaryFile) {
   EXPECT_FALSE(store.contains("large"));
   store.put(large);
   EXPECT_EQ(files_in(dir.path / "tasks"), (std::vector<std::string>{"before.task", "large.task"}));
+}
+
+// Runs `body` in a child process with a mount namespace of its own (private propagation, so
+// nothing it mounts reaches the host); returns what it returned, or why it could not run.
+std::string in_mount_namespace(const std::function<std::string()>& body) {
+  int pipe_fds[2];
+  if (::pipe(pipe_fds) != 0) return "pipe failed";
+  const pid_t pid = ::fork();
+  if (pid < 0) return "fork failed";
+  if (pid == 0) {
+    ::close(pipe_fds[0]);
+    std::string out;
+    if (::unshare(CLONE_NEWNS) != 0) {
+      out = std::string("unshare(CLONE_NEWNS): ") + std::strerror(errno);
+    } else if (::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) {
+      out = std::string("making / private: ") + std::strerror(errno);
+    } else {
+      try {
+        out = body();
+      } catch (const std::exception& e) {
+        out = std::string("exception: ") + e.what();
+      }
+    }
+    const ssize_t written = ::write(pipe_fds[1], out.data(), out.size());
+    ::_exit(written == static_cast<ssize_t>(out.size()) ? 0 : 1);
+  }
+  ::close(pipe_fds[1]);
+  std::string out;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(pipe_fds[0], buffer, sizeof buffer)) > 0;) out.append(buffer, n);
+  ::close(pipe_fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return out;
+}
+
+// A read-only data directory holding a leftover temporary file (root ignores file modes, so
+// it is a read-only bind mount): the store opens, serves its tasks and refuses to write,
+// naming the directory and "read-only".
+TEST(TaskStore, AReadOnlyDirectoryIsServedReadOnly) {
+  TempDir dir;
+  { TaskStore(dir.path).put(make_task("good")); }
+  const fs::path tasks = dir.path / "tasks";
+  std::ofstream(tasks / ".good.7.tmp") << "half written";
+  const std::string report = in_mount_namespace([&] {
+    const char* d = dir.path.c_str();
+    if (::mount(d, d, nullptr, MS_BIND, nullptr) != 0 ||
+        ::mount(nullptr, d, nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr) != 0)
+      return std::string("read-only bind mount: ") + std::strerror(errno);
+    TaskStore store(dir.path);
+    std::string out = "loaded " + std::to_string(store.size()) + "\n";
+    try {
+      store.put(make_task("new"));
+      out += "put: stored\n";
+    } catch (const StorageError& e) {
+      out += std::string("put: ") + e.what() + "\n";
+    }
+    try {
+      out += store.remove("good") ? "remove: removed\n" : "remove: not found\n";
+    } catch (const StorageError& e) {
+      out += std::string("remove: ") + e.what() + "\n";
+    }
+    return out + "still " + std::to_string(store.size()) + " " + store.get("good")->record.id;
+  });
+  const std::string where = tasks.string() + ": read-only (Read-only file system): ";
+  EXPECT_EQ(report, "loaded 1\nput: " + where + "new tasks cannot be stored\nremove: " + where +
+                        "task 'good' cannot be deleted\nstill 1 good");
+  EXPECT_EQ(files_in(tasks), (std::vector<std::string>{".good.7.tmp", "good.task"}));
 }
 
 std::vector<char> read_all(int fd) {
