@@ -44,6 +44,8 @@ class Process {
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
 
+  /// The process id (-1 once waited for).
+  pid_t pid() const { return pid_; }
   /// Sends a signal.
   void signal(int sig) { ::kill(pid_, sig); }
   /// Waits for the exit; returns the exit code, or 128 + signal number.
