@@ -132,8 +132,12 @@ void run(const StreamOptions& o) {
   // Live: print each goal as it arrives; stop on an error that makes the run pointless.
   int answered = 0;
   std::optional<uvd::error_t> fatal;
+  std::optional<uvd::error_t> not_stored;  // a demo: why uvdd could not store its task
   client->on_error([&](const uvd::error_t& e) {
     if (e.stream != o.stream) return;
+    if (demo && e.episode == episode &&
+        e.code == proto::wire_name(proto::ErrorCode::kStorageFailed))
+      not_stored = e;
     if (!demo && e.episode == episode && e.frame_index >= 0) ++answered;
     if (e.frame_index >= 0 && !(demo && e.code == proto::wire_name(proto::ErrorCode::kDemoGap)))
       std::cerr << "uvd: uvdd rejected frame " << e.frame_index << ": " << e.code << ": " << e.text
@@ -183,7 +187,9 @@ void run(const StreamOptions& o) {
       if (!o.wait) return;
       const uvd::subgoals_t s = client->wait_final_subgoals(o.stream, episode, timeout_of(o.bus));
       out.stream() << subgoals_json(s, fps, stream_ms).dump(2) << "\n";
-      if (!s.stored) throw InputError("uvdd decomposed the demo but could not store the task");
+      if (!s.stored)
+        throw InputError("uvdd decomposed the demo but could not store the task" +
+                         (not_stored ? ": " + not_stored->text : std::string()));
       return;
     }
     // Live: wait for the answers still in flight.

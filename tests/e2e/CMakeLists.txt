@@ -16,8 +16,9 @@ gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SE
 # `unshare -m` with its own tmpfs or read-only bind mount over the data directory (needs root).
 add_executable(storage_edges_test storage_edges_test.cpp)
 target_link_libraries(storage_edges_test PRIVATE uvd_client uvd_test_media GTest::gtest_main)
-target_compile_definitions(storage_edges_test PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>")
-add_dependencies(storage_edges_test uvdd)
+target_compile_definitions(storage_edges_test PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>"
+                                                    UVD_BIN="$<TARGET_FILE:uvd>")
+add_dependencies(storage_edges_test uvdd uvd)
 set_target_properties(storage_edges_test PROPERTIES CROSSCOMPILING_EMULATOR ${NETNS_RUN})
 gtest_discover_tests(storage_edges_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 

@@ -7,8 +7,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -93,6 +96,20 @@ class StorageEdges : public ::testing::Test {
   // `path` as the daemon sees it, through its mount namespace.
   fs::path seen_by_daemon(const fs::path& path) const {
     return fs::path("/proc/" + std::to_string(daemon_->pid()) + "/root") / path.relative_path();
+  }
+
+  // Writes frames 0..n-1 of the scene as PNG files; returns the folder.
+  std::string write_frames(int n) const {
+    const fs::path folder = dir_ / "frames";
+    fs::create_directories(folder);
+    for (int i = 0; i < n; ++i) {
+      cv::Mat bgr;
+      cv::cvtColor(scene(i), bgr, cv::COLOR_RGB2BGR);
+      char file[32];
+      std::snprintf(file, sizeof file, "frame%04d.png", i);
+      cv::imwrite((folder / file).string(), bgr);
+    }
+    return folder.string();
   }
 
   // The files of the task directory as the daemon sees them: "name (bytes)" each, sorted.
@@ -241,6 +258,16 @@ TEST_F(StorageEdges, ReadOnlyDataDirWithALeftoverTemporaryServesStoredTasks) {
   ASSERT_TRUE(not_stored) << "errors:" << describe(errors);
   EXPECT_NE(not_stored->text.find(tasks.string() + ": read-only"), std::string::npos)
       << not_stored->text;
+
+  // So is `uvd stream --demo --wait`, which says why.
+  const auto [rc, out] = run(std::string(UVD_BIN) + " stream --frames " + write_frames(kStage) +
+                             " --stream cam2 --demo fresh2 --encoding png --fps 60 --wait" +
+                             " --lcm-url '" + kUrl + "' --prefix " + prefix_ + " 2>&1");
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("could not store the task: task 'fresh2' not stored: " + tasks.string() +
+                     ": read-only"),
+            std::string::npos)
+      << out;
 
   // DELETE_TASK is refused the same way; the task stays, in memory and on disk.
   client.delete_task("kept");
