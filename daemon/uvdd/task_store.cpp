@@ -56,8 +56,14 @@ void write_all(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
     throw StorageError(fmt::format("{}: close failed: {}", path.string(), errno_text()));
 }
 
-// Why `directory` cannot be written (a read-only mount, no permission), or nothing if it can.
+// Why `directory` cannot be written (a read-only file system, no permission), or nothing if
+// it can; creates it if it is missing. Throws StorageError if it cannot be created otherwise.
 std::optional<std::string> write_problem(const fs::path& directory) {
+  std::error_code ec;
+  fs::create_directories(directory, ec);
+  if (ec == std::errc::read_only_file_system) return ec.message();
+  if (ec)
+    throw StorageError(fmt::format("{}: cannot create: {}", directory.string(), ec.message()));
   if (::access(directory.c_str(), W_OK) == 0) return std::nullopt;
   return errno_text();
 }
@@ -141,20 +147,28 @@ uvd::task_info_t task_info(const uvd::task_t& r) {
 }
 
 TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / "tasks") {
-  std::error_code ec;
-  fs::create_directories(directory_, ec);
-  if (ec)
-    throw StorageError(fmt::format("{}: cannot create: {}", directory_.string(), ec.message()));
   const std::optional<std::string> read_only = write_problem(directory_);
+  // A read-only data directory may have no tasks directory: then it has no tasks.
+  if (fs::exists(directory_)) load_tasks(!read_only);
+  spdlog::info("tasks: {} loaded from {}", tasks_.size(), directory_.string());
+  if (read_only)
+    spdlog::warn(
+        "tasks: {} is read-only ({}): serving its {} tasks; new tasks cannot be stored "
+        "and none can be deleted",
+        directory_.string(), *read_only, tasks_.size());
+}
+
+void TaskStore::load_tasks(bool remove_temporaries) {
+  std::error_code ec;
   for (const auto& entry : fs::directory_iterator(directory_, ec)) {
     const fs::path& path = entry.path();
     if (path.extension() == kTemporaryExtension) {
       // A write that never reached its rename: the task was never announced.
-      if (read_only) {
-        spdlog::warn("tasks: leaving unfinished write {} (read-only; never loaded)", path.string());
-      } else {
+      if (remove_temporaries) {
         spdlog::warn("tasks: removing unfinished write {}", path.string());
         remove_quietly(path);
+      } else {
+        spdlog::warn("tasks: leaving unfinished write {} (read-only; never loaded)", path.string());
       }
       continue;
     }
@@ -170,12 +184,6 @@ TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / "tasks") 
     }
   }
   if (ec) throw StorageError(fmt::format("{}: cannot list: {}", directory_.string(), ec.message()));
-  spdlog::info("tasks: {} loaded from {}", tasks_.size(), directory_.string());
-  if (read_only)
-    spdlog::warn(
-        "tasks: {} is read-only ({}): serving its {} tasks; new tasks cannot be stored "
-        "and none can be deleted",
-        directory_.string(), *read_only, tasks_.size());
 }
 
 uvd::task_t TaskStore::read_file(const fs::path& path) {

@@ -47,9 +47,10 @@ class TaskStore {
  public:
   /// Opens (creating if needed) `data_dir`/tasks, removes leftover temporary files and loads
   /// every task; unreadable ones are logged and skipped. A directory that cannot be written
-  /// (read-only mount, no permission) is served read-only: its tasks are loaded, its leftover
-  /// temporaries left in place (they are never loaded), and a warning is logged. Throws
-  /// StorageError if the directory cannot be created or read.
+  /// (read-only file system, no permission) is served read-only: its tasks (none if a
+  /// read-only data directory has no tasks directory) are loaded, its leftover temporaries
+  /// left in place (they are never loaded), and a warning is logged. Throws StorageError if
+  /// the directory cannot be created (other than read-only) or read.
   explicit TaskStore(const std::filesystem::path& data_dir);
 
   /// Writes a task atomically (temporary file, fsync, rename, fsync of the directory) and
@@ -76,6 +77,9 @@ class TaskStore {
 
  private:
   std::filesystem::path path_of(const std::string& id) const;
+  /// Loads every task file of the directory (constructor only); leftover temporaries are
+  /// removed if `remove_temporaries`, else left alone.
+  void load_tasks(bool remove_temporaries);
 
   std::filesystem::path directory_;
   mutable std::mutex mutex_;

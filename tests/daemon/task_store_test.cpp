@@ -175,19 +175,24 @@ TEST(TaskStore, AFailedWriteRemovesItsTemporaryFile) {
 }
 
 // Runs `body` in a child process with a mount namespace of its own (private propagation, so
-// nothing it mounts reaches the host); returns what it returned, or why it could not run.
-std::string in_mount_namespace(const std::function<std::string()>& body) {
+// nothing it mounts reaches the host) where `directory` is bind-mounted read-only (root ignores
+// file modes); returns what `body` returned, or why it could not run.
+std::string with_read_only(const fs::path& directory, const std::function<std::string()>& body) {
   int pipe_fds[2];
   if (::pipe(pipe_fds) != 0) return "pipe failed";
   const pid_t pid = ::fork();
   if (pid < 0) return "fork failed";
   if (pid == 0) {
     ::close(pipe_fds[0]);
+    const char* d = directory.c_str();
     std::string out;
     if (::unshare(CLONE_NEWNS) != 0) {
       out = std::string("unshare(CLONE_NEWNS): ") + std::strerror(errno);
     } else if (::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) {
       out = std::string("making / private: ") + std::strerror(errno);
+    } else if (::mount(d, d, nullptr, MS_BIND, nullptr) != 0 ||
+               ::mount(nullptr, d, nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr) != 0) {
+      out = std::string("read-only bind mount: ") + std::strerror(errno);
     } else {
       try {
         out = body();
@@ -208,38 +213,59 @@ std::string in_mount_namespace(const std::function<std::string()>& body) {
   return out;
 }
 
-// A read-only data directory holding a leftover temporary file (root ignores file modes, so
-// it is a read-only bind mount): the store opens, serves its tasks and refuses to write,
-// naming the directory and "read-only".
+// What a put says: "stored" or the error.
+std::string try_put(TaskStore& store, const std::string& id) {
+  try {
+    store.put(make_task(id));
+    return "stored";
+  } catch (const StorageError& e) {
+    return e.what();
+  }
+}
+
+// A read-only data directory holding a leftover temporary file: the store opens, serves its
+// tasks and refuses to write, naming the directory and "read-only".
 TEST(TaskStore, AReadOnlyDirectoryIsServedReadOnly) {
   TempDir dir;
   { TaskStore(dir.path).put(make_task("good")); }
   const fs::path tasks = dir.path / "tasks";
   std::ofstream(tasks / ".good.7.tmp") << "half written";
-  const std::string report = in_mount_namespace([&] {
-    const char* d = dir.path.c_str();
-    if (::mount(d, d, nullptr, MS_BIND, nullptr) != 0 ||
-        ::mount(nullptr, d, nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr) != 0)
-      return std::string("read-only bind mount: ") + std::strerror(errno);
+  const std::string report = with_read_only(dir.path, [&] {
     TaskStore store(dir.path);
-    std::string out = "loaded " + std::to_string(store.size()) + "\n";
+    std::string out = "loaded " + std::to_string(store.size());
+    out += "\nput: " + try_put(store, "new");
     try {
-      store.put(make_task("new"));
-      out += "put: stored\n";
+      out += store.remove("good") ? "\nremove: removed" : "\nremove: not found";
     } catch (const StorageError& e) {
-      out += std::string("put: ") + e.what() + "\n";
+      out += std::string("\nremove: ") + e.what();
     }
-    try {
-      out += store.remove("good") ? "remove: removed\n" : "remove: not found\n";
-    } catch (const StorageError& e) {
-      out += std::string("remove: ") + e.what() + "\n";
-    }
-    return out + "still " + std::to_string(store.size()) + " " + store.get("good")->record.id;
+    return out + "\nstill " + std::to_string(store.size()) + " " + store.get("good")->record.id;
   });
   const std::string where = tasks.string() + ": read-only (Read-only file system): ";
   EXPECT_EQ(report, "loaded 1\nput: " + where + "new tasks cannot be stored\nremove: " + where +
                         "task 'good' cannot be deleted\nstill 1 good");
   EXPECT_EQ(files_in(tasks), (std::vector<std::string>{".good.7.tmp", "good.task"}));
+}
+
+// A read-only data directory without a tasks directory opens with no tasks; once it is
+// writable again (remounted), the next put creates the directory and stores.
+TEST(TaskStore, AnEmptyReadOnlyDataDirectoryOpensAndStoresOnceWritable) {
+  TempDir dir;
+  fs::create_directories(dir.path);
+  const std::string report = with_read_only(dir.path, [&] {
+    TaskStore store(dir.path);
+    std::string out = "loaded " + std::to_string(store.size());
+    out += "\nput: " + try_put(store, "a");
+    const char* d = dir.path.c_str();
+    if (::mount(nullptr, d, nullptr, MS_REMOUNT | MS_BIND, nullptr) != 0)
+      return out + "\nremount read-write: " + std::strerror(errno);
+    out += "\nput: " + try_put(store, "a");
+    return out + "\nhas " + std::to_string(store.size());
+  });
+  EXPECT_EQ(report, "loaded 0\nput: " + (dir.path / "tasks").string() +
+                        ": read-only (Read-only file system): new tasks cannot be stored\nput: "
+                        "stored\nhas 1");
+  EXPECT_EQ(files_in(dir.path / "tasks"), std::vector<std::string>{"a.task"});
 }
 
 std::vector<char> read_all(int fd) {
