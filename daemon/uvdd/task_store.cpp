@@ -149,7 +149,9 @@ uvd::task_info_t task_info(const uvd::task_t& r) {
 TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / "tasks") {
   const std::optional<std::string> read_only = write_problem(directory_);
   // A read-only data directory may have no tasks directory: then it has no tasks.
-  if (fs::exists(directory_)) load_tasks(!read_only);
+  std::error_code ec;
+  if (fs::exists(directory_, ec)) load_tasks(!read_only);
+  if (ec) throw StorageError(fmt::format("{}: cannot open: {}", directory_.string(), ec.message()));
   spdlog::info("tasks: {} loaded from {}", tasks_.size(), directory_.string());
   if (read_only)
     spdlog::warn(
