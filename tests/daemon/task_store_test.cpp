@@ -4,11 +4,20 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/mount.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -127,6 +136,136 @@ TEST(TaskStore, CorruptFilesAreSkippedAndLeftoverTemporariesRemoved) {
   EXPECT_TRUE(store.contains("good"));
   EXPECT_FALSE(fs::exists(tasks / ".good.7.tmp"));
   EXPECT_THROW(TaskStore::read_file(tasks / "cut.task"), StorageError);
+}
+
+std::vector<std::string> files_in(const fs::path& directory) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(directory))
+    names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// A write that fails half way (here: the file-size limit, EFBIG, as a full disk gives ENOSPC)
+// removes its temporary file at once, and the next write that fits succeeds.
+TEST(TaskStore, AFailedWriteRemovesItsTemporaryFile) {
+  TempDir dir;
+  TaskStore store(dir.path);
+  store.put(make_task("before"));
+  const uvd::task_t large = make_task("large", 4000, 64);  // about 1 MB
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // write() fails instead of a signal
+  rlimit limited = saved;
+  limited.rlim_cur = 256 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
+  std::string failure;
+  try {
+    store.put(large);
+  } catch (const StorageError& e) {
+    failure = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(failure.find("write failed: File too large"), std::string::npos) << failure;
+  EXPECT_EQ(files_in(dir.path / "tasks"), std::vector<std::string>{"before.task"});
+  EXPECT_FALSE(store.contains("large"));
+  store.put(large);
+  EXPECT_EQ(files_in(dir.path / "tasks"), (std::vector<std::string>{"before.task", "large.task"}));
+}
+
+// Runs `body` in a child process with a mount namespace of its own (private propagation, so
+// nothing it mounts reaches the host) where `directory` is bind-mounted read-only (root ignores
+// file modes); returns what `body` returned, or why it could not run.
+std::string with_read_only(const fs::path& directory, const std::function<std::string()>& body) {
+  int pipe_fds[2];
+  if (::pipe(pipe_fds) != 0) return "pipe failed";
+  const pid_t pid = ::fork();
+  if (pid < 0) return "fork failed";
+  if (pid == 0) {
+    ::close(pipe_fds[0]);
+    const char* d = directory.c_str();
+    std::string out;
+    if (::unshare(CLONE_NEWNS) != 0) {
+      out = std::string("unshare(CLONE_NEWNS): ") + std::strerror(errno);
+    } else if (::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) {
+      out = std::string("making / private: ") + std::strerror(errno);
+    } else if (::mount(d, d, nullptr, MS_BIND, nullptr) != 0 ||
+               ::mount(nullptr, d, nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr) != 0) {
+      out = std::string("read-only bind mount: ") + std::strerror(errno);
+    } else {
+      try {
+        out = body();
+      } catch (const std::exception& e) {
+        out = std::string("exception: ") + e.what();
+      }
+    }
+    const ssize_t written = ::write(pipe_fds[1], out.data(), out.size());
+    ::_exit(written == static_cast<ssize_t>(out.size()) ? 0 : 1);
+  }
+  ::close(pipe_fds[1]);
+  std::string out;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(pipe_fds[0], buffer, sizeof buffer)) > 0;) out.append(buffer, n);
+  ::close(pipe_fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return out;
+}
+
+// What a put says: "stored" or the error.
+std::string try_put(TaskStore& store, const std::string& id) {
+  try {
+    store.put(make_task(id));
+    return "stored";
+  } catch (const StorageError& e) {
+    return e.what();
+  }
+}
+
+// A read-only data directory holding a leftover temporary file: the store opens, serves its
+// tasks and refuses to write, naming the directory and "read-only".
+TEST(TaskStore, AReadOnlyDirectoryIsServedReadOnly) {
+  TempDir dir;
+  { TaskStore(dir.path).put(make_task("good")); }
+  const fs::path tasks = dir.path / "tasks";
+  std::ofstream(tasks / ".good.7.tmp") << "half written";
+  const std::string report = with_read_only(dir.path, [&] {
+    TaskStore store(dir.path);
+    std::string out = "loaded " + std::to_string(store.size());
+    out += "\nput: " + try_put(store, "new");
+    try {
+      out += store.remove("good") ? "\nremove: removed" : "\nremove: not found";
+    } catch (const StorageError& e) {
+      out += std::string("\nremove: ") + e.what();
+    }
+    return out + "\nstill " + std::to_string(store.size()) + " " + store.get("good")->record.id;
+  });
+  const std::string where = tasks.string() + ": read-only (Read-only file system): ";
+  EXPECT_EQ(report, "loaded 1\nput: " + where + "new tasks cannot be stored\nremove: " + where +
+                        "task 'good' cannot be deleted\nstill 1 good");
+  EXPECT_EQ(files_in(tasks), (std::vector<std::string>{".good.7.tmp", "good.task"}));
+}
+
+// A read-only data directory without a tasks directory opens with no tasks; once it is
+// writable again (remounted), the next put creates the directory and stores.
+TEST(TaskStore, AnEmptyReadOnlyDataDirectoryOpensAndStoresOnceWritable) {
+  TempDir dir;
+  fs::create_directories(dir.path);
+  const std::string report = with_read_only(dir.path, [&] {
+    TaskStore store(dir.path);
+    std::string out = "loaded " + std::to_string(store.size());
+    out += "\nput: " + try_put(store, "a");
+    const char* d = dir.path.c_str();
+    if (::mount(nullptr, d, nullptr, MS_REMOUNT | MS_BIND, nullptr) != 0)
+      return out + "\nremount read-write: " + std::strerror(errno);
+    out += "\nput: " + try_put(store, "a");
+    return out + "\nhas " + std::to_string(store.size());
+  });
+  EXPECT_EQ(report, "loaded 0\nput: " + (dir.path / "tasks").string() +
+                        ": read-only (Read-only file system): new tasks cannot be stored\nput: "
+                        "stored\nhas 1");
+  EXPECT_EQ(files_in(dir.path / "tasks"), std::vector<std::string>{"a.task"});
 }
 
 std::vector<char> read_all(int fd) {
