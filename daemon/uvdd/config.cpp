@@ -63,8 +63,16 @@ options::OptionTable<Config> build_table() {
           number("error-rate", &C::error_rate, 1.0, 0.0, 1e6,
                  "errors per second of one code on one stream beyond the burst (the rest are "
                  "counted as suppressed)"),
-          number("max-pixels", &C::max_pixels, 40'000'000, 1, 1'000'000'000,
-                 "largest accepted image, width * height"),
+          // Decoding costs about the same per pixel whatever the file size, so this bounds
+          // what one small hostile JPEG can cost. 2560 x 1600: 1080p, 1440p and ZED 2K
+          // cameras fit; give 4K cameras their own cap with stream-max-pixels.
+          number("max-pixels", &C::max_pixels, 4'096'000, 1, 1'000'000'000,
+                 "largest accepted image, width * height (checked in the header before "
+                 "decoding)"),
+          list(
+              "stream-max-pixels", &C::stream_max_pixels,
+              [](const std::string& v) { parse_stream_pixel_cap(v); }, "STREAM=PIXELS",
+              "largest accepted image of one stream, overriding max-pixels (repeatable)"),
           number("provisional-interval", &C::provisional_interval, 1.0, 0.0, 3600.0,
                  "seconds between provisional subgoal lists during a demo (0 = off)"),
           number("thumbnail-size", &C::thumbnail_size, 96, 8, 1024,
@@ -117,6 +125,27 @@ BotCoreMapping parse_bot_core_mapping(const std::string& text) {
   if (auto problem = stream_id_problem(mapping.stream))
     throw std::invalid_argument(fmt::format("bot-core: stream of '{}' {}", text, *problem));
   return mapping;
+}
+
+StreamPixelCap parse_stream_pixel_cap(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument(fmt::format("stream-max-pixels: '{}' is not STREAM=PIXELS", text));
+  StreamPixelCap cap{text.substr(0, eq), 0};
+  if (auto problem = stream_id_problem(cap.stream))
+    throw std::invalid_argument(
+        fmt::format("stream-max-pixels: stream of '{}' {}", text, *problem));
+  const std::string value = text.substr(eq + 1);
+  std::size_t used = 0;
+  try {
+    cap.max_pixels = std::stoll(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != value.size() || value.empty() || cap.max_pixels < 1)
+    throw std::invalid_argument(
+        fmt::format("stream-max-pixels: '{}' is not a pixel count >= 1", value));
+  return cap;
 }
 
 void validate(const Config& config) {

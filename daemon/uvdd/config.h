@@ -19,22 +19,23 @@ namespace uvd::uvdd {
 
 /// The effective configuration of the daemon. Defaults, bounds and docs live in option_table().
 struct Config {
-  std::string lcm_url;                ///< LCM provider URL.
-  std::string prefix;                 ///< Prefix of every channel name.
-  std::string data_dir;               ///< Task library root.
-  std::string encoder;                ///< Encoder spec: pixel | onnx:PATH.
-  int encoder_threads = 0;            ///< Inference threads of the encoder (0 = one per core).
-  int workers = 0;                    ///< Decode+encode worker threads.
-  int live_queue = 0;                 ///< Live frames waiting per stream (newest wins beyond).
-  int demo_queue = 0;                 ///< Demo frames waiting per stream (overflow is reported).
-  int max_streams = 0;                ///< Active streams tracked at once.
-  double stream_idle_timeout = 0;     ///< Seconds without input after which a stream is evicted.
-  int max_demo_frames = 0;            ///< Longest demo recorded, frames (indices 0 .. n - 1).
-  double max_missing_fraction = 0;    ///< Above it a finished demo is refused.
-  double demo_idle_timeout = 0;       ///< Seconds without input after which a demo is closed.
-  int error_burst = 0;                ///< Errors per stream and code published back to back.
-  double error_rate = 0;              ///< Errors per second per stream and code beyond the burst.
-  std::int64_t max_pixels = 0;        ///< Largest accepted image, width * height.
+  std::string lcm_url;              ///< LCM provider URL.
+  std::string prefix;               ///< Prefix of every channel name.
+  std::string data_dir;             ///< Task library root.
+  std::string encoder;              ///< Encoder spec: pixel | onnx:PATH.
+  int encoder_threads = 0;          ///< Inference threads of the encoder (0 = one per core).
+  int workers = 0;                  ///< Decode+encode worker threads.
+  int live_queue = 0;               ///< Live frames waiting per stream (newest wins beyond).
+  int demo_queue = 0;               ///< Demo frames waiting per stream (overflow is reported).
+  int max_streams = 0;              ///< Active streams tracked at once.
+  double stream_idle_timeout = 0;   ///< Seconds without input after which a stream is evicted.
+  int max_demo_frames = 0;          ///< Longest demo recorded, frames (indices 0 .. n - 1).
+  double max_missing_fraction = 0;  ///< Above it a finished demo is refused.
+  double demo_idle_timeout = 0;     ///< Seconds without input after which a demo is closed.
+  int error_burst = 0;              ///< Errors per stream and code published back to back.
+  double error_rate = 0;            ///< Errors per second per stream and code beyond the burst.
+  std::int64_t max_pixels = 0;      ///< Largest accepted image, width * height.
+  std::vector<std::string> stream_max_pixels;  ///< Per-stream caps, STREAM=PIXELS each.
   double provisional_interval = 0;    ///< Seconds between provisional subgoal lists (0 = off).
   int thumbnail_size = 0;             ///< Longer side of subgoal thumbnails, pixels.
   int min_interval = 0;               ///< Decomposition: minimal frames between subgoals (m).
@@ -86,5 +87,14 @@ struct BotCoreMapping {
 
 /// Parses one --bot-core entry; throws std::invalid_argument naming the reason.
 BotCoreMapping parse_bot_core_mapping(const std::string& text);
+
+/// A parsed "STREAM=PIXELS" entry of --stream-max-pixels.
+struct StreamPixelCap {
+  std::string stream;         ///< Stream id.
+  std::int64_t max_pixels{};  ///< Its largest accepted image, width * height.
+};
+
+/// Parses one --stream-max-pixels entry; throws std::invalid_argument naming the reason.
+StreamPixelCap parse_stream_pixel_cap(const std::string& text);
 
 }  // namespace uvd::uvdd

@@ -33,8 +33,14 @@ Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tas
   reward.beta = c.beta;
   reward.gamma = c.gamma_r;
   reward.epsilon = c.epsilon;
+  std::map<std::string, std::int64_t> stream_max_pixels;
+  for (const auto& entry : c.stream_max_pixels) {
+    const StreamPixelCap cap = parse_stream_pixel_cap(entry);
+    stream_max_pixels[cap.stream] = cap.max_pixels;
+  }
   return Services{encoder,
                   limits,
+                  std::move(stream_max_pixels),
                   tasks,
                   outputs,
                   demos,
@@ -66,7 +72,7 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
       outputs_(bus, proto::Channels(config.prefix),
                ErrorRateLimit{config.error_burst, config.error_rate}),
       services_(make_services(config_, encoder, tasks, outputs_, demos_)),
-      queue_(config.live_queue, config.demo_queue),
+      queue_(config.live_queue, config.demo_queue, config.workers),
       started_(std::chrono::steady_clock::now()),
       last_status_(started_) {
   const proto::Channels& ch = outputs_.channels();
@@ -311,6 +317,7 @@ void Daemon::evict_idle_streams() {
       continue;
     }
     processor.abandon_demo("stream evicted after stream-idle-timeout");
+    queue_.forget(processor.lane());
     spdlog::info("stream '{}' evicted: no input for {} s", it->first, config_.stream_idle_timeout);
     it = streams_.erase(it);
     ++streams_evicted_;

@@ -41,8 +41,14 @@ void ActiveDemos::release(const std::string& episode) {
 }
 
 StreamProcessor::StreamProcessor(std::string stream, Services& services)
-    : stream_(std::move(stream)), services_(services), last_input_ns_(steady_ns()) {
+    : stream_(std::move(stream)),
+      services_(services),
+      limits_(services.limits),
+      last_input_ns_(steady_ns()) {
   lane_.processor = this;
+  if (const auto cap = services.stream_max_pixels.find(stream_);
+      cap != services.stream_max_pixels.end())
+    limits_.max_pixels = cap->second;
 }
 
 void StreamProcessor::set_open_demo(std::optional<std::string> episode) {
@@ -108,7 +114,7 @@ void StreamProcessor::run_frame(FrameJob& job) {
   cv::Mat rgb;
   Embedding embedding;
   try {
-    rgb = proto::decode(frame.image, services_.limits);
+    rgb = proto::decode(frame.image, limits_);
     embedding = services_.encoder.encode_one(rgb);
   } catch (const std::exception& e) {
     ++rejected_;
@@ -242,6 +248,7 @@ void StreamProcessor::run_control(const ControlJob& job) {
 void StreamProcessor::begin_demo(const ControlJob& job) {
   const std::string& episode = job.control.episode;
   const ErrorContext where{stream_, episode, -1, job.channel};
+  last_stored_demo_.clear();  // an END_DEMO from now on belongs to this demo, not the last one
   if (auto problem = task_id_problem(episode)) {
     error(where, ErrorCode::kBadTaskId, "episode: " + *problem + " (it becomes the task id)");
     return;
@@ -276,7 +283,7 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
 }
 
 bool StreamProcessor::repeat_stored_demo(const ControlJob& job) {
-  if (demo_) return false;
+  if (demo_ || job.control.episode != last_stored_demo_) return false;
   const std::shared_ptr<const StoredTask> task = services_.tasks.get(job.control.episode);
   if (!task) return false;
   services_.outputs.subgoals(stored_task_subgoals(task->record, stream_));
@@ -325,6 +332,7 @@ void StreamProcessor::end_demo(const ControlJob& job) {
     try {
       services_.tasks.put(demo.task(list, list.utime));
       list.stored = true;
+      last_stored_demo_ = episode;
     } catch (const std::exception& e) {
       error(where, ErrorCode::kStorageFailed,
             fmt::format("task '{}' not stored: {}", episode, e.what()));
@@ -443,8 +451,7 @@ bool StreamProcessor::encode_inline_subgoals(const uvd::control_t& c, const Erro
   for (int k = 0; k < c.num_subgoal_images; ++k) {
     try {
       spec.subgoals.row(k) =
-          services_.encoder.encode_one(proto::decode(c.subgoal_images[k], services_.limits))
-              .transpose();
+          services_.encoder.encode_one(proto::decode(c.subgoal_images[k], limits_)).transpose();
     } catch (const std::exception& e) {
       error(where, ErrorCode::kDecodeFailed, fmt::format("subgoal_images[{}]: {}", k, e.what()));
       return false;

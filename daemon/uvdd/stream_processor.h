@@ -41,12 +41,13 @@ class ActiveDemos {
 
 /// What every stream shares.
 struct Services {
-  encode::Encoder& encoder;         ///< The frozen encoder.
-  proto::DecodeLimits limits;       ///< Decoder caps.
-  TaskStore& tasks;                 ///< The task library.
-  Outputs& outputs;                 ///< Publishing.
-  ActiveDemos& demos;               ///< Demo ids in progress.
-  DecomposeParams decompose;        ///< Decomposition parameters.
+  encode::Encoder& encoder;                               ///< The frozen encoder.
+  proto::DecodeLimits limits;                             ///< Decoder caps.
+  std::map<std::string, std::int64_t> stream_max_pixels;  ///< Per-stream pixel caps.
+  TaskStore& tasks;                                       ///< The task library.
+  Outputs& outputs;                                       ///< Publishing.
+  ActiveDemos& demos;                                     ///< Demo ids in progress.
+  DecomposeParams decompose;                              ///< Decomposition parameters.
   RelayParams relay;                ///< Relay parameters (mode is per stream).
   RewardParams reward;              ///< Reward parameters (mode is per stream).
   std::int8_t default_goal_mode;    ///< control_t::GOAL_MODE_* used for GOAL_MODE_DEFAULT.
@@ -114,12 +115,14 @@ class StreamProcessor {
   void take_dropped_demo_frames();
   // Sets (or clears) the demo the bus thread sees as open.
   void set_open_demo(std::optional<std::string> episode);
-  // Publishes the stored task's list again for a repeated END_DEMO; false if there is none.
+  // Publishes the stored task's list again for a repeated END_DEMO of the demo this stream
+  // stored last; false if it is not that.
   bool repeat_stored_demo(const ControlJob& job);
   void error(const ErrorContext& where, ErrorCode code, const std::string& text);
 
   std::string stream_;
   Services& services_;
+  proto::DecodeLimits limits_;  // the services' with this stream's pixel cap
   Lane lane_;
   LatencyStats latency_;
 
@@ -137,6 +140,7 @@ class StreamProcessor {
   std::optional<DemoRecorder> demo_;
   std::optional<LiveFollower> follower_;
   std::int64_t last_provisional_ns_ = 0;
+  std::string last_stored_demo_;  // the demo this stream stored last, until its next BEGIN_DEMO
 
   // Shared with the bus thread (status(), count_dropped_demo()). Held only to copy or assign
   // these fields, never across slow work, so intake and the heartbeat never wait for a demo.

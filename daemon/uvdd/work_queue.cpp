@@ -2,8 +2,23 @@
 
 #include "daemon/uvdd/work_queue.h"
 
+#include <chrono>
+#include <cmath>
+#include <limits>
+
 namespace uvd::uvdd {
 namespace {
+
+constexpr double kUsageTimeConstantS = 0.25;
+constexpr std::int64_t kActiveWindowNs = 2'000'000'000;
+// How often a worker held back by the fair-share rule looks again (usage decays meanwhile).
+constexpr auto kRecheck = std::chrono::milliseconds(5);
+
+std::int64_t steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 bool is_demo(const Job& job) {
   const auto* frame = std::get_if<FrameJob>(&job);
@@ -14,12 +29,45 @@ bool is_live(const Job& job) { return std::holds_alternative<FrameJob>(job) && !
 
 }  // namespace
 
-WorkQueue::WorkQueue(int live_capacity, int demo_capacity)
-    : live_capacity_(live_capacity), demo_capacity_(demo_capacity) {}
+WorkQueue::WorkQueue(int live_capacity, int demo_capacity, int workers, Clock clock)
+    : live_capacity_(live_capacity),
+      demo_capacity_(demo_capacity),
+      workers_(workers),
+      clock_(clock ? std::move(clock) : Clock(steady_now_ns)) {}
+
+void WorkQueue::decay(Lane& lane, std::int64_t now) const {
+  const double dt_s = static_cast<double>(now - lane.usage_ns) * 1e-9;
+  if (dt_s > 0) lane.usage_s *= std::exp(-dt_s / kUsageTimeConstantS);
+  lane.usage_ns = now;
+}
+
+Lane* WorkQueue::choose(std::int64_t now) {
+  if (ready_.empty()) return nullptr;
+  for (auto it = active_.begin(); it != active_.end();)
+    it = now - it->second > kActiveWindowNs ? active_.erase(it) : std::next(it);
+  auto least = ready_.end();
+  for (auto it = ready_.begin(); it != ready_.end(); ++it) {
+    decay(**it, now);
+    if (least == ready_.end() || (*it)->usage_s < (*least)->usage_s) least = it;
+  }
+  Lane* lane = *least;
+  // The last idle worker is kept for an active stream that used no more and is not scheduled
+  // (neither ready, where it would be the least used, nor running): jobs are not preempted,
+  // so only an idle worker lets it start its next frame at once.
+  if (!stopping_ && workers_ >= 2 && running_ + 1 >= workers_) {
+    for (const auto& [other, seen] : active_) {
+      decay(*other, now);
+      if (!other->scheduled && other->usage_s <= lane->usage_s) return nullptr;
+    }
+  }
+  ready_.erase(least);
+  return lane;
+}
 
 PushResult WorkQueue::push(Lane& lane, Job job) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (stopping_) return PushResult::kRejectedStopping;
+  active_[&lane] = clock_();
   PushResult result = PushResult::kQueued;
   if (is_demo(job)) {
     if (lane.demo_frames >= demo_capacity_) return PushResult::kRejectedFull;
@@ -48,14 +96,13 @@ PushResult WorkQueue::push(Lane& lane, Job job) {
   return result;
 }
 
-bool WorkQueue::take(Lane*& lane, Job& job) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  // A lane being run may still get back into the ready list, so only quit when none runs.
-  ready_cv_.wait(lock, [this] { return !ready_.empty() || (stopping_ && running_ == 0); });
-  if (ready_.empty()) return false;
+bool WorkQueue::take_locked(Lane*& lane, Job& job) {
+  const std::int64_t now = clock_();
+  Lane* chosen = choose(now);
+  if (chosen == nullptr) return false;
   ++running_;
-  lane = ready_.front();
-  ready_.pop_front();
+  lane = chosen;
+  lane->started_ns = now;
   job = std::move(lane->jobs.front());
   lane->jobs.pop_front();
   if (is_demo(job)) {
@@ -66,19 +113,44 @@ bool WorkQueue::take(Lane*& lane, Job& job) {
   return true;
 }
 
+bool WorkQueue::try_take(Lane*& lane, Job& job) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return take_locked(lane, job);
+}
+
+bool WorkQueue::take(Lane*& lane, Job& job) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    // A lane being run may still get back into the ready list, so only quit when none runs.
+    ready_cv_.wait(lock, [this] { return !ready_.empty() || (stopping_ && running_ == 0); });
+    if (ready_.empty()) return false;
+    if (take_locked(lane, job)) return true;
+    ready_cv_.wait_for(lock, kRecheck);  // held back by the fair-share rule
+  }
+}
+
 void WorkQueue::finished(Lane& lane) {
   std::unique_lock<std::mutex> lock(mutex_);
   --running_;
+  const std::int64_t now = clock_();
+  decay(lane, now);
+  lane.usage_s += static_cast<double>(now - lane.started_ns) * 1e-9;
+  lane.started_ns = 0;
   if (lane.jobs.empty()) {
     lane.scheduled = false;
-    const bool wake_all = stopping_ && running_ == 0;
     lock.unlock();
-    if (wake_all) ready_cv_.notify_all();
+    // A worker held back for an under-share stream, or the drain at stop, may go on now.
+    ready_cv_.notify_all();
     return;
   }
   ready_.push_back(&lane);
   lock.unlock();
-  ready_cv_.notify_one();
+  ready_cv_.notify_all();
+}
+
+void WorkQueue::forget(Lane& lane) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  active_.erase(&lane);
 }
 
 void WorkQueue::stop() {

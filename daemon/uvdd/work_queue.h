@@ -1,10 +1,13 @@
 #pragma once
 /// @file Bounded per-stream job queues served by a worker pool: each stream's jobs run in
-/// order and on one worker at a time; streams take turns.
+/// order and on one worker at a time; streams share the workers fairly by the worker time
+/// they used lately, so a stream of expensive frames cannot crowd out a cheap one.
 
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -41,6 +44,9 @@ struct Lane {
   int live_frames = 0;                   ///< Live / embed-only frames among jobs.
   int demo_frames = 0;                   ///< Demo frames among jobs.
   bool scheduled = false;                ///< In the ready list or being run.
+  double usage_s = 0;                    ///< Worker seconds used, decaying (WorkQueue's clock).
+  std::int64_t usage_ns = 0;             ///< When usage_s was last brought up to date.
+  std::int64_t started_ns = 0;           ///< When the running job was taken.
 };
 
 /// What push() did with a job.
@@ -51,18 +57,31 @@ enum class PushResult {
   kRejectedStopping,     ///< Not queued: the queue is shutting down.
 };
 
+/// Steady time in nanoseconds.
+using Clock = std::function<std::int64_t()>;
+
 /// The queues of every stream plus the ready list the workers take from.
+///
+/// Fair share: each lane's worker time decays with a 0.25 s time constant. A worker takes the
+/// ready lane that used least lately. The last idle worker is not given to a lane while another
+/// stream active in the last 2 s used less and is waiting for its next frame: it stays free for
+/// that stream, so a cheap stream keeps its rate while expensive ones saturate the others.
 class WorkQueue {
  public:
-  /// At most `live_capacity` live and `demo_capacity` demo frames wait per stream.
-  WorkQueue(int live_capacity, int demo_capacity);
+  /// At most `live_capacity` live and `demo_capacity` demo frames wait per stream; `workers`
+  /// threads take jobs; `clock` gives the time (steady_clock by default).
+  WorkQueue(int live_capacity, int demo_capacity, int workers = 1, Clock clock = {});
 
   /// Adds a job to `lane` (controls are never refused before stop()).
   PushResult push(Lane& lane, Job job);
   /// Blocks for the next job; false once stopped and every lane is empty.
   bool take(Lane*& lane, Job& job);
+  /// The next job if the fair-share rule lets one run now (never blocks).
+  bool try_take(Lane*& lane, Job& job);
   /// Called by the worker after running a job taken from `lane`.
   void finished(Lane& lane);
+  /// Forgets an idle lane that is about to be destroyed.
+  void forget(Lane& lane);
   /// Refuses new jobs; workers drain what is queued, then take() returns false.
   void stop();
   /// Jobs waiting in `lane`.
@@ -71,11 +90,21 @@ class WorkQueue {
   bool idle(const Lane& lane) const;
 
  private:
+  // Brings lane.usage_s up to `now` (decay).
+  void decay(Lane& lane, std::int64_t now) const;
+  // The lane to run now, removed from ready_, or null (nothing ready, or the last worker is
+  // kept for a stream that used less).
+  Lane* choose(std::int64_t now);
+  bool take_locked(Lane*& lane, Job& job);
+
   mutable std::mutex mutex_;
   std::condition_variable ready_cv_;
   std::deque<Lane*> ready_;
+  std::map<Lane*, std::int64_t> active_;  // lane -> its last push, within 2 s
   int live_capacity_;
   int demo_capacity_;
+  int workers_;
+  Clock clock_;
   int running_ = 0;  // jobs taken and not yet finished
   bool stopping_ = false;
 };

@@ -99,5 +99,59 @@ TEST(WorkQueue, OneStreamRunsInOrderOnOneWorkerAtATimeAndStopDrains) {
   EXPECT_EQ(queue.push(a, frame(0, uvd::frame_t::ROLE_LIVE)), PushResult::kRejectedStopping);
 }
 
+// Runs one job of `lane` taking `seconds` of (fake) worker time.
+void run_one(WorkQueue& queue, std::int64_t& now, double seconds, Lane* expected) {
+  Lane* taken = nullptr;
+  Job job;
+  ASSERT_TRUE(queue.try_take(taken, job));
+  EXPECT_EQ(taken, expected);
+  now += static_cast<std::int64_t>(seconds * 1e9);
+  queue.finished(*taken);
+}
+
+TEST(WorkQueue, TheLaneThatUsedLeastWorkerTimeGoesFirst) {
+  std::int64_t now = 0;
+  WorkQueue queue(10, 10, 2, [&] { return now; });
+  Lane heavy, light;
+  queue.push(heavy, frame(0, uvd::frame_t::ROLE_LIVE));
+  run_one(queue, now, 0.5, &heavy);
+  // Both ready, heavy first in line: light has used nothing and goes first.
+  queue.push(heavy, frame(1, uvd::frame_t::ROLE_LIVE));
+  queue.push(light, frame(0, uvd::frame_t::ROLE_LIVE));
+  run_one(queue, now, 0.005, &light);
+  run_one(queue, now, 0.5, &heavy);
+}
+
+TEST(WorkQueue, TheLastIdleWorkerIsKeptForAStreamThatUsedLess) {
+  std::int64_t now = 0;
+  WorkQueue queue(10, 10, 2, [&] { return now; });
+  Lane a, b, good;
+  // a and b used a worker each for a while; good a little.
+  for (Lane* lane : {&a, &b}) {
+    queue.push(*lane, frame(0, uvd::frame_t::ROLE_LIVE));
+    run_one(queue, now, 1.0, lane);
+  }
+  queue.push(good, frame(0, uvd::frame_t::ROLE_LIVE));
+  run_one(queue, now, 0.005, &good);
+  queue.push(a, frame(1, uvd::frame_t::ROLE_LIVE));
+  queue.push(b, frame(1, uvd::frame_t::ROLE_LIVE));
+  Lane* taken = nullptr;
+  Job job;
+  ASSERT_TRUE(queue.try_take(taken, job));  // one expensive stream may use one worker...
+  Lane* first = taken;
+  EXPECT_FALSE(queue.try_take(taken, job));  // ...but not the last one
+  // good's frame arrives: it gets the kept worker at once.
+  queue.push(good, frame(1, uvd::frame_t::ROLE_LIVE));
+  ASSERT_TRUE(queue.try_take(taken, job));
+  EXPECT_EQ(taken, &good);
+  queue.finished(good);
+  queue.finished(*first);
+  // With good quiet for longer than the window, the workers are not held back.
+  now += 3'000'000'000;
+  queue.push(a, frame(2, uvd::frame_t::ROLE_LIVE));
+  ASSERT_TRUE(queue.try_take(taken, job));
+  ASSERT_TRUE(queue.try_take(taken, job));
+}
+
 }  // namespace
 }  // namespace uvd::uvdd

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -49,7 +50,8 @@ class E2e : public ::testing::Test {
   }
 
   // These tests check what uvdd answers, not how much load it takes (bench_streams does): a
-  // deep live queue keeps a stall of this shared machine from dropping a stale frame.
+  // deep live queue keeps a stall of this shared machine from dropping a stale frame, unless
+  // `extra` sets --live-queue itself.
   void start_daemon(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {UVDD_BIN,
                                      "--lcm-url",
@@ -59,9 +61,9 @@ class E2e : public ::testing::Test {
                                      "--data-dir",
                                      (dir_ / "data").string(),
                                      "--log-level",
-                                     "info",
-                                     "--live-queue",
-                                     "64"};
+                                     "info"};
+    if (std::find(extra.begin(), extra.end(), "--live-queue") == extra.end())
+      extra.insert(extra.end(), {"--live-queue", "64"});
     argv.insert(argv.end(), extra.begin(), extra.end());
     daemon_ = std::make_unique<Process>(argv, (dir_ / "uvdd.log").string());
     // Ready once it answers a task list request.

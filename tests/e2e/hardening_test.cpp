@@ -35,10 +35,9 @@ std::vector<std::uint8_t> encoded(const Message& m) {
 void put_int32(std::vector<std::uint8_t>& bytes, std::size_t at, std::int32_t value) {
   if (at + 4 > bytes.size()) throw std::out_of_range("put_int32: past the end");
   const auto v = static_cast<std::uint32_t>(value);
-  const std::uint8_t big_endian[4] = {static_cast<std::uint8_t>(v >> 24),
-                                      static_cast<std::uint8_t>(v >> 16),
-                                      static_cast<std::uint8_t>(v >> 8),
-                                      static_cast<std::uint8_t>(v)};
+  const std::uint8_t big_endian[4] = {
+      static_cast<std::uint8_t>(v >> 24), static_cast<std::uint8_t>(v >> 16),
+      static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v)};
   std::copy(big_endian, big_endian + 4, bytes.begin() + static_cast<std::ptrdiff_t>(at));
 }
 
@@ -51,7 +50,10 @@ class Hardening : public E2e {
               0);
     client.on_error([this](const uvd::error_t& e) { errors_.push_back(e); });
     client.on_goal([this](const uvd::goal_t& g) {
-      if (g.stream == "good") good_goals_.push_back(Clock::now());
+      if (g.stream != "good") return;
+      good_goals_.push_back(Clock::now());
+      good_frames_.push_back(g.frame_index);
+      good_latencies_ms_.push_back(static_cast<double>(g.latency_us) / 1000.0);
     });
     client.follow_task("good", "t");
   }
@@ -61,6 +63,8 @@ class Hardening : public E2e {
   int serve_good_stream(client::Client& client, int frames,
                         const std::function<void(int)>& attack) {
     good_goals_.clear();
+    good_frames_.clear();
+    good_latencies_ms_.clear();
     const auto start = Clock::now();
     for (int i = 0; i < frames; ++i) {
       attack(i);
@@ -106,6 +110,8 @@ class Hardening : public E2e {
 
   std::vector<uvd::error_t> errors_;
   std::vector<Clock::time_point> good_goals_;
+  std::vector<int> good_frames_;           // frame_index of each goal
+  std::vector<double> good_latencies_ms_;  // daemon receive to publish
 };
 
 // Finding 1: a demo frame with frame_index 2^31-1 (or END_DEMO with num_frames 2^31-1) made a
@@ -205,6 +211,74 @@ TEST_F(Hardening, LengthFieldsBeyondTheMessageAreRefusedBeforeDecoding) {
   std::printf("daemon RSS %.1f MiB before, %.1f MiB after; longest gap between good goals %.3f s\n",
               rss_before, rss_after, longest_good_gap_s());
   EXPECT_LT(rss_after - rss_before, 100.0);
+}
+
+// Finding 3: a 10 KB JPEG whose header claims 6300 x 6300 passed the 40 Mpx cap and cost
+// 1.3 s to decode; two streams sending it at 5 Hz cut a good 30 Hz stream to about 1 reward/s.
+// Here four hostile streams send what costs most within the cap, and more than fits.
+TEST_F(Hardening, ExpensiveImagesOnFourStreamsLeaveAGoodStreamItsFullRate) {
+  // uvdd's default live queue (2, newest wins): a good frame that waits too long is dropped.
+  start_daemon({"--live-queue", "2"});
+  client::Client client({kUrl, prefix_});
+  record_task_and_follow(client);
+  // Flat images: the cheapest files for their pixel count, and decoding costs per pixel.
+  const auto flat_jpeg = [](int width, int height) {
+    return proto::encode(cv::Mat(height, width, CV_8UC3, cv::Scalar(90, 120, 150)),
+                         uvd::image_data_t::ENCODING_JPEG);
+  };
+  // A valid 6300 x 6300 JPEG (over the default cap; under the old 40 Mpx one it took 1.3 s).
+  // The 10 KB cut of it is now refused as corrupt after the data that is there.
+  const uvd::image_data_t huge = flat_jpeg(6300, 6300);
+  const uvd::image_data_t at_cap = flat_jpeg(2560, 1600);  // the largest the default accepts
+  std::printf("JPEG sizes: 6300 x 6300 %d bytes, 2560 x 1600 %d bytes\n", huge.size, at_cap.size);
+  const auto hostile = [&](const std::string& stream, int i, const uvd::image_data_t& image) {
+    uvd::frame_t f{};
+    f.stream = stream;
+    f.episode = "h";
+    f.frame_index = i;
+    f.role = uvd::frame_t::ROLE_LIVE;
+    f.image = image;
+    client.send_frame(f);
+  };
+  // Each of four hostile streams sends 40 images a second (far more than the two workers can
+  // decode), five of them over the cap.
+  int sent = 0;
+  const int served = serve_good_stream(client, 90, [&](int) {
+    for (int k = 0; k < 2; ++k, ++sent) {
+      const uvd::image_data_t& image = sent % 8 == 0 ? huge : at_cap;
+      for (const char* stream : {"hostile1", "hostile2", "hostile3", "hostile4"})
+        hostile(stream, sent, image);
+    }
+  });
+  ASSERT_GT(served, 0);
+  std::vector<double> latencies_ms = good_latencies_ms_;
+  std::sort(latencies_ms.begin(), latencies_ms.end());
+  const double p50 = latencies_ms[latencies_ms.size() / 2];
+  std::printf("good stream: %d of 90 goals, longest gap %.3f s, latency p50 %.1f ms p99 %.1f ms\n",
+              served, longest_good_gap_s(), p50, latencies_ms[latencies_ms.size() * 99 / 100]);
+  const uvd::status_t status = client.wait_status();
+  for (const auto& st : status.streams)
+    std::printf("  %s: received %lld, decoded %lld, rejected %lld, dropped %lld\n",
+                st.stream.c_str(), static_cast<long long>(st.received),
+                static_cast<long long>(st.decoded), static_cast<long long>(st.rejected),
+                static_cast<long long>(st.dropped));
+  std::string unanswered;
+  for (int i = 0; i < 90; ++i)
+    if (std::count(good_frames_.begin(), good_frames_.end(), i) == 0)
+      unanswered += " " + std::to_string(i);
+  // Jobs are not preempted: the first good frames can find both workers busy with hostile
+  // images that started before the good stream did. From 0.5 s on, every frame is answered.
+  int steady_missing = 0;
+  for (int i = 15; i < 90; ++i)
+    steady_missing += std::count(good_frames_.begin(), good_frames_.end(), i) == 0;
+  EXPECT_EQ(steady_missing, 0) << "good frames without a goal:" << unanswered;
+  EXPECT_GE(served, 85) << "good frames without a goal:" << unanswered;
+  EXPECT_LT(longest_good_gap_s(), 0.2);
+  // The good stream's frames find a worker at once: the one kept idle for it while the hostile
+  // streams share the other (first come, first served, the median was 8-11 ms here).
+  EXPECT_LT(p50, 5.0);
+  EXPECT_TRUE(wait_error(client, "decode_failed", "hostile1", "exceeds the cap of 4096000"))
+      << errors_with("decode_failed");
 }
 
 // Finding 6: once max-streams ids were seen (junk ids create streams too), every new camera
