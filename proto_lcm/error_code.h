@@ -14,6 +14,9 @@ enum class ErrorCode {
   kMalformedMessage,  ///< undecodable bytes on an input channel
   kBadStream,         ///< the stream id is not acceptable
   kTooManyStreams,    ///< the daemon tracks --max-streams streams already
+  kStreamNotAllowed,  ///< the stream id matches no --allow-streams pattern
+  kRateLimited,       ///< the stream sent more than --max-stream-rate messages per second
+  kTooLarge,          ///< a frame over --max-frame-bytes
   kBadField,          ///< a field has a bad value (the text names it)
   kBadCommand,        ///< an unknown or misplaced command
   kBadTaskId,         ///< a task or episode id is not acceptable

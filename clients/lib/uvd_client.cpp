@@ -10,6 +10,7 @@
 #include "daemon/bus/bus.h"
 #include "proto_lcm/error_code.h"
 #include "proto_lcm/image_codec.h"
+#include "proto_lcm/lcm_url.h"
 
 namespace uvd::client {
 namespace {
@@ -164,6 +165,12 @@ std::int64_t Client::send_frame(const std::string& stream, const std::string& ep
 void Client::send_frame(const uvd::frame_t& frame) {
   if (frame.image.size != static_cast<int>(frame.image.data.size()))
     throw std::invalid_argument("frame.image.size: differs from the number of data bytes");
+  const auto bytes = static_cast<std::size_t>(frame.getEncodedSize());
+  if (bytes > proto::kMaxMessageBytes)
+    throw std::invalid_argument("frame.image: the message would be " + std::to_string(bytes) +
+                                " bytes, over the " + std::to_string(proto::kMaxMessageBytes) +
+                                " that reach every receiver; send a smaller image or a "
+                                "compressed encoding");
   bus_.publish(channels_.frame, frame);
 }
 

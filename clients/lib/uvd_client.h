@@ -106,7 +106,8 @@ class Client {
                           Role role, const cv::Mat& rgb, Encoding encoding = Encoding::kJpeg,
                           std::int64_t utime = 0);
   /// Sends an already-encoded frame as is; throws std::invalid_argument if image.size differs
-  /// from the number of data bytes.
+  /// from the number of data bytes or the message would exceed proto::kMaxMessageBytes (it
+  /// would vanish on the way: encode it smaller, e.g. as JPEG).
   void send_frame(const uvd::frame_t& frame);
   /// Makes `stream` follow stored task `task_id`.
   void follow_task(const std::string& stream, const std::string& task_id,

@@ -46,6 +46,21 @@ options::OptionTable<Config> build_table() {
                  "live frames waiting per stream; beyond it the oldest is dropped and counted"),
           number("demo-queue", &C::demo_queue, 4096, 1, 1000000,
                  "demo frames waiting per stream; beyond it frames are dropped and reported"),
+          list(
+              "allow-streams", &C::allow_streams,
+              [](const std::string& v) {
+                if (v.empty()) throw std::invalid_argument("allow-streams: a pattern is empty");
+              },
+              "GLOB",
+              "serve only stream ids matching one of these shell patterns, e.g. 'arm?-*' "
+              "(repeatable; none: every id)"),
+          number("max-stream-rate", &C::max_stream_rate, 240.0, 1.0, 1e6,
+                 "messages per second one stream may send (1 s burst); the rest are dropped "
+                 "with rate_limited"),
+          number("max-frame-bytes", &C::max_frame_bytes,
+                 static_cast<std::int64_t>(proto::kMaxMessageBytes), 1024, 256 << 20,
+                 "largest image data of one frame; larger ones get too_large (LCM loses "
+                 "messages over the receivers' recv_buf_size)"),
           number("max-streams", &C::max_streams, 256, 1, 100000,
                  "active streams tracked at once (idle ones are evicted, see "
                  "stream-idle-timeout)"),

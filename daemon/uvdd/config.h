@@ -19,15 +19,18 @@ namespace uvd::uvdd {
 
 /// The effective configuration of the daemon. Defaults, bounds and docs live in option_table().
 struct Config {
-  std::string lcm_url;              ///< LCM provider URL.
-  std::string prefix;               ///< Prefix of every channel name.
-  std::string data_dir;             ///< Task library root.
-  std::string encoder;              ///< Encoder spec: pixel | onnx:PATH.
-  int encoder_threads = 0;          ///< Inference threads of the encoder (0 = one per core).
-  int workers = 0;                  ///< Decode+encode worker threads.
-  int live_queue = 0;               ///< Live frames waiting per stream (newest wins beyond).
-  int demo_queue = 0;               ///< Demo frames waiting per stream (overflow is reported).
-  int max_streams = 0;              ///< Active streams tracked at once.
+  std::string lcm_url;      ///< LCM provider URL.
+  std::string prefix;       ///< Prefix of every channel name.
+  std::string data_dir;     ///< Task library root.
+  std::string encoder;      ///< Encoder spec: pixel | onnx:PATH.
+  int encoder_threads = 0;  ///< Inference threads of the encoder (0 = one per core).
+  int workers = 0;          ///< Decode+encode worker threads.
+  int live_queue = 0;       ///< Live frames waiting per stream (newest wins beyond).
+  int demo_queue = 0;       ///< Demo frames waiting per stream (overflow is reported).
+  std::vector<std::string> allow_streams;  ///< Stream id patterns served (empty: every id).
+  double max_stream_rate = 0;              ///< Messages per second one stream may send.
+  std::int64_t max_frame_bytes = 0;        ///< Largest accepted image data of one frame.
+  int max_streams = 0;                     ///< Active streams tracked at once.
   double stream_idle_timeout = 0;   ///< Seconds without input after which a stream is evicted.
   int max_demo_frames = 0;          ///< Longest demo recorded, frames (indices 0 .. n - 1).
   double max_missing_fraction = 0;  ///< Above it a finished demo is refused.

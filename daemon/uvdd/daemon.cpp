@@ -3,7 +3,10 @@
 #include "daemon/uvdd/daemon.h"
 
 #include <fmt/format.h>
+#include <fnmatch.h>
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
 
 #include "daemon/uvdd/ids.h"
 #include "daemon/uvdd/subgoal_list.h"
@@ -119,28 +122,46 @@ void Daemon::on_fault(const bus::Received& where, const std::string& what) {
   outputs_.error({"", "", -1, where.channel}, ErrorCode::kMalformedMessage, what);
 }
 
+bool Daemon::allowed(const std::string& stream) const {
+  if (config_.allow_streams.empty()) return true;
+  return std::any_of(
+      config_.allow_streams.begin(), config_.allow_streams.end(),
+      [&](const std::string& glob) { return ::fnmatch(glob.c_str(), stream.c_str(), 0) == 0; });
+}
+
 StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorContext& where) {
   if (auto problem = stream_id_problem(stream)) {
     outputs_.error(where, ErrorCode::kBadStream, "stream: " + *problem);
     return nullptr;
   }
-  auto it = streams_.find(stream);
-  if (it != streams_.end()) {
-    it->second->touch(steady_ns());
-    return it->second.get();
-  }
-  if (static_cast<int>(streams_.size()) >= config_.max_streams) {
-    outputs_.error(where, ErrorCode::kTooManyStreams,
-                   fmt::format("stream: '{}' would exceed max-streams = {} active streams (a "
-                               "stream is forgotten after {} s without input)",
-                               stream, config_.max_streams, config_.stream_idle_timeout));
+  if (!allowed(stream)) {
+    outputs_.error(where, ErrorCode::kStreamNotAllowed,
+                   fmt::format("stream: '{}' matches no allow-streams pattern", stream));
     return nullptr;
   }
-  auto processor = std::make_unique<StreamProcessor>(stream, services_);
-  StreamProcessor* raw = processor.get();
-  streams_.emplace(stream, std::move(processor));
-  spdlog::info("new stream '{}'", stream);
-  return raw;
+  const std::int64_t now = steady_ns();
+  auto it = streams_.find(stream);
+  if (it == streams_.end()) {
+    if (static_cast<int>(streams_.size()) >= config_.max_streams) {
+      outputs_.error(where, ErrorCode::kTooManyStreams,
+                     fmt::format("stream: '{}' would exceed max-streams = {} active streams (a "
+                                 "stream is forgotten after {} s without input)",
+                                 stream, config_.max_streams, config_.stream_idle_timeout));
+      return nullptr;
+    }
+    it = streams_.emplace(stream, std::make_unique<StreamProcessor>(stream, services_)).first;
+    spdlog::info("new stream '{}'", stream);
+  }
+  StreamProcessor* processor = it->second.get();
+  if (!processor->admit(now, config_.max_stream_rate)) {
+    processor->count_rejected();
+    outputs_.error(where, ErrorCode::kRateLimited,
+                   fmt::format("stream: more than max-stream-rate = {} messages per second; "
+                               "this one was dropped",
+                               config_.max_stream_rate));
+    return nullptr;
+  }
+  return processor;
 }
 
 void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
@@ -163,6 +184,15 @@ void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
                    fmt::format("frame_index: {} is negative", frame.frame_index));
     return;
   }
+  if (frame.image.size > config_.max_frame_bytes) {
+    processor->count_rejected();
+    if (frame.role == uvd::frame_t::ROLE_DEMO)
+      processor->count_dropped_demo(frame.episode, frame.frame_index);
+    outputs_.error(context, ErrorCode::kTooLarge,
+                   fmt::format("image.size: {} bytes is over max-frame-bytes = {}",
+                               frame.image.size, config_.max_frame_bytes));
+    return;
+  }
   enqueue_frame(*processor, frame, where);
 }
 
@@ -171,6 +201,13 @@ void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& ima
   StreamProcessor* processor = processor_for(stream, {stream, "", -1, where.channel});
   if (processor == nullptr) return;
   processor->count_received();
+  if (image.size > config_.max_frame_bytes) {
+    processor->count_rejected();
+    outputs_.error({stream, "", -1, where.channel}, ErrorCode::kTooLarge,
+                   fmt::format("size: {} bytes is over max-frame-bytes = {}", image.size,
+                               config_.max_frame_bytes));
+    return;
+  }
   uvd::frame_t frame{};
   frame.utime = image.utime;
   frame.stream = stream;

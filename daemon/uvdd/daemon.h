@@ -51,7 +51,10 @@ class Daemon {
                    const bus::Received& where);
   void on_fault(const bus::Received& where, const std::string& what);
   void enqueue_frame(StreamProcessor& processor, uvd::frame_t frame, const bus::Received& where);
+  // The processor of `stream` (created if new), or null after publishing why not: a bad or
+  // not allowed id, too many streams, or over its message rate.
   StreamProcessor* processor_for(const std::string& stream, const ErrorContext& where);
+  bool allowed(const std::string& stream) const;
   void publish_tasks();
   // Queues an END_DEMO for every demo idle for demo-idle-timeout.
   void close_idle_demos();

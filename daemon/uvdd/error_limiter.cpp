@@ -2,7 +2,8 @@
 
 #include "daemon/uvdd/error_limiter.h"
 
-#include <algorithm>
+#include <iterator>
+#include <utility>
 
 namespace uvd::uvdd {
 namespace {
@@ -15,11 +16,8 @@ constexpr std::size_t kKeyLength = 64;
 }  // namespace
 
 bool ErrorLimiter::refill(Bucket& bucket, std::int64_t now_ns) const {
-  const double elapsed_s = static_cast<double>(now_ns - bucket.refilled_ns) * 1e-9;
-  bucket.tokens =
-      std::min<double>(limit_.burst, bucket.tokens + std::max(0.0, elapsed_s) * limit_.per_second);
-  bucket.refilled_ns = now_ns;
-  return bucket.tokens >= limit_.burst && bucket.suppressed == 0;
+  bucket.tokens.refill(limit_.per_second, limit_.burst, now_ns);
+  return bucket.tokens.tokens >= limit_.burst && bucket.suppressed == 0;
 }
 
 std::optional<std::int64_t> ErrorLimiter::admit(const std::string& stream, proto::ErrorCode code,
@@ -31,18 +29,12 @@ std::optional<std::int64_t> ErrorLimiter::admit(const std::string& stream, proto
   }
   auto [it, inserted] = buckets_.try_emplace({stream.substr(0, kKeyLength), code});
   Bucket& bucket = it->second;
-  if (inserted) {
-    bucket.tokens = limit_.burst;
-    bucket.refilled_ns = now_ns;
-  } else {
-    refill(bucket, now_ns);
-  }
-  if (bucket.tokens < 1.0) {
+  if (inserted) bucket.tokens = TokenBucket::full(limit_.burst, now_ns);
+  if (!bucket.tokens.take(limit_.per_second, limit_.burst, now_ns)) {
     ++bucket.suppressed;
     ++suppressed_;
     return std::nullopt;
   }
-  bucket.tokens -= 1.0;
   return std::exchange(bucket.suppressed, 0);
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "daemon/uvdd/token_bucket.h"
 #include "proto_lcm/error_code.h"
 
 namespace uvd::uvdd {
@@ -36,8 +37,7 @@ class ErrorLimiter {
 
  private:
   struct Bucket {
-    double tokens = 0;
-    std::int64_t refilled_ns = 0;
+    TokenBucket tokens;
     std::int64_t suppressed = 0;
   };
   // Refills `bucket` up to now_ns; true if it is full and owes no suppressed count (forgettable).

@@ -44,7 +44,8 @@ StreamProcessor::StreamProcessor(std::string stream, Services& services)
     : stream_(std::move(stream)),
       services_(services),
       limits_(services.limits),
-      last_input_ns_(steady_ns()) {
+      last_input_ns_(steady_ns()),
+      admission_(TokenBucket::full(1e9, steady_ns())) {  // capped to the burst on first use
   lane_.processor = this;
   if (const auto cap = services.stream_max_pixels.find(stream_);
       cap != services.stream_max_pixels.end())

@@ -20,6 +20,7 @@
 #include "daemon/uvdd/live_follower.h"
 #include "daemon/uvdd/outputs.h"
 #include "daemon/uvdd/task_store.h"
+#include "daemon/uvdd/token_bucket.h"
 #include "daemon/uvdd/work_queue.h"
 #include "proto_lcm/image_decode.h"
 #include "uvd/stream_status_t.hpp"
@@ -70,8 +71,12 @@ class StreamProcessor {
   /// Runs one job (a frame or a control command). Never throws.
   void run(Job& job) noexcept;
 
-  /// Some input for this stream arrived at steady time `now_ns` (it is not idle).
-  void touch(std::int64_t now_ns) { last_input_ns_ = now_ns; }
+  /// Some input for this stream arrived at steady time `now_ns` (it is not idle). False if the
+  /// stream sent more than `rate` messages per second (1 s burst): drop the input.
+  bool admit(std::int64_t now_ns, double rate) {
+    last_input_ns_ = now_ns;
+    return admission_.take(rate, rate, now_ns);
+  }
   /// Nanoseconds since the last input, at steady time `now_ns`.
   std::int64_t idle_ns(std::int64_t now_ns) const { return now_ns - last_input_ns_; }
   /// The episode of the open demo if it has been idle for demo_idle_timeout_s at `now_ns` and
@@ -133,6 +138,7 @@ class StreamProcessor {
   std::int64_t decoded_at_last_status_ = 0;
   int auto_index_ = 0;
   std::atomic<std::int64_t> last_input_ns_;
+  TokenBucket admission_;  // bus thread only
 
   // Worker state: used only by run() (one worker at a time per stream) and by abandon_demo()
   // once the workers have stopped, so the slow work on it (decomposing, storing, publishing)

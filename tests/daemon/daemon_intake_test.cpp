@@ -46,6 +46,7 @@ TEST(DaemonIntake, LiveStreamIsServedWhileALongDemoIsFinalised) {
     c.demo_queue = 2 * kBatch;   // no demo frame is ever dropped
     c.provisional_interval = 0;  // only the finalisation is measured
     c.max_demo_frames = kLongDemoFrames;
+    c.max_stream_rate = 1e6;  // the demo is sent as fast as memq takes it
   });
 
   // A short task for the live stream to follow.

@@ -406,5 +406,47 @@ TEST_F(Hardening, RepeatedErrorsAreRateLimitedAndCounted) {
   EXPECT_NE(last_text.find("suppressed since the previous one"), std::string::npos) << last_text;
 }
 
+// Isolation: an allow-list of stream ids, and per-stream message rate and frame size limits.
+TEST_F(Hardening, AllowListRateAndSizeLimitsLeaveOtherStreamsServed) {
+  start_daemon({"--allow-streams", "good", "--allow-streams", "cam*", "--max-stream-rate", "100",
+                "--max-frame-bytes", "200000"});
+  client::Client client({kUrl, prefix_});
+  record_task_and_follow(client);
+  const cv::Mat small = scene(0)(cv::Rect(0, 0, 16, 16)).clone();
+  cv::Mat noise(400, 400, CV_8UC3);
+  cv::randu(noise, 0, 255);
+  const int served = serve_good_stream(client, 90, [&](int i) {
+    if (i == 3) client.send_frame("intruder", "x", 0, client::Role::kEmbedOnly, small);
+    if (i == 6)  // 480,000 bytes of raw pixels
+      client.send_frame("cam9", "x", 0, client::Role::kEmbedOnly, noise, client::Encoding::kRgb8);
+    if (i >= 10 && i < 40)  // 20 per good frame: 600 a second
+      for (int k = 0; k < 20; ++k)
+        client.send_frame("camflood", "x", i * 20 + k, client::Role::kEmbedOnly, small,
+                          client::Encoding::kRgb8);
+  });
+  EXPECT_EQ(served, 90);
+  EXPECT_TRUE(wait_error(client, "stream_not_allowed", "intruder", "matches no allow-streams"))
+      << errors_with("stream_not_allowed");
+  EXPECT_TRUE(wait_error(client, "too_large", "cam9", "over max-frame-bytes = 200000"))
+      << errors_with("too_large");
+  EXPECT_TRUE(wait_error(client, "rate_limited", "camflood", "max-stream-rate = 100"))
+      << errors_with("rate_limited");
+  const uvd::status_t status = client.wait_status();
+  for (const auto& st : status.streams) {
+    EXPECT_NE(st.stream, "intruder");  // never tracked
+    if (st.stream == "camflood") {
+      std::printf("camflood: admitted %lld, rejected %lld of 600 sent in 1 s\n",
+                  static_cast<long long>(st.received), static_cast<long long>(st.rejected));
+      EXPECT_GT(st.rejected, 300);
+      EXPECT_LT(st.received, 250);  // admitted: the burst of 100 and 100 per second
+    }
+  }
+  // The client refuses what would vanish on the way.
+  cv::Mat huge(1500, 1500, CV_8UC3, cv::Scalar(1, 2, 3));
+  EXPECT_THROW(
+      client.send_frame("good", "g", 99, client::Role::kLive, huge, client::Encoding::kRgb8),
+      std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace uvd::e2e
