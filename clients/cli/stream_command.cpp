@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -131,35 +132,54 @@ void run(const StreamOptions& o) {
 
   // Live: print each goal as it arrives; stop on an error that makes the run pointless.
   int answered = 0;
+  int sent = 0;
   std::optional<uvd::error_t> fatal;
-  std::optional<uvd::error_t> not_stored;  // a demo: why uvdd could not store its task
+  // A demo: why uvdd could not store its task (storage failed, or too many frames missing).
+  std::optional<uvd::error_t> storage_failed;
+  std::optional<uvd::error_t> incomplete;
+  // uvdd confirms neither BEGIN_DEMO nor SET_TASK. When a frame sent after the latest one is
+  // refused for the lack of it (no_demo, no_task), it was lost: send it again before the next
+  // frame. Frames sent before it are refused as expected, so each loss costs one repeat.
+  const std::string_view lost_start_code =
+      proto::wire_name(demo ? proto::ErrorCode::kNoDemo : proto::ErrorCode::kNoTask);
+  int started_at = 0;  // frames sent before the latest BEGIN_DEMO / SET_TASK
+  bool start_lost = false;
   client->on_error([&](const uvd::error_t& e) {
     if (e.stream != o.stream) return;
-    if (demo && e.episode == episode &&
-        e.code == proto::wire_name(proto::ErrorCode::kStorageFailed))
-      not_stored = e;
+    if (demo && e.episode == episode && e.frame_index < 0) {
+      if (e.code == proto::wire_name(proto::ErrorCode::kStorageFailed)) storage_failed = e;
+      if (e.code == proto::wire_name(proto::ErrorCode::kDemoIncomplete)) incomplete = e;
+    }
+    if (e.episode == episode && e.frame_index >= started_at && e.code == lost_start_code)
+      start_lost = true;
     if (!demo && e.episode == episode && e.frame_index >= 0) ++answered;
     if (e.frame_index >= 0 && !(demo && e.code == proto::wire_name(proto::ErrorCode::kDemoGap)))
       std::cerr << "uvd: uvdd rejected frame " << e.frame_index << ": " << e.code << ": " << e.text
                 << "\n";
     if (!demo && e.frame_index < 0 && ends_live_run(e)) fatal = e;
   });
+  const auto start_run = [&] {
+    if (demo) {
+      client->begin_demo(o.stream, episode);
+    } else {
+      client->follow_task(
+          o.stream, o.live, static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
+          static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)));
+    }
+    started_at = sent;
+    start_lost = false;
+  };
   if (!demo) {
     client->on_goal([&](const uvd::goal_t& g) {
       if (g.stream != o.stream || g.episode != episode) return;
       ++answered;
       out.stream() << goal_json(g).dump() << "\n" << std::flush;
     });
-    client->follow_task(
-        o.stream, o.live, static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
-        static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)));
-  } else {
-    client->begin_demo(o.stream, episode);
   }
+  start_run();
 
   const auto period = std::chrono::duration<double>(1.0 / fps);
   const auto start = std::chrono::steady_clock::now();
-  int sent = 0;
   try {
     while (auto frame = source->next()) {
       const auto due =
@@ -170,6 +190,11 @@ void run(const StreamOptions& o) {
             std::chrono::duration_cast<std::chrono::milliseconds>(due - now).count()));
       }
       if (fatal) throw InputError("uvdd refused the stream: " + fatal->code + ": " + fatal->text);
+      if (start_lost) {
+        std::cerr << "uvd: " << (demo ? "BEGIN_DEMO" : "SET_TASK")
+                  << " was lost (a later frame got " << lost_start_code << "); sending it again\n";
+        start_run();
+      }
       client->send_frame(o.stream, episode, sent, demo ? client::Role::kDemo : client::Role::kLive,
                          frame->rgb, encoding);
       ++sent;
@@ -183,13 +208,17 @@ void run(const StreamOptions& o) {
 
   try {
     if (demo) {
-      client->end_demo(o.stream, episode, sent);
-      if (!o.wait) return;
-      const uvd::subgoals_t s = client->wait_final_subgoals(o.stream, episode, timeout_of(o.bus));
+      if (!o.wait) {
+        // Unconfirmed: if it is lost, uvdd closes the demo after its --demo-idle-timeout.
+        client->end_demo(o.stream, episode, sent);
+        return;
+      }
+      const uvd::subgoals_t s = client->finish_demo(o.stream, episode, sent, timeout_of(o.bus));
       out.stream() << subgoals_json(s, fps, stream_ms).dump(2) << "\n";
+      const std::optional<uvd::error_t>& why = storage_failed ? storage_failed : incomplete;
       if (!s.stored)
         throw InputError("uvdd decomposed the demo but could not store the task" +
-                         (not_stored ? ": " + not_stored->text : std::string()));
+                         (why ? ": " + why->text : std::string()));
       return;
     }
     // Live: wait for the answers still in flight.

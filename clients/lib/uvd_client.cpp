@@ -290,6 +290,45 @@ uvd::goal_t Client::wait_goal(const std::string& stream, const std::string& epis
 
 uvd::subgoals_t Client::wait_final_subgoals(const std::string& stream, const std::string& episode,
                                             std::chrono::milliseconds timeout) {
+  return await_final_subgoals(stream, episode, timeout, [] {});
+}
+
+uvd::subgoals_t Client::finish_demo(const std::string& stream, const std::string& episode,
+                                    int num_frames, std::chrono::milliseconds timeout,
+                                    std::chrono::milliseconds resend_every) {
+  const auto refusal = [&](const uvd::error_t& e) {
+    return e.stream == stream && e.episode == episode && e.frame_index < 0 &&
+           e.code == proto::wire_name(proto::ErrorCode::kDemoIncomplete);
+  };
+  // uvdd answers this demo only once END_DEMO came: what the inbox holds is stale.
+  inbox_->finals.erase({stream, episode});
+  while (inbox_->take_error(refusal)) {
+  }
+  end_demo(stream, episode, num_frames);
+  int repeats = 0;
+  auto next_send = std::chrono::steady_clock::now() + resend_every;
+  try {
+    return await_final_subgoals(stream, episode, timeout, [&] {
+      if (std::chrono::steady_clock::now() < next_send) return;
+      end_demo(stream, episode, num_frames);
+      ++repeats;
+      next_send += resend_every;
+    });
+  } catch (const ClientError& e) {
+    const bool closed_before =
+        repeats > 0 && e.error && e.error->code == proto::wire_name(proto::ErrorCode::kNoDemo);
+    if (!closed_before) throw;
+    // An earlier END_DEMO closed the demo, and its answer was lost.
+    if (auto refused = inbox_->take_error(refusal)) throw ClientError(describe(*refused), refused);
+    throw ClientError(std::string(e.what()) +
+                          " (an earlier END_DEMO may have closed it: a refused demo is not kept)",
+                      e.error);
+  }
+}
+
+uvd::subgoals_t Client::await_final_subgoals(const std::string& stream, const std::string& episode,
+                                             std::chrono::milliseconds timeout,
+                                             const std::function<void()>& on_tick) {
   std::optional<uvd::error_t> failure;
   const std::pair<std::string, std::string> key{stream, episode};
   pump_until(
@@ -298,7 +337,9 @@ uvd::subgoals_t Client::wait_final_subgoals(const std::string& stream, const std
         failure = inbox_->take_error([&](const uvd::error_t& e) {
           return e.stream == stream && e.episode == episode && e.frame_index < 0 && ends_demo(e);
         });
-        return failure.has_value();
+        if (failure) return true;
+        on_tick();
+        return false;
       },
       timeout, "the subgoals of demo " + episode);
   if (failure) throw ClientError(describe(*failure), failure);

@@ -97,7 +97,11 @@ class Client {
 
   // Sending.
 
-  /// Starts recording demo `episode` on `stream`; the episode id becomes the task id.
+  /// Starts recording demo `episode` on `stream`; the episode id becomes the task id. uvdd does
+  /// not confirm it: if it was lost, the demo's frames get no_demo errors, and it is worth
+  /// sending again once a frame sent after it gets one (uvd stream does; the frames before the
+  /// repeat are then missing). A repeat while the demo is open is refused with demo_active,
+  /// which ends finish_demo() and wait_final_subgoals().
   void begin_demo(const std::string& stream, const std::string& episode);
   /// Ends the demo; `num_frames` is how many frames were sent (-1 if unknown).
   void end_demo(const std::string& stream, const std::string& episode, int num_frames);
@@ -154,6 +158,16 @@ class Client {
   /// discarded) or nothing arrived within `timeout`.
   uvd::subgoals_t wait_final_subgoals(const std::string& stream, const std::string& episode,
                                       std::chrono::milliseconds timeout = std::chrono::seconds(30));
+  /// Ends the demo (END_DEMO) and waits for its final subgoal list, sending END_DEMO again
+  /// every `resend_every` until the list or a refusal arrives: on a lossy network END_DEMO or
+  /// its answer may be lost, and uvdd answers a repeated END_DEMO of a demo it stored with the
+  /// stored task's final list. Prefer it to end_demo() + wait_final_subgoals(), which give up
+  /// when one message is lost. Throws ClientError as wait_final_subgoals() does; a refused demo
+  /// (demo_incomplete) whose list was lost is not kept, so a repeat then gets no_demo, and the
+  /// error names the refusal if it arrived.
+  uvd::subgoals_t finish_demo(const std::string& stream, const std::string& episode, int num_frames,
+                              std::chrono::milliseconds timeout = std::chrono::seconds(30),
+                              std::chrono::milliseconds resend_every = std::chrono::seconds(1));
   /// The subgoals of stored task `task_id` (sends GET_TASK): what its demo's final list had
   /// (subgoals, subgoal_frames, budgets, embeddings, thumbnails, missing frames), with
   /// is_final and stored true. Works for any task the daemon stored, also one recorded before
@@ -175,6 +189,9 @@ class Client {
   void send_control(uvd::control_t control);
   template <typename Predicate>
   void pump_until(Predicate done, std::chrono::milliseconds timeout, const std::string& what);
+  uvd::subgoals_t await_final_subgoals(const std::string& stream, const std::string& episode,
+                                       std::chrono::milliseconds timeout,
+                                       const std::function<void()>& on_tick);
 
   std::unique_ptr<bus::Bus> owned_bus_;
   bus::Bus& bus_;
