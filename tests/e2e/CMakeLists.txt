@@ -15,8 +15,8 @@ gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SE
 # hardening_test: hostile and faulty input over the bus, one test per finding of the hardening
 # issue. storage_edges_test: task storage at its edges (full disk, read-only data directory):
 # each uvdd runs under `unshare -m` with its own tmpfs or read-only bind mount over the data
-# directory (needs root).
-foreach(name hardening storage_edges)
+# directory (needs root). loss_test: datagram loss, lossy_relay between the clients and uvdd.
+foreach(name hardening storage_edges loss)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE uvd_client uvd_test_media GTest::gtest_main)
   target_compile_definitions(${name}_test PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>"
@@ -25,6 +25,11 @@ foreach(name hardening storage_edges)
   set_target_properties(${name}_test PROPERTIES CROSSCOMPILING_EMULATOR ${NETNS_RUN})
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()
+add_executable(lossy_relay lossy_relay.cpp)
+target_link_libraries(lossy_relay PRIVATE uvd_proto CLI11::CLI11)
+target_link_libraries(loss_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(loss_test PRIVATE LOSSY_RELAY_BIN="$<TARGET_FILE:lossy_relay>")
+add_dependencies(loss_test lossy_relay)
 
 # lcm-spy under xvfb-run: finds the project's types and decodes live traffic (screenshot in
 # the build directory).

@@ -53,7 +53,7 @@ class E2e : public ::testing::Test {
   void start_daemon(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {UVDD_BIN,
                                      "--lcm-url",
-                                     kUrl,
+                                     daemon_url_,
                                      "--prefix",
                                      prefix_,
                                      "--data-dir",
@@ -65,7 +65,7 @@ class E2e : public ::testing::Test {
     argv.insert(argv.end(), extra.begin(), extra.end());
     daemon_ = std::make_unique<Process>(argv, (dir_ / "uvdd.log").string());
     // Ready once it answers a task list request.
-    client::Client probe({kUrl, prefix_});
+    client::Client probe({daemon_url_, prefix_});
     for (int i = 0; i < 50; ++i) {
       probe.request_tasks();
       try {
@@ -111,6 +111,7 @@ class E2e : public ::testing::Test {
   }
 
   fs::path dir_;
+  std::string daemon_url_ = kUrl;  // where start_daemon() puts uvdd
   std::string prefix_;
   std::unique_ptr<Process> daemon_;
   static inline int counter_ = 0;
