@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -35,9 +36,10 @@ class E2e : public ::testing::Test {
   void SetUp() override {
     ASSERT_EQ(std::getenv("UVD_IN_NETNS") != nullptr, true)
         << "run inside tests/e2e/netns_run.sh (LCM traffic must stay in a private namespace)";
-    dir_ = fs::temp_directory_path() /
-           ("uvd_e2e_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    // A parameterized test's name has a '/' ("Name/0"): one folder all the same.
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = fs::temp_directory_path() / ("uvd_e2e_" + std::to_string(::getpid()) + "_" + name);
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // Every test gets its own prefix, so nothing leaks between tests.
