@@ -132,6 +132,29 @@ TEST(Client, APolicyStartedAfterTheDemoFetchesTheTasksSubgoals) {
   EXPECT_GT(h.client->fetch_task_subgoals("t1").utime, got.utime);
 }
 
+// A sender that missed uvdd's answer to END_DEMO (here: a client not yet listening) gets it
+// with finish_demo: a repeated END_DEMO of a stored demo is answered with the stored list.
+TEST(Client, FinishDemoGetsTheListOfADemoAlreadyEnded) {
+  Harness h("client_finish_again");
+  const uvd::subgoals_t first = record_demo(h, "t1");
+  ASSERT_TRUE(first.stored);
+  Client late(*h.bus, h.config.prefix);
+  const uvd::subgoals_t again = late.finish_demo("cam0", "t1", 120);
+  EXPECT_TRUE(again.is_final);
+  EXPECT_TRUE(again.stored);
+  EXPECT_EQ(again.stream, "cam0");
+  EXPECT_EQ(again.subgoal_frames, first.subgoal_frames);
+  EXPECT_EQ(again.missing_frames, first.missing_frames);
+  // A demo never begun is refused at once, not waited for until the timeout.
+  try {
+    late.finish_demo("cam0", "t2", 10, std::chrono::seconds(20));
+    FAIL() << "no ClientError";
+  } catch (const ClientError& e) {
+    ASSERT_TRUE(e.error);
+    EXPECT_EQ(e.error->code, "no_demo");
+  }
+}
+
 TEST(Client, FetchingATaskTheDaemonDoesNotHaveThrowsItsError) {
   Harness h("client_fetch_unknown");
   record(h, "t1");
