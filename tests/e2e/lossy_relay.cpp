@@ -1,11 +1,11 @@
 /// @file lossy_relay: joins two LCM URLs and forwards uvd traffic between them, dropping each
 /// message with a given probability: datagram loss for the end-to-end tests (this kernel has
-/// no netem). Inputs (FRAME, CONTROL, any --input channel) go from --clients to --daemon,
-/// outputs (SUBGOALS, GOAL, ERROR, STATUS, TASKS, EMBEDDING) from --daemon to --clients. The
-/// direction follows the channel name, so the relay never hears its own republished messages
-/// as something to forward again. Run it inside tests/e2e/netns_run.sh with ttl=0 URLs on
-/// different groups and ports. On SIGTERM or SIGINT it prints, per direction and channel, how
-/// many messages it forwarded and dropped, and exits 0.
+/// no netem). Inputs (FRAME, CONTROL) go from --clients to --daemon, outputs (SUBGOALS, GOAL,
+/// ERROR, STATUS, TASKS, EMBEDDING) from --daemon to --clients. The direction follows the
+/// channel name, so the relay never hears its own republished messages as something to forward
+/// again. Run it inside tests/e2e/netns_run.sh with ttl=0 URLs on different groups and ports.
+/// On SIGTERM or SIGINT it prints, per direction and channel, how many messages it forwarded
+/// and dropped, and exits 0.
 ///
 /// LCM splits a message over 64 KB into fragments; the receiver discards a message one of whose
 /// fragments is lost. The relay sees whole messages, so it drops whole messages with
@@ -43,8 +43,8 @@ struct Counts {
   std::int64_t dropped = 0;
 };
 
-/// Messages to drop whatever the draw says: by channel name without the prefix (if it has it),
-/// the indices (0 = the channel's first message through the relay).
+/// Messages to drop whatever the draw says: by channel name without the prefix, the indices
+/// (0 = the channel's first message through the relay).
 using ForcedLosses = std::map<std::string, std::set<std::int64_t>>;
 
 /// One channel's drop decisions and counts. Each channel draws from its own generator, seeded
@@ -74,8 +74,7 @@ class Direction {
         forced_(forced) {}
 
   void on_message(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
-    const bool prefixed = channel.rfind(prefix_, 0) == 0;  // --input channels may not be
-    const std::string name = prefixed ? channel.substr(prefix_.size()) : channel;
+    const std::string name = channel.substr(prefix_.size());  // subscribed: it has the prefix
     ChannelState& state = channels_.try_emplace(channel, seed_, name).first->second;
     const std::int64_t index = state.counts.forwarded + state.counts.dropped;
     const bool drawn = drop_(state.rng);  // drawn always: --lose leaves the other draws alone
@@ -133,7 +132,6 @@ int main(int argc, char** argv) {
   std::string clients_url;
   std::string daemon_url;
   std::string prefix = uvd::proto::kDefaultPrefix;
-  std::vector<std::string> extra_inputs;
   std::vector<std::string> lose;
   double loss = 0;
   std::uint64_t seed = 1;
@@ -141,7 +139,6 @@ int main(int argc, char** argv) {
   app.add_option("--clients", clients_url, "LCM URL of the senders (clients)")->required();
   app.add_option("--daemon", daemon_url, "LCM URL of uvdd")->required();
   app.add_option("--prefix", prefix, "uvdd's channel prefix")->capture_default_str();
-  app.add_option("--input", extra_inputs, "Another input channel (e.g. a bot_core camera)");
   app.add_option("--loss", loss, "Probability of dropping each message")
       ->required()
       ->check(CLI::Range(0.0, 1.0));
@@ -162,9 +159,7 @@ int main(int argc, char** argv) {
     Direction to_clients("to_clients", clients, loss, seed, prefix, forced);
 
     const uvd::proto::Channels ch(prefix);
-    std::vector<std::string> inputs = {ch.frame, ch.control};
-    inputs.insert(inputs.end(), extra_inputs.begin(), extra_inputs.end());
-    for (const std::string& channel : inputs)
+    for (const std::string& channel : {ch.frame, ch.control})
       clients.subscribe(channel, &Direction::on_message, &to_daemon);
     for (const std::string& channel :
          {ch.subgoals, ch.goal, ch.error, ch.status, ch.tasks, ch.embedding})
