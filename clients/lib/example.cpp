@@ -43,8 +43,9 @@ int run(int argc, char** argv) {
     client.begin_demo(stream, task);
     for (int t = 0; t < static_cast<int>(images.size()); ++t)
       client.send_frame(stream, task, t, uvd::client::Role::kDemo, images[t]);
-    client.end_demo(stream, task, static_cast<int>(images.size()));
-    const uvd::subgoals_t subgoals = client.wait_final_subgoals(stream, task);
+    // END_DEMO, repeated until the final list comes: either may be lost on the way.
+    const uvd::subgoals_t subgoals =
+        client.finish_demo(stream, task, static_cast<int>(images.size()));
     std::cout << "demo '" << task << "': " << subgoals.num_frames << " frames, subgoals";
     for (int g : subgoals.subgoals) std::cout << " " << g;
     std::cout << (subgoals.stored ? " (stored)\n" : " (NOT stored)\n");
