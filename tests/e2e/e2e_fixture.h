@@ -36,9 +36,10 @@ class E2e : public ::testing::Test {
   void SetUp() override {
     ASSERT_EQ(std::getenv("UVD_IN_NETNS") != nullptr, true)
         << "run inside tests/e2e/netns_run.sh (LCM traffic must stay in a private namespace)";
-    dir_ = fs::temp_directory_path() /
-           ("uvd_e2e_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    // A parameterized test's name has a '/' ("Name/0"): one folder all the same.
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = fs::temp_directory_path() / ("uvd_e2e_" + std::to_string(::getpid()) + "_" + name);
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // Every test gets its own prefix, so nothing leaks between tests.
@@ -55,7 +56,7 @@ class E2e : public ::testing::Test {
   void start_daemon(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {UVDD_BIN,
                                      "--lcm-url",
-                                     kUrl,
+                                     daemon_url_,
                                      "--prefix",
                                      prefix_,
                                      "--data-dir",
@@ -67,7 +68,7 @@ class E2e : public ::testing::Test {
     argv.insert(argv.end(), extra.begin(), extra.end());
     daemon_ = std::make_unique<Process>(argv, (dir_ / "uvdd.log").string());
     // Ready once it answers a task list request.
-    client::Client probe({kUrl, prefix_});
+    client::Client probe({daemon_url_, prefix_});
     for (int i = 0; i < 50; ++i) {
       probe.request_tasks();
       try {
@@ -113,6 +114,7 @@ class E2e : public ::testing::Test {
   }
 
   fs::path dir_;
+  std::string daemon_url_ = kUrl;  // where start_daemon() puts uvdd
   std::string prefix_;
   std::unique_ptr<Process> daemon_;
   static inline int counter_ = 0;
