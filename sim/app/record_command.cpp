@@ -65,11 +65,11 @@ void run(const SimConfig& config) {
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);
   });
-  client.end_demo(config.stream, episode_id, episode.size());
   std::cout << "record: sent " << episode.size() << " frames; waiting for the subgoals\n"
             << std::flush;
-  const uvd::subgoals_t subgoals = client.wait_final_subgoals(
-      config.stream, episode_id, std::chrono::milliseconds(config.goal_timeout_ms * 10));
+  const uvd::subgoals_t subgoals =
+      client.finish_demo(config.stream, episode_id, episode.size(),
+                         std::chrono::milliseconds(config.goal_timeout_ms * 10));
   const std::vector<int> uvd(subgoals.subgoal_frames.begin(), subgoals.subgoal_frames.end());
   std::cout << "record: uvdd announced " << subgoals.num_subgoals << " subgoals for task '"
             << episode_id << "'" << (subgoals.stored ? " (stored)" : " (NOT stored)") << ": "
