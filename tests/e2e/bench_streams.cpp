@@ -1,8 +1,12 @@
-/// @file Load benchmark: N live streams of 224 x 224 JPEG at 30 Hz into a real uvdd process
+/// @file Load benchmark: N live streams of 224 x 224 JPEG at R Hz into a real uvdd process
 /// (pixel encoder, real LCM over UDP) for UVD_BENCH_SECONDS (default 60) each; reports frames
-/// dropped anywhere (daemon queue or never answered) and frame-to-reward latency p50/p99
-/// (frame utime to goal_t receipt in this process). Run inside tests/e2e/netns_run.sh:
-///   tests/e2e/netns_run.sh build/bin/bench_streams --benchmark_filter='/16$'
+/// dropped anywhere (daemon queue or never answered), how evenly the answers were spread over
+/// the streams, frame-to-reward latency p50/p99 (frame utime to goal_t receipt in this
+/// process) and the daemon's resident memory at the start and the end. Run inside
+/// tests/e2e/netns_run.sh; arguments are streams/rate:
+///   tests/e2e/netns_run.sh build/bin/bench_streams --benchmark_filter='/16/30/'
+///   UVD_BENCH_SECONDS=600 tests/e2e/netns_run.sh build/bin/bench_streams
+///       --benchmark_filter='/8/(30|120)/'          (the soak, and 4x its rate)
 
 #include <benchmark/benchmark.h>
 
@@ -10,7 +14,9 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <string>
 #include <thread>
 
 #include "clients/lib/uvd_client.h"
@@ -24,7 +30,6 @@ namespace {
 
 constexpr const char* kUrl = uvd::proto::kBuiltinLcmUrl;
 constexpr int kFrames = 120;
-constexpr double kRate = 30.0;
 
 double seconds_per_run() {
   const char* s = std::getenv("UVD_BENCH_SECONDS");
@@ -39,6 +44,14 @@ std::vector<uvd::image_data_t> jpeg_frames() {
   return frames;
 }
 
+// Resident memory of process `pid`, MiB.
+double rss_mib(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1;
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -51,10 +64,12 @@ void BM_LiveStreams(benchmark::State& state) {
     return;
   }
   const int streams = static_cast<int>(state.range(0));
+  const double rate = static_cast<double>(state.range(1));
   const auto dir =
       std::filesystem::temp_directory_path() / ("uvd_bench_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  const std::string prefix = "BENCH" + std::to_string(streams) + "_";
+  const std::string prefix =
+      "BENCH" + std::to_string(streams) + "_" + std::to_string(state.range(1)) + "_";
   uvd::e2e::Process daemon({UVDD_BIN, "--lcm-url", kUrl, "--prefix", prefix, "--data-dir",
                             (dir / "data").string(), "--log-level", "warn"},
                            (dir.string() + ".log"));
@@ -94,10 +109,13 @@ void BM_LiveStreams(benchmark::State& state) {
 
   std::vector<double> latencies_ms;
   std::int64_t answered = 0;
+  std::map<std::string, std::int64_t> answered_by_stream;
   client.on_goal([&](const uvd::goal_t& g) {
     latencies_ms.push_back(static_cast<double>(uvd::bus::now_utime() - g.frame_utime) / 1000.0);
     ++answered;
+    ++answered_by_stream[g.stream];
   });
+  const double rss_start_mib = rss_mib(daemon.pid());
   std::int64_t errors = 0;
   client.on_error([&](const uvd::error_t&) { ++errors; });
 
@@ -105,13 +123,13 @@ void BM_LiveStreams(benchmark::State& state) {
   const double seconds = seconds_per_run();
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
-    const int ticks = static_cast<int>(seconds * kRate);
+    const int ticks = static_cast<int>(seconds * rate);
     for (int tick = 0; tick < ticks; ++tick) {
       for (int s = 0; s < streams; ++s) {
         // Streams are spread evenly over each 1/30 s period, as independent cameras are.
         const auto due =
             start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>((tick + s / double(streams)) / kRate));
+                        std::chrono::duration<double>((tick + s / double(streams)) / rate));
         // Wait in handle() (at least 1 ms, never spinning: this process shares the cores).
         for (auto now = std::chrono::steady_clock::now(); now < due;
              now = std::chrono::steady_clock::now())
@@ -124,6 +142,7 @@ void BM_LiveStreams(benchmark::State& state) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
     while (answered < sent && std::chrono::steady_clock::now() < deadline) client.handle(20);
   }
+  const double rss_end_mib = rss_mib(daemon.pid());
   const uvd::status_t status = client.wait_status();
   std::int64_t dropped = 0, received = 0;
   for (const auto& st : status.streams) {
@@ -139,6 +158,19 @@ void BM_LiveStreams(benchmark::State& state) {
   state.counters["errors"] = static_cast<double>(errors);
   state.counters["latency_p50_ms"] = percentile(latencies_ms, 50);
   state.counters["latency_p99_ms"] = percentile(latencies_ms, 99);
+  // Fairness: the least and the most answered stream, as a share of what each one sent.
+  std::int64_t least = sent, most = 0;
+  for (int s = 0; s < streams; ++s) {
+    const std::int64_t n = answered_by_stream["s" + std::to_string(s)];
+    least = std::min(least, n);
+    most = std::max(most, n);
+  }
+  const double per_stream = static_cast<double>(sent) / streams;
+  state.counters["rate_hz"] = rate;
+  state.counters["least_answered_pct"] = 100.0 * static_cast<double>(least) / per_stream;
+  state.counters["most_answered_pct"] = 100.0 * static_cast<double>(most) / per_stream;
+  state.counters["rss_start_mib"] = rss_start_mib;
+  state.counters["rss_end_mib"] = rss_end_mib;
   state.counters["zero_drops"] = (dropped == 0 && answered == sent && errors == 0) ? 1 : 0;
   daemon.signal(SIGTERM);
   daemon.wait();
@@ -146,8 +178,9 @@ void BM_LiveStreams(benchmark::State& state) {
 }
 
 BENCHMARK(BM_LiveStreams)
-    ->Arg(1)
-    ->DenseRange(4, 32, 2)
+    ->Args({1, 30})
+    ->ArgsProduct({benchmark::CreateDenseRange(4, 32, 2), {30}})
+    ->Args({8, 120})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
