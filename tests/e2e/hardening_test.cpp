@@ -18,6 +18,7 @@
 #include "clients/lib/uvd_client.h"
 #include "proto_lcm/image_codec.h"
 #include "tests/e2e/e2e_fixture.h"
+#include "tests/proto_lcm/wire_bytes.h"
 
 namespace uvd::e2e {
 namespace {
@@ -25,21 +26,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kMaxInt = std::numeric_limits<int>::max();
 
-template <typename Message>
-std::vector<std::uint8_t> encoded(const Message& m) {
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
-  m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-  return bytes;
-}
-
-void put_int32(std::vector<std::uint8_t>& bytes, std::size_t at, std::int32_t value) {
-  if (at + 4 > bytes.size()) throw std::out_of_range("put_int32: past the end");
-  const auto v = static_cast<std::uint32_t>(value);
-  const std::uint8_t big_endian[4] = {
-      static_cast<std::uint8_t>(v >> 24), static_cast<std::uint8_t>(v >> 16),
-      static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v)};
-  std::copy(big_endian, big_endian + 4, bytes.begin() + static_cast<std::ptrdiff_t>(at));
-}
+using proto::testing::encoded;
+using proto::testing::put_int32;
 
 class Hardening : public E2e {
  protected:

@@ -9,26 +9,15 @@
 #include <vector>
 
 #include "bot_core/image_t.hpp"
+#include "tests/proto_lcm/wire_bytes.h"
 #include "uvd/control_t.hpp"
 #include "uvd/frame_t.hpp"
 
 namespace uvd::proto {
 namespace {
 
-template <typename Message>
-std::vector<std::uint8_t> encoded(const Message& m) {
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
-  m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-  return bytes;
-}
-
-void put_int32(std::vector<std::uint8_t>& bytes, std::size_t at, std::int32_t value) {
-  const auto v = static_cast<std::uint32_t>(value);
-  bytes[at] = static_cast<std::uint8_t>(v >> 24);
-  bytes[at + 1] = static_cast<std::uint8_t>(v >> 16);
-  bytes[at + 2] = static_cast<std::uint8_t>(v >> 8);
-  bytes[at + 3] = static_cast<std::uint8_t>(v);
-}
+using testing::encoded;
+using testing::put_int32;
 
 uvd::image_data_t image(int bytes) {
   uvd::image_data_t i{};
