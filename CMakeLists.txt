@@ -16,12 +16,22 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(UVD_WERROR "Treat warnings in the project's code as errors (on in CI)" OFF)
 set(UVD_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (empty: none)")
+option(UVD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; deploy/fuzz.sh runs them)" OFF)
 
 # Every target here is the project's own; third-party headers (Eigen, OpenCV, the lcm-gen
 # output) are included as SYSTEM, so -Werror never fires on code that is not ours.
 add_compile_options(-Wall -Wextra)
 if(UVD_WERROR)
   add_compile_options(-Werror)
+endif()
+# Fuzzing: every library gets libFuzzer's coverage instrumentation and ASan + UBSan; only the
+# fuzz_* targets link libFuzzer's main (tests/fuzz).
+if(UVD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "UVD_FUZZ needs clang: configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(UVD_SANITIZE address,undefined)
 endif()
 # Any report is fatal (no recovery), and -g1 gives the reports file:line at little cost.
 # UBSan's vptr check is off: with it, LCM 1.3.1's member-function subscriptions (lcm-cpp.hpp

@@ -4,7 +4,8 @@ include(GoogleTest)
 
 # Tests mirror the source tree; each folder adds its own test executables and is labelled by
 # kind, so `ctest -L unit|daemon` picks them (the sanitizer step in .ci/run runs those two):
-#   unit    one library or tool, in-process (core, io, encode, proto_lcm, the CLI)
+#   unit    one library or tool, in-process (core, io, encode, proto_lcm, the CLI, the replay
+#           of the fuzz corpus and regressions)
 #   daemon  uvdd in-process over LCM memq:// (its parts, the client library against it)
 #   sim     MuJoCo and EGL (slow)
 #   e2e     real processes on real LCM in a network namespace
@@ -22,6 +23,7 @@ add_test_folder(report unit)
 add_test_folder(options unit)
 add_test_folder(proto_lcm unit)
 add_test_folder(cli unit)
+add_test_folder(fuzz unit)
 add_test_folder(bus daemon)
 add_test_folder(daemon daemon)
 add_test_folder(clients daemon)

@@ -1,0 +1,189 @@
+/// @file Writes the seed corpus of every fuzz target: valid inputs of each kind, small.
+/// Usage: fuzz_make_corpus DIR (writes DIR/<target>/<name>; tests/fuzz/corpus in the repo).
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "daemon/encode/pixel_encoder.h"
+#include "daemon/io/npy.h"
+#include "daemon/uvdd/config.h"
+#include "proto_lcm/image_codec.h"
+#include "tests/fuzz/fuzz_inputs.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace uvd::fuzz;
+using uvd::control_t;
+using uvd::frame_t;
+using uvd::image_data_t;
+
+fs::path root;
+
+void write(const std::string& target, const std::string& name,
+           const std::vector<std::uint8_t>& bytes) {
+  fs::create_directories(root / target);
+  std::ofstream out(root / target / name, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+}
+
+void write_text(const std::string& target, const std::string& name, const std::string& text) {
+  write(target, name, std::vector<std::uint8_t>(text.begin(), text.end()));
+}
+
+void frame_corpus() {
+  const cv::Mat image = test_image(32, 24, 3);
+  const std::pair<const char*, std::int8_t> encodings[] = {{"jpeg", image_data_t::ENCODING_JPEG},
+                                                           {"png", image_data_t::ENCODING_PNG},
+                                                           {"rgb8", image_data_t::ENCODING_RGB8},
+                                                           {"bgr8", image_data_t::ENCODING_BGR8},
+                                                           {"mono8", image_data_t::ENCODING_MONO8}};
+  int index = 0;
+  for (const auto& [name, encoding] : encodings) {
+    write("frame_message", std::string("demo_") + name,
+          encoded(frame_message(kDemoStream, kDemoEpisode, index++, frame_t::ROLE_DEMO, image,
+                                encoding)));
+    write("frame_message", std::string("live_") + name,
+          encoded(frame_message(kLiveStream, "", index++, frame_t::ROLE_LIVE, image, encoding)));
+  }
+  write("frame_message", "embed_only_jpeg",
+        encoded(frame_message("embed", "", 0, frame_t::ROLE_EMBED_ONLY, image,
+                              image_data_t::ENCODING_JPEG)));
+  write("frame_message", "demo_last_index",
+        encoded(frame_message(kDemoStream, kDemoEpisode, 2147483647, frame_t::ROLE_DEMO, image,
+                              image_data_t::ENCODING_RGB8)));
+}
+
+void control_corpus() {
+  const std::string stream = "fuzz";
+  write("control_message", "begin_demo",
+        encoded(control_message(stream, control_t::COMMAND_BEGIN_DEMO, kDemoEpisode)));
+  control_t end = control_message(stream, control_t::COMMAND_END_DEMO, kDemoEpisode);
+  end.num_frames = 1;
+  write("control_message", "end_demo", encoded(end));
+  for (std::int8_t goal = 0; goal <= 3; ++goal)
+    for (std::int8_t reward = 0; reward <= 2; ++reward) {
+      control_t set = control_message(stream, control_t::COMMAND_SET_TASK, "", kTaskId);
+      set.goal_mode = goal;
+      set.reward_mode = reward;
+      write("control_message",
+            "set_task_goal" + std::to_string(goal) + "_reward" + std::to_string(reward),
+            encoded(set));
+    }
+  control_t inline_task = control_message(stream, control_t::COMMAND_SET_TASK);
+  for (int k = 0; k < 2; ++k)
+    inline_task.subgoal_images.push_back(
+        uvd::proto::encode(test_image(24, 16, 90 * k), image_data_t::ENCODING_JPEG, 70));
+  inline_task.num_subgoal_images = 2;
+  write("control_message", "set_task_inline_subgoals", encoded(inline_task));
+  write("control_message", "reset", encoded(control_message(stream, control_t::COMMAND_RESET)));
+  write("control_message", "delete_task",
+        encoded(control_message("", control_t::COMMAND_DELETE_TASK, "", kTaskId)));
+  write("control_message", "list_tasks",
+        encoded(control_message("", control_t::COMMAND_LIST_TASKS)));
+  write("control_message", "get_task",
+        encoded(control_message(stream, control_t::COMMAND_GET_TASK, "", kTaskId)));
+  write("control_message", "unknown_command", encoded(control_message(stream, 9)));
+}
+
+void bot_core_corpus() {
+  const cv::Mat image = test_image(32, 24, 5);
+  using bot_core::image_t;
+  write("bot_core_image_message", "mjpeg",
+        encoded(bot_core_message(image, image_t::PIXEL_FORMAT_MJPEG)));
+  write("bot_core_image_message", "rgb",
+        encoded(bot_core_message(image, image_t::PIXEL_FORMAT_RGB)));
+  write("bot_core_image_message", "bgr",
+        encoded(bot_core_message(image, image_t::PIXEL_FORMAT_BGR)));
+  write("bot_core_image_message", "gray",
+        encoded(bot_core_message(image, image_t::PIXEL_FORMAT_GRAY)));
+  write("bot_core_image_message", "rgb_metadata",
+        encoded(bot_core_message(image, image_t::PIXEL_FORMAT_RGB, 2)));
+}
+
+// The image_decode input: encoding, preset, width, height, stride, then the bytes.
+std::vector<std::uint8_t> decode_input(const image_data_t& image, std::uint8_t preset,
+                                       bool declare_size) {
+  auto int16 = [](int v) {
+    return std::vector<std::uint8_t>{static_cast<std::uint8_t>(v & 0xff),
+                                     static_cast<std::uint8_t>((v >> 8) & 0xff)};
+  };
+  std::vector<std::uint8_t> out{static_cast<std::uint8_t>(image.encoding), preset};
+  for (int v :
+       {declare_size ? image.width : 0, declare_size ? image.height : 0, image.row_stride}) {
+    const auto b = int16(v);
+    out.insert(out.end(), b.begin(), b.end());
+  }
+  out.insert(out.end(), image.data.begin(), image.data.end());
+  return out;
+}
+
+void image_decode_corpus() {
+  const cv::Mat image = test_image(40, 30, 7);
+  const std::pair<const char*, std::int8_t> encodings[] = {{"jpeg", image_data_t::ENCODING_JPEG},
+                                                           {"png", image_data_t::ENCODING_PNG},
+                                                           {"rgb8", image_data_t::ENCODING_RGB8},
+                                                           {"bgr8", image_data_t::ENCODING_BGR8},
+                                                           {"mono8", image_data_t::ENCODING_MONO8}};
+  std::uint8_t preset = 0;
+  for (const auto& [name, encoding] : encodings) {
+    const image_data_t data = uvd::proto::encode(image, encoding, 75);
+    write("image_decode", name, decode_input(data, preset++, true));
+    if (encoding == image_data_t::ENCODING_JPEG || encoding == image_data_t::ENCODING_PNG)
+      write("image_decode", std::string(name) + "_undeclared", decode_input(data, preset++, false));
+  }
+}
+
+void npy_corpus() {
+  const fs::path dir = root / "npy_reader";
+  fs::create_directories(dir);
+  const float f[] = {0.5f, -1.0f, 2.0f, 3.5f, 0.0f, 1e-3f};
+  const double d[] = {1.0, 2.0, -3.0, 4.25};
+  const std::int32_t i[] = {0, 1, 1, 2, 5};
+  uvd::io::write_npy((dir / "float32_2x3").string(), f, {2, 3});
+  uvd::io::write_npy((dir / "float64_2x2").string(), d, {2, 2});
+  uvd::io::write_npy((dir / "int32_5").string(), i, {5});
+}
+
+void config_corpus() {
+  write_text("config_parser", "default", uvd::uvdd::format_config(uvd::uvdd::default_config()));
+  write_text("config_parser", "small",
+             "workers = 2\nbot-core = [\"CAM=cam\", \"CAM2=cam2\"]\nlog-level = \"warn\"\n"
+             "gamma = 0.08\nnormalize = true\nprefix = \"A_\\u00e9\\t\"\n");
+  write_text("config_parser", "bad_value", "workers = 0\n");
+}
+
+void task_corpus(uvd::encode::Encoder& encoder) {
+  write("task_file", "pixel_task", encoded(test_task(encoder, kTaskId, 3)));
+  uvd::task_t small = test_task(encoder, "small", 4);
+  small.dim = 2;
+  for (auto& row : small.embeddings) row.resize(2);
+  small.num_missing = 1;
+  small.missing_frames = {7};
+  write("task_file", "small_task", encoded(small));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: fuzz_make_corpus DIR\n";
+    return 2;
+  }
+  root = argv[1];
+  uvd::encode::PixelEncoder encoder;
+  frame_corpus();
+  control_corpus();
+  bot_core_corpus();
+  image_decode_corpus();
+  npy_corpus();
+  config_corpus();
+  task_corpus(encoder);
+  std::cout << "corpus written to " << root.string() << "\n";
+  return 0;
+}
