@@ -6,6 +6,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 
 namespace uvd::io {
 namespace {
@@ -71,7 +72,11 @@ Header parse_header(const std::string& path, const std::string& bytes) {
   const std::regex number("\\d+");
   for (auto it = std::sregex_iterator(dims.begin(), dims.end(), number);
        it != std::sregex_iterator(); ++it) {
-    header.shape.push_back(std::stoull(it->str()));
+    try {
+      header.shape.push_back(std::stoull(it->str()));
+    } catch (const std::out_of_range&) {
+      fail(path, "shape: dimension " + it->str() + " is too large");
+    }
   }
   return header;
 }
@@ -164,18 +169,20 @@ std::vector<std::int64_t> read_int_vector_npy(const std::string& path) {
     fail(path, "shape " + shape_text(header.shape) + " is not 1-D");
   }
   check_c_order(path, header);
+  if (header.descr != "<i4" && header.descr != "<i8")
+    fail(path, "dtype '" + header.descr + "' is not supported; expected int32 or int64");
+  const std::size_t item_size = header.descr == "<i4" ? 4 : 8;
+  // The payload is checked before the vector is allocated: the shape may be anything.
+  const char* data = payload(path, bytes, header, item_size);
   std::vector<std::int64_t> values(header.shape[0]);
-  if (header.descr == "<i4") {
-    const char* data = payload(path, bytes, header, 4);
+  if (item_size == 4) {
     for (std::size_t k = 0; k < values.size(); ++k) {
       std::int32_t v;
       std::memcpy(&v, data + 4 * k, 4);
       values[k] = v;
     }
-  } else if (header.descr == "<i8") {
-    std::memcpy(values.data(), payload(path, bytes, header, 8), 8 * values.size());
-  } else {
-    fail(path, "dtype '" + header.descr + "' is not supported; expected int32 or int64");
+  } else if (!values.empty()) {
+    std::memcpy(values.data(), data, 8 * values.size());
   }
   return values;
 }

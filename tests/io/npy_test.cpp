@@ -103,5 +103,36 @@ TEST_F(NpyTest, RejectsTruncatedAndForeignFiles) {
   expect_error(path("missing.npy"), "cannot open");
 }
 
+// A version 1.0 file with this header dictionary and `data_bytes` zero bytes of data.
+void write_header(const std::string& file, const std::string& dict, std::size_t data_bytes) {
+  std::string header = dict;
+  header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
+  header += '\n';
+  std::ofstream out(file, std::ios::binary);
+  out << "\x93NUMPY" << '\x01' << '\x00' << static_cast<char>(header.size() & 0xff)
+      << static_cast<char>(header.size() >> 8) << header << std::string(data_bytes, '\0');
+}
+
+// Found by fuzzing (tests/fuzz/regressions/npy_reader): a shape is checked against the file
+// before anything is allocated, and a dimension beyond 64 bits is an NpyError.
+TEST_F(NpyTest, RejectsShapesTheFileCannotHoldBeforeAllocating) {
+  write_header(path("digits.npy"),
+               "{'descr': '<f4', 'fortran_order': False, 'shape': (99999999999999999999999, 2), }",
+               8);
+  expect_error(path("digits.npy"), "shape: dimension 99999999999999999999999 is too large");
+  write_header(path("long.npy"),
+               "{'descr': '<i4', 'fortran_order': False, 'shape': (1000000000000,), }", 8);
+  try {
+    read_int_vector_npy(path("long.npy"));
+    ADD_FAILURE() << "expected an error";
+  } catch (const NpyError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated: shape (1000000000000,) needs 4000000000000"),
+              std::string::npos)
+        << e.what();
+  }
+  write_header(path("ints.npy"), "{'descr': '<i8', 'fortran_order': False, 'shape': (2,), }", 16);
+  EXPECT_EQ(read_int_vector_npy(path("ints.npy")), (std::vector<std::int64_t>{0, 0}));
+}
+
 }  // namespace
 }  // namespace uvd::io
