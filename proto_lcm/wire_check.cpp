@@ -53,6 +53,14 @@ class WireReader {
                       field, n, min_bytes, left()));
     return n;
   }
+  // `n` elements of `element_bytes` each.
+  void elements(std::int32_t n, std::size_t element_bytes, std::string_view field) {
+    std::size_t bytes = 0;
+    if (__builtin_mul_overflow(static_cast<std::size_t>(n), element_bytes, &bytes))
+      throw Malformed(
+          fmt::format("{}: {} element(s) of {} byte(s) overflow", field, n, element_bytes));
+    skip(bytes, field);
+  }
   // A byte array: its count, then the bytes.
   void bytes(std::string_view field) { skip(static_cast<std::size_t>(count(field, 1)), field); }
 
@@ -116,6 +124,26 @@ WireProblem bot_core_image_wire_problem(const std::uint8_t* data, std::size_t si
       r.string(fmt::format("metadata[{}].key", k));
       r.bytes(fmt::format("metadata[{}].n", k));
     }
+  });
+}
+
+WireProblem task_wire_problem(const std::uint8_t* data, std::size_t size) {
+  return check(data, size, [](WireReader& r) {
+    r.skip(8, "created_utime");
+    r.string("id");
+    r.string("encoder");
+    r.skip(4 + 8 + 4 + 1, "min_interval/gamma/window/normalize");
+    // Each frame has an embedding row, a frame index and a label.
+    const std::int32_t frames = r.count("num_frames", 4 + 4);
+    const std::int32_t dim = r.int32("dim");
+    if (dim < 0) throw Malformed(fmt::format("dim: {} is negative", dim));
+    for (std::int32_t t = 0; t < frames; ++t) r.elements(dim, 4, "embeddings");
+    r.elements(frames, 4 + 4, "frame_indices/labels");
+    // Each subgoal has a frame, a budget and a thumbnail.
+    const std::int32_t subgoals = r.count("num_subgoals", 4 + 4 + kMinImageData);
+    r.elements(subgoals, 4 + 4, "subgoals/budgets");
+    for (std::int32_t k = 0; k < subgoals; ++k) image_data(r, fmt::format("thumbnails[{}].", k));
+    r.elements(r.count("num_missing", 4), 4, "missing_frames");
   });
 }
 

@@ -21,5 +21,8 @@ WireProblem frame_wire_problem(const std::uint8_t* data, std::size_t size);
 WireProblem control_wire_problem(const std::uint8_t* data, std::size_t size);
 /// bot_core.image_t (size, nmetadata, metadata[k].n).
 WireProblem bot_core_image_wire_problem(const std::uint8_t* data, std::size_t size);
+/// uvd.task_t, a task file (id, encoder, num_frames, dim, num_subgoals, thumbnails[k].size,
+/// num_missing).
+WireProblem task_wire_problem(const std::uint8_t* data, std::size_t size);
 
 }  // namespace uvd::proto

@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "daemon/uvdd/ids.h"
+#include "proto_lcm/wire_check.h"
 
 namespace uvd::uvdd {
 namespace fs = std::filesystem;
@@ -193,6 +194,10 @@ uvd::task_t TaskStore::read_file(const fs::path& path) {
   if (!in) throw StorageError(fmt::format("{}: cannot open", path.string()));
   const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
                                 std::istreambuf_iterator<char>());
+  // decode() allocates what the counts declare and trusts string lengths: check them first.
+  if (const proto::WireProblem problem = proto::task_wire_problem(
+          reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()))
+    throw StorageError(fmt::format("{}: not a uvd.task_t file: {}", path.string(), *problem));
   uvd::task_t record{};
   if (record.decode(bytes.data(), 0, static_cast<int>(bytes.size())) !=
       static_cast<int>(bytes.size()))

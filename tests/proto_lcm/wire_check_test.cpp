@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <iterator>
+#include <utility>
 #include <vector>
 
 #include "bot_core/image_t.hpp"
 #include "uvd/control_t.hpp"
 #include "uvd/frame_t.hpp"
+#include "uvd/task_t.hpp"
 
 namespace uvd::proto {
 namespace {
@@ -113,6 +116,43 @@ TEST(WireCheck, BotCoreSizeAndMetadataAreChecked) {
   const WireProblem value_problem = bot_core_image_wire_problem(value.data(), value.size());
   ASSERT_TRUE(value_problem);
   EXPECT_NE(value_problem->find("metadata[0].n"), std::string::npos) << *value_problem;
+}
+
+TEST(WireCheck, TaskFileCountsAndStringsAreChecked) {
+  uvd::task_t t{};
+  t.id = "t";
+  t.encoder = "e";
+  t.num_frames = 2;
+  t.dim = 3;
+  t.embeddings = {{1, 2, 3}, {4, 5, 6}};
+  t.frame_indices = {0, 1};
+  t.labels = {0, 0};
+  t.num_subgoals = 1;
+  t.subgoals = {1};
+  t.budgets = {2};
+  t.thumbnails = {image(5)};
+  t.num_missing = 1;
+  t.missing_frames = {9};
+  const std::vector<std::uint8_t> bytes = encoded(t);
+  expect_only_whole_passes(bytes, task_wire_problem);
+  // fingerprint, created_utime, id and encoder (length + "t\0"), then 17 bytes of scalars.
+  constexpr std::size_t kId = 8 + 8, kNumFrames = kId + 6 + 6 + 17, kDim = kNumFrames + 4;
+  const std::size_t num_missing = bytes.size() - 8;
+  const std::size_t thumbnail_size = num_missing - 5 - 4;
+  const std::pair<std::size_t, std::int32_t> lies[] = {
+      {kId, 0},   {kNumFrames, 2147483647}, {kNumFrames, -2},   {kDim, 2147483647},
+      {kDim, -1}, {thumbnail_size, 14},     {num_missing, 1000}};
+  const char* named[] = {"id: string length 0",        "num_frames: declares 2147483647",
+                         "num_frames: -2 is negative", "embeddings: the message ends",
+                         "dim: -1 is negative",        "thumbnails[0].size",
+                         "num_missing: declares 1000"};
+  for (std::size_t k = 0; k < std::size(lies); ++k) {
+    std::vector<std::uint8_t> lie = bytes;
+    put_int32(lie, lies[k].first, lies[k].second);
+    const WireProblem problem = task_wire_problem(lie.data(), lie.size());
+    ASSERT_TRUE(problem) << named[k];
+    EXPECT_NE(problem->find(named[k]), std::string::npos) << *problem;
+  }
 }
 
 }  // namespace
