@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -60,10 +61,23 @@ Option<Config> make_option(std::string name, T Config::*field, T def, std::strin
   return o;
 }
 
+// CLI::Range compares, and every comparison with NaN is false: NaN is refused before it.
+inline CLI::Validator refuse_nan() {
+  return CLI::Validator(
+      [](std::string& input) {
+        double value = 0;
+        if (CLI::detail::lexical_cast(input, value) && std::isnan(value))
+          return "Value " + input + " is not a number";
+        return std::string();
+      },
+      "");
+}
+
 }  // namespace detail
 
-/// A number in [lo, hi]: int, std::int64_t, std::uint64_t or double. Throws std::logic_error
-/// if the default is outside the bounds (a mistake in the table, caught when it is built).
+/// A number in [lo, hi]: int, std::int64_t, std::uint64_t or double (never NaN). Throws
+/// std::logic_error if the default is outside the bounds (a mistake in the table, caught when it is
+/// built).
 template <typename Config, typename T>
 Option<Config> number(std::string name, T Config::*field, detail::NonDeducedT<T> def,
                       detail::NonDeducedT<T> lo, detail::NonDeducedT<T> hi, std::string doc) {
@@ -75,7 +89,9 @@ Option<Config> number(std::string name, T Config::*field, detail::NonDeducedT<T>
       detail::make_option(std::move(name), field, def, fmt::format("[{}, {}]", lo, hi),
                           std::move(doc), [](T value) { return toml_value(value); });
   o.add_to = [name = o.name, doc = o.doc, field, lo, hi](CLI::App& app, Config& c) {
-    app.add_option("--" + name, c.*field, doc)->check(CLI::Range(lo, hi))->capture_default_str();
+    CLI::Option* option = app.add_option("--" + name, c.*field, doc);
+    if constexpr (std::is_floating_point_v<T>) option->check(detail::refuse_nan());
+    option->check(CLI::Range(lo, hi))->capture_default_str();
   };
   return o;
 }

@@ -32,6 +32,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const uvd::uvdd::ParseOutcome outcome = uvd::uvdd::parse_command_line(3, argv, out, err);
   // Either a config to run with or a refusal with a reason.
   if (!outcome.config && outcome.exit_code != 0 && err.str().empty()) std::abort();
+  if (outcome.config) {
+    // A range check alone lets NaN through (every comparison with it is false). Strings are
+    // quoted with newlines escaped, so only a number prints as " = nan" at the end of a line.
+    const std::string printed = uvd::uvdd::format_config(*outcome.config);
+    if (printed.find(" = nan\n") != std::string::npos ||
+        printed.find(" = -nan\n") != std::string::npos)
+      std::abort();
+  }
   std::filesystem::remove(path);
   return 0;
 }

@@ -113,6 +113,18 @@ TEST_F(OptionTableTest, FlagsAreCheckedAgainstTheirBounds) {
   EXPECT_NE(parse({"--item", "novalue"}).error.find("no '=' in novalue"), std::string::npos);
 }
 
+// Every comparison with NaN is false, so a plain range check lets it through.
+TEST_F(OptionTableTest, NaNIsNotANumberInRange) {
+  for (const char* nan : {"nan", "NaN", "-nan"})
+    EXPECT_NE(
+        parse({"--rate", nan}).error.find("--rate: Value " + std::string(nan) + " is not a number"),
+        std::string::npos)
+        << parse({"--rate", nan}).error;
+  EXPECT_NE(parse({"--config", write("rate = nan\n")}).error.find(path_.string() + ":1: --rate"),
+            std::string::npos);
+  EXPECT_EQ(parse({"--rate", "1.5"}).error, "");
+}
+
 TEST_F(OptionTableTest, PrintedConfigIsDocumentedAndReadsBack) {
   const Parsed given = parse({"--count", "4", "--rate", "0.1", "--seed", "9223372036854775807",
                               "--name", "a\"b\\c # d, e", "--verbose", "--item", "k=\"v\""});
