@@ -50,10 +50,12 @@ for target in "${targets[@]}"; do
     -ignore_timeouts=1 -ignore_ooms=1 -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -artifact_prefix="$dir/crashes/" -print_final_stats=1 \
     "$dir/corpus" >"$dir/fuzz.log" 2>&1 || true
-  # Fork mode's status lines: "#EXECS: cov: C ft: F corp: N exec/s R oom/timeout/crash: ..."
+  # Fork mode's status lines: "#EXECS: cov: C ft: F corp: N exec/s R oom/timeout/crash: A/B/C
+  # time: Ts ..." (exec/s there is the last job's; the table gives the whole run's).
   status=$(grep -E '^#[0-9]+: cov:' "$dir/fuzz.log" | tail -1 || true)
   execs=$(sed -E 's/^#([0-9]+):.*/\1/' <<<"$status")
-  rate=$(sed -E 's/.*exec\/s:? ([0-9]+).*/\1/' <<<"$status")
+  elapsed=$(sed -E 's/.* time: ([0-9]+)s.*/\1/' <<<"$status")
+  rate=$([[ -n $execs && ${elapsed:-0} -gt 0 ]] && echo $((execs / elapsed)) || echo "?")
   corpus=$(ls "$dir/corpus" | wc -l)
   crashes=$(find "$dir/crashes" -type f | wc -l)
   rows+=("$(printf '%-24s %12s %8s %8s %8s' "$target" "${execs:-?}" "${rate:-?}" "$corpus" "$crashes")")

@@ -29,11 +29,17 @@ struct RawBytes {
   }
 };
 
+// /dev/shm if there is one: the library fsyncs every task it writes (END_DEMO, and the
+// re-stored kTaskId after a DELETE_TASK), which costs milliseconds on a disk.
+std::filesystem::path scratch_directory() {
+  const std::filesystem::path shm = "/dev/shm";
+  return std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();
+}
+
 }  // namespace
 
 FuzzDaemon::FuzzDaemon(const std::string& name, const std::function<void(uvdd::Config&)>& tweak)
-    : dir_(std::filesystem::temp_directory_path() /
-           ("uvd_fuzz_" + name + "_" + std::to_string(::getpid()))),
+    : dir_(scratch_directory() / ("uvd_fuzz_" + name + "_" + std::to_string(::getpid()))),
       config_(uvdd::default_config()) {
   spdlog::set_level(spdlog::level::off);
   std::filesystem::remove_all(dir_);
