@@ -45,8 +45,10 @@ for target in "${targets[@]}"; do
   cp tests/fuzz/corpus/"$target"/* "$dir/corpus/"
   seeds=$(ls "$dir/corpus" | wc -l)
   echo "fuzz: $target for ${seconds} s ($seeds seeds), log $dir/fuzz.log"
+  dict=()
+  [[ -f tests/fuzz/dicts/$target.dict ]] && dict=(-dict="tests/fuzz/dicts/$target.dict")
   # -fork=1: one child process at a time, restarted after a crash, so the run goes on.
-  nice -n "$niceness" build-fuzz/bin/fuzz_"$target" -fork=1 -ignore_crashes=1 \
+  nice -n "$niceness" build-fuzz/bin/fuzz_"$target" "${dict[@]}" -fork=1 -ignore_crashes=1 \
     -ignore_timeouts=1 -ignore_ooms=1 -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -artifact_prefix="$dir/crashes/" -print_final_stats=1 \
     "$dir/corpus" >"$dir/fuzz.log" 2>&1 || true
