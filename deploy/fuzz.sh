@@ -35,7 +35,7 @@ nice -n "$niceness" cmake --build build-fuzz -j"$(nproc)" \
 rm -rf "$work"
 mkdir -p "$work/tmp"
 # The targets' scratch files (and what a crashed run leaves of them) stay in the work directory.
-export TMPDIR=$PWD/$work/tmp
+export TMPDIR=$(realpath "$work")/tmp
 # Leaks are reported per input; a report of either sanitizer is a crash.
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
