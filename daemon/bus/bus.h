@@ -158,4 +158,7 @@ std::unique_ptr<Bus> make_lcm_bus(const std::string& url);
 /// Current time in microseconds since the epoch (the utime of every message).
 std::int64_t now_utime();
 
+/// Current steady-clock time in nanoseconds (Received::recv_ns; for latencies and timeouts).
+std::int64_t steady_ns();
+
 }  // namespace uvd::bus

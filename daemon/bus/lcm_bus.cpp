@@ -116,9 +116,7 @@ class LcmBus final : public Bus {
       return;
     }
     where.recv_utime = buffer->recv_utime;
-    where.recv_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                        std::chrono::steady_clock::now().time_since_epoch())
-                        .count();
+    where.recv_ns = steady_ns();
     dispatch(handler, static_cast<const std::uint8_t*>(buffer->data),
              static_cast<std::size_t>(buffer->data_size), where);
   }

@@ -17,6 +17,8 @@
 namespace uvd::uvdd {
 namespace {
 
+using bus::steady_ns;
+
 // Messages LCM may hold for the bus thread before it drops newer ones.
 constexpr int kFrameChannelQueue = 10000;
 constexpr int kControlChannelQueue = 1000;
@@ -57,12 +59,6 @@ Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tas
                   c.max_demo_frames,
                   c.max_missing_fraction,
                   c.demo_idle_timeout};
-}
-
-std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
 }
 
 }  // namespace

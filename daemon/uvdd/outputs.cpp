@@ -24,10 +24,8 @@ void Outputs::send(const std::string& channel, const Message& message) {
 }
 
 void Outputs::error(const ErrorContext& where, ErrorCode code, const std::string& text) {
-  const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                          std::chrono::steady_clock::now().time_since_epoch())
-                          .count();
-  const std::optional<std::int64_t> suppressed = limiter_.admit(where.stream, code, now_ns);
+  const std::optional<std::int64_t> suppressed =
+      limiter_.admit(where.stream, code, bus::steady_ns());
   if (!suppressed) return;
   uvd::error_t message{};
   message.utime = bus::now_utime();

@@ -17,11 +17,7 @@
 namespace uvd::uvdd {
 namespace {
 
-std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
+using bus::steady_ns;
 
 std::string gap_text(const FrameGap& gap) {
   return gap.first == gap.last ? fmt::format("frame {} never arrived", gap.first)

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "daemon/bus/bus.h"
+
 namespace uvd::uvdd {
 namespace {
 
@@ -13,12 +15,6 @@ constexpr double kUsageTimeConstantS = 0.25;
 constexpr std::int64_t kActiveWindowNs = 2'000'000'000;
 // How often a worker held back by the fair-share rule looks again (usage decays meanwhile).
 constexpr auto kRecheck = std::chrono::milliseconds(5);
-
-std::int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 bool is_demo(const Job& job) {
   const auto* frame = std::get_if<FrameJob>(&job);
@@ -33,7 +29,7 @@ WorkQueue::WorkQueue(int live_capacity, int demo_capacity, int workers, Clock cl
     : live_capacity_(live_capacity),
       demo_capacity_(demo_capacity),
       workers_(workers),
-      clock_(clock ? std::move(clock) : Clock(steady_now_ns)) {}
+      clock_(clock ? std::move(clock) : Clock(bus::steady_ns)) {}
 
 void WorkQueue::decay(Lane& lane, std::int64_t now) const {
   const double dt_s = static_cast<double>(now - lane.usage_ns) * 1e-9;
