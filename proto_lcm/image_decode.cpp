@@ -88,9 +88,11 @@ void check_pixels(std::int64_t width, std::int64_t height, const DecodeLimits& l
   if (width <= 0 || height <= 0)
     throw DecodeError(
         fmt::format("{}: width and height must be positive, got {}x{}", what, width, height));
-  if (width * height > limits.max_pixels)
-    throw DecodeError(fmt::format("{}: {}x{} = {} pixels exceeds the cap of {}", what, width,
-                                  height, width * height, limits.max_pixels));
+  // A PNG header's sizes are 32-bit: their product can overflow 64 bits, the quotient cannot.
+  if (width > limits.max_pixels / height)
+    throw DecodeError(fmt::format("{}: {}x{} = {:.0f} pixels exceeds the cap of {}", what, width,
+                                  height, static_cast<double>(width) * static_cast<double>(height),
+                                  limits.max_pixels));
 }
 
 cv::Mat decode_compressed(PixelFormat format, int width, int height, const std::uint8_t* data,

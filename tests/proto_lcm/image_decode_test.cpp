@@ -130,6 +130,14 @@ TEST(Decode, HugeDeclaredOrHeaderSizesAreRefusedBeforeDecoding) {
   std::copy(big, big + 4, png.begin() + 16);
   std::copy(big, big + 4, png.begin() + 20);
   EXPECT_NE(error_of(PixelFormat::kPng, 0, 0, 0, png).find("exceeds the cap"), std::string::npos);
+  // The largest 32-bit sizes: their product overflows 64 bits (found by fuzz_image_decode).
+  const std::uint8_t huge[4] = {0xFF, 0xFF, 0xFF, 0xFF};
+  std::copy(huge, huge + 4, png.begin() + 16);
+  std::copy(huge, huge + 4, png.begin() + 20);
+  EXPECT_NE(error_of(PixelFormat::kPng, 0, 0, 0, png).find("4294967295x4294967295 = "
+                                                            "18446744065119617024 pixels exceeds"),
+            std::string::npos)
+      << error_of(PixelFormat::kPng, 0, 0, 0, png);
   // A JPEG over a small configured cap.
   const auto jpeg = encode_file(encode::testing::textured_image(100, 100, 4), ".jpg");
   DecodeLimits small;
