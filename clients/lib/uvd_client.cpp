@@ -11,6 +11,7 @@
 #include "proto_lcm/error_code.h"
 #include "proto_lcm/image_codec.h"
 #include "proto_lcm/lcm_url.h"
+#include "proto_lcm/paging.h"
 
 namespace uvd::client {
 namespace {
@@ -56,6 +57,8 @@ struct Client::Inbox {
   std::function<void(const uvd::task_list_t&)> tasks_cb;
   std::function<void(const uvd::embedding_t&)> embedding_cb;
 
+  proto::SubgoalPages subgoal_pages;
+  proto::TaskListPages task_pages;
   std::deque<uvd::goal_t> goals;
   std::deque<uvd::error_t> errors;
   std::map<std::pair<std::string, std::string>, uvd::subgoals_t> finals;
@@ -66,9 +69,11 @@ struct Client::Inbox {
     push_bounded(goals, m);
     if (goal_cb) goal_cb(m);
   }
-  void subgoals(const uvd::subgoals_t& m, const bus::Received&) {
-    if (m.is_final) finals[{m.stream, m.episode}] = m;
-    if (subgoals_cb) subgoals_cb(m);
+  void subgoals(const uvd::subgoals_t& page, const bus::Received&) {
+    const std::optional<uvd::subgoals_t> m = subgoal_pages.add(page);
+    if (!m) return;
+    if (m->is_final) finals[{m->stream, m->episode}] = *m;
+    if (subgoals_cb) subgoals_cb(*m);
   }
   void error(const uvd::error_t& m, const bus::Received&) {
     push_bounded(errors, m);
@@ -78,9 +83,11 @@ struct Client::Inbox {
     status = m;
     if (status_cb) status_cb(m);
   }
-  void task_list(const uvd::task_list_t& m, const bus::Received&) {
-    tasks = m;
-    if (tasks_cb) tasks_cb(m);
+  void task_list(const uvd::task_list_t& page, const bus::Received&) {
+    std::optional<uvd::task_list_t> m = task_pages.add(page);
+    if (!m) return;
+    tasks = std::move(m);
+    if (tasks_cb) tasks_cb(*tasks);
   }
   void embedding(const uvd::embedding_t& m, const bus::Received&) {
     if (embedding_cb) embedding_cb(m);
@@ -118,10 +125,11 @@ Client::~Client() = default;
 void Client::subscribe_outputs() {
   Inbox* in = inbox_.get();
   subscriptions_.push_back(bus_.subscribe(channels_.goal, &Inbox::goal, in, 1000));
-  subscriptions_.push_back(bus_.subscribe(channels_.subgoals, &Inbox::subgoals, in, 100));
+  // Long lists arrive as bursts of pages.
+  subscriptions_.push_back(bus_.subscribe(channels_.subgoals, &Inbox::subgoals, in, 2000));
   subscriptions_.push_back(bus_.subscribe(channels_.error, &Inbox::error, in, 1000));
   subscriptions_.push_back(bus_.subscribe(channels_.status, &Inbox::status_msg, in, 10));
-  subscriptions_.push_back(bus_.subscribe(channels_.tasks, &Inbox::task_list, in, 10));
+  subscriptions_.push_back(bus_.subscribe(channels_.tasks, &Inbox::task_list, in, 200));
 }
 
 void Client::send_control(uvd::control_t control) {
@@ -356,7 +364,8 @@ uvd::subgoals_t Client::await_final_subgoals(const std::string& stream, const st
 }
 
 uvd::subgoals_t Client::fetch_task_subgoals(const std::string& task_id,
-                                            std::chrono::milliseconds timeout) {
+                                            std::chrono::milliseconds timeout,
+                                            std::chrono::milliseconds resend_every) {
   // The answer echoes the request's empty stream; demo lists always have one.
   const std::pair<std::string, std::string> key{"", task_id};
   const auto refuses_it = [&](const uvd::error_t& e) {
@@ -369,12 +378,18 @@ uvd::subgoals_t Client::fetch_task_subgoals(const std::string& task_id,
   while (inbox_->take_error(refuses_it)) {
   }
   request_task_subgoals(task_id);
+  auto next_send = std::chrono::steady_clock::now() + resend_every;
   std::optional<uvd::error_t> failure;
   pump_until(
       [&] {
         if (inbox_->finals.count(key) != 0) return true;
         failure = inbox_->take_error(refuses_it);
-        return failure.has_value();
+        if (failure) return true;
+        if (std::chrono::steady_clock::now() >= next_send) {
+          request_task_subgoals(task_id);
+          next_send += resend_every;
+        }
+        return false;
       },
       timeout, "the subgoals of task " + task_id);
   if (failure) throw ClientError(describe(*failure), failure);

@@ -134,13 +134,14 @@ class Client {
 
   /// Every goal_t (one per live frame of any stream).
   void on_goal(std::function<void(const uvd::goal_t&)> callback);
-  /// Every subgoals_t (provisional and final).
+  /// Every subgoals_t (provisional and final), once all its pages arrived: the list whole, as
+  /// one message (page 0 of num_pages 1).
   void on_subgoals(std::function<void(const uvd::subgoals_t&)> callback);
   /// Every error_t.
   void on_error(std::function<void(const uvd::error_t&)> callback);
   /// Every status_t heartbeat.
   void on_status(std::function<void(const uvd::status_t&)> callback);
-  /// Every task_list_t.
+  /// Every task_list_t, joined from its pages.
   void on_tasks(std::function<void(const uvd::task_list_t&)> callback);
   /// Every embedding_t (subscribes to the embedding channel on first use).
   void on_embedding(std::function<void(const uvd::embedding_t&)> callback);
@@ -172,10 +173,13 @@ class Client {
   /// The subgoals of stored task `task_id` (sends GET_TASK): what its demo's final list had
   /// (subgoals, subgoal_frames, budgets, embeddings, thumbnails, missing frames), with
   /// is_final and stored true. Works for any task the daemon stored, also one recorded before
-  /// this client or the daemon started. Throws ClientError if the daemon refused the id
-  /// (unknown_task, bad_task_id) or nothing arrived within `timeout`.
-  uvd::subgoals_t fetch_task_subgoals(const std::string& task_id,
-                                      std::chrono::milliseconds timeout = std::chrono::seconds(5));
+  /// this client or the daemon started. Sends GET_TASK again every `resend_every` until the
+  /// list is complete: a long list comes in pages, and pages lost on the way are made up by
+  /// the next answer. Throws ClientError if the daemon refused the id (unknown_task,
+  /// bad_task_id) or nothing arrived within `timeout`.
+  uvd::subgoals_t fetch_task_subgoals(
+      const std::string& task_id, std::chrono::milliseconds timeout = std::chrono::seconds(5),
+      std::chrono::milliseconds resend_every = std::chrono::seconds(1));
   /// The next task list (call request_tasks() first). Throws ClientError on timeout.
   uvd::task_list_t wait_tasks(std::chrono::milliseconds timeout = std::chrono::seconds(5));
   /// The next status heartbeat. Throws ClientError on timeout.

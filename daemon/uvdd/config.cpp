@@ -15,6 +15,7 @@
 #include "proto_lcm/channels.h"
 #include "proto_lcm/lcm_url.h"
 #include "proto_lcm/modes.h"
+#include "proto_lcm/paging.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -61,6 +62,14 @@ options::OptionTable<Config> build_table() {
                  static_cast<std::int64_t>(proto::kMaxMessageBytes), 1024, 256 << 20,
                  "largest image data of one frame; larger ones get too_large (LCM loses "
                  "messages over the receivers' recv_buf_size)"),
+          // LCM sends a message of up to 65,499 bytes (less the channel name) as one datagram:
+          // pages of this size are each delivered or lost whole, and a client joins a final list
+          // from the pages of repeated sends (it re-asks under loss).
+          number("max-output-bytes", &C::max_output_bytes, 60000,
+                 static_cast<std::int64_t>(proto::kMinPageBytes),
+                 static_cast<std::int64_t>(proto::kMaxMessageBytes),
+                 "largest subgoal or task list message published; longer lists are sent as "
+                 "pages (the client library joins them)"),
           number("max-streams", &C::max_streams, 256, 1, 100000,
                  "active streams tracked at once (idle ones are evicted, see "
                  "stream-idle-timeout)"),

@@ -30,6 +30,7 @@ struct Config {
   std::vector<std::string> allow_streams;  ///< Stream id patterns served (empty: every id).
   double max_stream_rate = 0;              ///< Messages per second one stream may send.
   std::int64_t max_frame_bytes = 0;        ///< Largest accepted image data of one frame.
+  std::int64_t max_output_bytes = 0;       ///< Largest subgoal or task list page published.
   int max_streams = 0;                     ///< Active streams tracked at once.
   double stream_idle_timeout = 0;   ///< Seconds without input after which a stream is evicted.
   int max_demo_frames = 0;          ///< Longest demo recorded, frames (indices 0 .. n - 1).

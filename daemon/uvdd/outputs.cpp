@@ -7,12 +7,17 @@
 
 #include <chrono>
 
+#include "proto_lcm/paging.h"
 #include "uvd/error_t.hpp"
 
 namespace uvd::uvdd {
 
-Outputs::Outputs(bus::Bus& bus, proto::Channels channels, ErrorRateLimit error_limit)
-    : bus_(bus), channels_(std::move(channels)), limiter_(error_limit) {}
+Outputs::Outputs(bus::Bus& bus, proto::Channels channels, ErrorRateLimit error_limit,
+                 std::size_t max_page_bytes)
+    : bus_(bus),
+      channels_(std::move(channels)),
+      max_page_bytes_(max_page_bytes),
+      limiter_(error_limit) {}
 
 template <typename Message>
 void Outputs::send(const std::string& channel, const Message& message) {
@@ -47,9 +52,15 @@ void Outputs::error(const ErrorContext& where, ErrorCode code, const std::string
 }
 
 void Outputs::embedding(const uvd::embedding_t& message) { send(channels_.embedding, message); }
-void Outputs::subgoals(const uvd::subgoals_t& message) { send(channels_.subgoals, message); }
+void Outputs::subgoals(const uvd::subgoals_t& message) {
+  for (const uvd::subgoals_t& page : proto::split_pages(message, max_page_bytes_))
+    send(channels_.subgoals, page);
+}
 void Outputs::goal(const uvd::goal_t& message) { send(channels_.goal, message); }
 void Outputs::status(const uvd::status_t& message) { send(channels_.status, message); }
-void Outputs::tasks(const uvd::task_list_t& message) { send(channels_.tasks, message); }
+void Outputs::tasks(const uvd::task_list_t& message) {
+  for (const uvd::task_list_t& page : proto::split_pages(message, max_page_bytes_))
+    send(channels_.tasks, page);
+}
 
 }  // namespace uvd::uvdd

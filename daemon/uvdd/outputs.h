@@ -2,6 +2,7 @@
 /// @file Everything uvdd publishes, on the channels of its prefix.
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -9,6 +10,7 @@
 #include "daemon/uvdd/error_limiter.h"
 #include "proto_lcm/channels.h"
 #include "proto_lcm/error_code.h"
+#include "proto_lcm/lcm_url.h"
 #include "uvd/embedding_t.hpp"
 #include "uvd/goal_t.hpp"
 #include "uvd/status_t.hpp"
@@ -33,8 +35,10 @@ struct ErrorContext {
 class Outputs {
  public:
   /// Publishes on `bus` with the channel names of `channels`; errors are limited to
-  /// `error_limit` per stream and code.
-  Outputs(bus::Bus& bus, proto::Channels channels, ErrorRateLimit error_limit = {});
+  /// `error_limit` per stream and code; subgoal and task lists are sent in pages of at most
+  /// `max_page_bytes` each.
+  Outputs(bus::Bus& bus, proto::Channels channels, ErrorRateLimit error_limit = {},
+          std::size_t max_page_bytes = proto::kMaxMessageBytes);
 
   /// One rejected input: logs it and publishes an error_t whose code is wire_name(code), unless
   /// the stream had too many errors of that code lately (then it is only counted; the next one
@@ -42,13 +46,13 @@ class Outputs {
   void error(const ErrorContext& where, ErrorCode code, const std::string& text);
   /// An embedding.
   void embedding(const uvd::embedding_t& message);
-  /// A provisional or final subgoal list.
+  /// A provisional or final subgoal list (num_* matching its arrays), in pages.
   void subgoals(const uvd::subgoals_t& message);
   /// The goal and reward of a live frame.
   void goal(const uvd::goal_t& message);
   /// The heartbeat.
   void status(const uvd::status_t& message);
-  /// The task library.
+  /// The task library, in pages.
   void tasks(const uvd::task_list_t& message);
 
   /// Error messages published so far.
@@ -64,6 +68,7 @@ class Outputs {
 
   bus::Bus& bus_;
   proto::Channels channels_;
+  std::size_t max_page_bytes_;
   std::atomic<std::int64_t> errors_{0};
   ErrorLimiter limiter_;
 };

@@ -104,6 +104,25 @@ class E2e : public ::testing::Test {
     return v;
   }
 
+  // uvdd options under which a demo of zigzag frames has a subgoal at almost every frame: no
+  // smoothing, no minimal interval, no provisional lists, and no rate limit on its frames.
+  static std::vector<std::string> many_subgoals_options() {
+    return {"--min-interval",         "0", "--gamma",           "100",
+            "--provisional-interval", "0", "--max-stream-rate", "100000"};
+  }
+
+  // Records demo `episode` of `frames` frames jumping to and fro in the scene (so that the
+  // distance curve turns at almost every frame); returns its final list.
+  static uvd::subgoals_t record_zigzag_demo(client::Client& client, const std::string& stream,
+                                            const std::string& episode, int frames) {
+    client.begin_demo(stream, episode);
+    for (int t = 0; t < frames; ++t) {
+      client.send_frame(stream, episode, t, client::Role::kDemo, scene((t * 37) % (3 * kStage)));
+      client.handle(0);
+    }
+    return client.finish_demo(stream, episode, frames, std::chrono::seconds(60));
+  }
+
   // Resident memory of the daemon, MiB (from /proc).
   double daemon_rss_mib() const {
     std::ifstream status("/proc/" + std::to_string(daemon_->pid()) + "/status");

@@ -8,14 +8,17 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <iostream>
 #include <lcm/lcm-cpp.hpp>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bot_core/image_t.hpp"
 #include "clients/lib/uvd_client.h"
+#include "daemon/bus/bus.h"
 #include "proto_lcm/image_codec.h"
 #include "tests/e2e/e2e_fixture.h"
 #include "tests/proto_lcm/wire_bytes.h"
@@ -355,6 +358,52 @@ TEST_F(Hardening, DemosAreBoundedInLengthMissingShareAndIdleTime) {
   std::vector<std::string> ids;
   for (const auto& t : client.wait_tasks().tasks) ids.push_back(t.id);
   EXPECT_EQ(ids, (std::vector<std::string>{"long", "lost-end"}));
+}
+
+// Finding 5, output side: the final subgoal list of a long demo (720 subgoals with thumbnails)
+// was one message larger than LCM delivers: the client timed out although the task was stored.
+TEST_F(Hardening, ALongDemosSubgoalListArrivesInPagesOfOneDatagramEach) {
+  start_daemon(many_subgoals_options());
+  // Every message of the subgoals channel as the wire carries it.
+  const std::unique_ptr<bus::Bus> spy_bus = bus::make_lcm_bus(kUrl);
+  std::vector<int> wire_sizes;
+  const bus::Subscription spy = spy_bus->subscribe<uvd::subgoals_t>(
+      proto::Channels(prefix_).subgoals,
+      [&](const uvd::subgoals_t& m, const bus::Received&) {
+        wire_sizes.push_back(m.getEncodedSize());
+      },
+      5000);
+
+  constexpr int kFrames = 1200;
+  client::Client client({kUrl, prefix_});
+  const uvd::subgoals_t list = record_zigzag_demo(client, "cam0", "long", kFrames);
+  EXPECT_TRUE(list.stored);
+  EXPECT_GE(list.num_subgoals, 700);
+  EXPECT_EQ(list.num_frames, kFrames);
+  EXPECT_EQ(list.num_subgoals, static_cast<int>(list.thumbnails.size()));
+  EXPECT_EQ(list.num_subgoals, static_cast<int>(list.embeddings.size()));
+  // As one message the list would not reach a receiver.
+  EXPECT_GT(static_cast<std::size_t>(list.getEncodedSize()), proto::kMaxMessageBytes)
+      << list.num_subgoals << " subgoals";
+
+  // A process started later gets the same list from the stored task.
+  client::Client late({kUrl, prefix_});
+  const uvd::subgoals_t fetched = late.fetch_task_subgoals("long", std::chrono::seconds(20));
+  EXPECT_EQ(fetched.subgoals, list.subgoals);
+  EXPECT_EQ(fetched.budgets, list.budgets);
+  EXPECT_EQ(fetched.embeddings, list.embeddings);
+  ASSERT_EQ(fetched.thumbnails.size(), list.thumbnails.size());
+  for (std::size_t k = 0; k < list.thumbnails.size(); ++k)
+    EXPECT_EQ(fetched.thumbnails[k].data, list.thumbnails[k].data) << k;
+
+  // No message on the wire exceeded the page budget (--max-output-bytes, 60,000 by default).
+  while (spy_bus->handle(200) > 0) {
+  }
+  ASSERT_GT(wire_sizes.size(), 2u * (static_cast<std::size_t>(list.getEncodedSize()) / 60000));
+  EXPECT_LE(*std::max_element(wire_sizes.begin(), wire_sizes.end()), 60000);
+  std::cout << "long demo: " << list.num_subgoals << " subgoals, " << list.getEncodedSize()
+            << " bytes as one list; " << wire_sizes.size() << " messages on the wire, largest "
+            << *std::max_element(wire_sizes.begin(), wire_sizes.end()) << " bytes\n";
 }
 
 // Finding 8: a live stream with no task got one error per frame (459 per second at 500 Hz).

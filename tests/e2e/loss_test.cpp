@@ -235,6 +235,33 @@ TEST_F(Loss, EveryDemoEndsWithItsStoredListAtTwentyPercent) {
             << " control messages dropped\n";
 }
 
+// A long task's list comes in pages (1200 zigzag frames: ~720 subgoals, ~170 pages; see
+// Hardening.ALongDemosSubgoalListArrivesInPagesOfOneDatagramEach). At 20 % loss an answer to
+// GET_TASK has every page with 0.8^170 = 3e-17, so the client joins the list from the pages of
+// repeated answers: a page is still missing after k requests with 0.36^k (request or page
+// lost), all are there after 30 requests (30 s) with (1 - 0.36^30)^170 = 1 - 8e-12.
+TEST_F(Loss, ALongTasksPagesAreJoinedFromRepeatedAnswersAtTwentyPercent) {
+  start_behind_relay(0.20, many_subgoals_options());
+  client::Client direct({kDaemonUrl, prefix_});
+  const uvd::subgoals_t recorded = record_zigzag_demo(direct, "cam0", "long", 1200);
+  ASSERT_TRUE(recorded.stored);
+
+  client::Client behind_relay({kUrl, prefix_});
+  const uvd::subgoals_t fetched =
+      behind_relay.fetch_task_subgoals("long", std::chrono::seconds(60));
+  const auto counts = stop_relay();
+  EXPECT_EQ(fetched.subgoals, recorded.subgoals);
+  EXPECT_EQ(fetched.budgets, recorded.budgets);
+  EXPECT_EQ(fetched.embeddings, recorded.embeddings);
+  EXPECT_EQ(fetched.thumbnails.size(), recorded.thumbnails.size());
+  const Counts pages = counts.at("to_clients SUBGOALS");
+  const Counts requests = counts.at("to_daemon CONTROL");
+  EXPECT_GT(pages.dropped, 0);
+  std::cout << recorded.num_subgoals << " subgoals: " << requests.sent() << " control messages ("
+            << requests.dropped << " dropped), " << pages.sent() << " pages sent, " << pages.dropped
+            << " dropped\n";
+}
+
 // One loss at a known place (no random loss): a lost END_DEMO and then a lost final list cost
 // two repeats of END_DEMO, one second apart; the second repeat is answered from the stored
 // task. No provisional lists, so the final list is the first message on SUBGOALS.
