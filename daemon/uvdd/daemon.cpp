@@ -288,7 +288,8 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
   }
   StreamProcessor* processor = processor_for(control.stream, context);
   if (processor == nullptr) return;
-  if (queue_.push(processor->lane(), ControlJob{control, where.channel}) != PushResult::kQueued)
+  if (queue_.push(processor->lane(), ControlJob{control, where.channel, false, where.recv_ns}) !=
+      PushResult::kQueued)
     outputs_.error(context, ErrorCode::kShuttingDown, "command refused: uvdd is shutting down");
 }
 

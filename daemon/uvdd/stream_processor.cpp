@@ -283,7 +283,12 @@ bool StreamProcessor::repeat_stored_demo(const ControlJob& job) {
   if (demo_ || job.control.episode != last_stored_demo_) return false;
   const std::shared_ptr<const StoredTask> task = services_.tasks.get(job.control.episode);
   if (!task) return false;
+  // A repeat that arrived before the list was last published was sent before its sender could
+  // see it (a long demo takes a while): that publication answers it. Without this, repeats
+  // queued behind a long demo would each send all its pages again.
+  if (job.recv_ns != 0 && job.recv_ns < last_list_published_ns_) return true;
   services_.outputs.subgoals(stored_task_subgoals(task->record, stream_));
+  last_list_published_ns_ = steady_ns();
   spdlog::info("stream {}: END_DEMO '{}' repeated: the stored task's subgoals sent again", stream_,
                job.control.episode);
   return true;
@@ -354,6 +359,7 @@ void StreamProcessor::end_demo(const ControlJob& job) {
                       list.num_missing, list.num_dropped, list.num_frames));
   }
   services_.outputs.subgoals(list);
+  last_list_published_ns_ = steady_ns();
   if (list.stored) {
     uvd::task_list_t tasks{};
     tasks.utime = bus::now_utime();

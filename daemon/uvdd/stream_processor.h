@@ -147,6 +147,7 @@ class StreamProcessor {
   std::optional<LiveFollower> follower_;
   std::int64_t last_provisional_ns_ = 0;
   std::string last_stored_demo_;  // the demo this stream stored last, until its next BEGIN_DEMO
+  std::int64_t last_list_published_ns_ = 0;  // when its final list was last published
 
   // Shared with the bus thread (status(), count_dropped_demo()). Held only to copy or assign
   // these fields, never across slow work, so intake and the heartbeat never wait for a demo.

@@ -29,9 +29,10 @@ struct FrameJob {
 
 /// A control command, ordered with the stream's frames.
 struct ControlJob {
-  uvd::control_t control;   ///< The command.
-  std::string channel;      ///< Channel it arrived on.
-  bool idle_close = false;  ///< An END_DEMO the daemon made because the demo went idle.
+  uvd::control_t control;    ///< The command.
+  std::string channel;       ///< Channel it arrived on.
+  bool idle_close = false;   ///< An END_DEMO the daemon made because the demo went idle.
+  std::int64_t recv_ns = 0;  ///< When it arrived, bus::steady_ns() (0: made by the daemon).
 };
 
 /// One unit of work for a stream.

@@ -94,6 +94,27 @@ struct Offline {
   RewardShaper shaper;
 };
 
+// END_DEMO is idempotent: a repeat is answered with the stored list, but repeats that arrived
+// before the list was published (sent while the daemon was still working) crossed it on the
+// way and are not answered again: a long list would otherwise go out once per repeat.
+TEST(Daemon, RepeatedEndDemoIsAnsweredOnceAfterTheListNotOncePerRepeat) {
+  Harness h("end_repeats", [](Config& c) { c.provisional_interval = 0; });
+  int finals = 0;
+  h.client->on_subgoals([&](const uvd::subgoals_t& s) { finals += s.is_final ? 1 : 0; });
+  h.client->begin_demo("cam0", "d");
+  for (int t = 0; t < 3 * kStage; ++t)
+    h.client->send_frame("cam0", "d", t, client::Role::kDemo, scene(t), client::Encoding::kPng);
+  // Queued behind the demo's frames: all three arrive before the list exists.
+  for (int k = 0; k < 3; ++k) h.client->end_demo("cam0", "d", 3 * kStage);
+  ASSERT_TRUE(h.pump_until([&] { return finals > 0; }));
+  h.pump_until([] { return false; }, 0.5);
+  EXPECT_EQ(finals, 1);
+  // One sent after the list came is answered, from the stored task.
+  h.client->end_demo("cam0", "d", 3 * kStage);
+  ASSERT_TRUE(h.pump_until([&] { return finals == 2; }));
+  EXPECT_TRUE(h.errors.empty()) << h.errors.front().code << ": " << h.errors.front().text;
+}
+
 TEST(Daemon, LiveGoalsAndRewardsEqualTheCoreOffline) {
   Harness h("live");
   record_demo(h, "cam0", "task-a");
