@@ -175,14 +175,23 @@ std::optional<Message> PageJoiner<Message>::add(const Message& page) {
       finish_join(whole);
       return whole;
     }
-    if (partial_.size() >= max_partial_) partial_.pop_front();
-    partial_.push_back(Partial{key, {}});
+    if (!partial_.empty() && partial_.size() >= max_partial_) drop_oldest();
+    partial_.push_back(Partial{key, {}, 0});
     it = std::prev(partial_.end());
   }
-  it->pages.emplace(page.page, page);
-  if (it->pages.size() < static_cast<std::size_t>(page.num_pages)) return std::nullopt;
+  const std::size_t bytes = static_cast<std::size_t>(page.getEncodedSize());
+  if (it->pages.emplace(page.page, page).second) {
+    it->bytes += bytes;
+    bytes_ += bytes;
+  }
+  if (it->pages.size() < static_cast<std::size_t>(page.num_pages)) {
+    // Over the budget: the oldest lists go first, this one last.
+    while (bytes_ > max_bytes_) drop_oldest();
+    return std::nullopt;
+  }
 
   const std::map<int, Message> pages = std::move(it->pages);
+  bytes_ -= it->bytes;
   partial_.erase(it);
   Message whole = pages.begin()->second;
   clear_items(whole);
@@ -191,6 +200,12 @@ std::optional<Message> PageJoiner<Message>::add(const Message& page) {
   whole.num_pages = 1;
   finish_join(whole);
   return whole;
+}
+
+template <typename Message>
+void PageJoiner<Message>::drop_oldest() {
+  bytes_ -= partial_.front().bytes;
+  partial_.pop_front();
 }
 
 template class PageJoiner<uvd::subgoals_t>;

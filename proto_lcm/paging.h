@@ -35,22 +35,31 @@ std::vector<uvd::task_list_t> split_pages(const uvd::task_list_t& list, std::siz
 /// sends a stored task's list again on GET_TASK or a repeated END_DEMO, each time with the same
 /// pages), so a page lost once is made up by the next publication; a provisional list only from
 /// pages of one publication (one utime). Task lists: pages of one publication.
-/// Keeps at most `max_partial` unfinished lists, dropping the oldest.
+/// Keeps at most `max_partial` unfinished lists and `max_bytes` of their pages (encoded),
+/// dropping the oldest lists beyond either: pages from the bus may be hostile. The default
+/// holds the longest demo's list (18,000 subgoals of a 3072-d encoder, ~270 MB) with room.
 template <typename Message>
 class PageJoiner {
  public:
-  explicit PageJoiner(std::size_t max_partial = 64) : max_partial_(max_partial) {}
+  explicit PageJoiner(std::size_t max_partial = 64, std::size_t max_bytes = std::size_t{1} << 29)
+      : max_partial_(max_partial), max_bytes_(max_bytes) {}
   /// Adds one page; returns the whole list when this page completes it (pages 0 .. n - 1 of it
   /// seen; a one-page list at once). Throws std::invalid_argument naming the field if the
   /// page's paging fields are inconsistent (the page is then ignored).
   std::optional<Message> add(const Message& page);
+  /// Encoded bytes of the pages of unfinished lists held.
+  std::size_t bytes_held() const { return bytes_; }
 
  private:
+  void drop_oldest();
   struct Partial {
     std::string key;
     std::map<int, Message> pages;  // by page index
+    std::size_t bytes = 0;         // their encoded size
   };
   std::size_t max_partial_;
+  std::size_t max_bytes_;
+  std::size_t bytes_ = 0;        // held in partial_
   std::deque<Partial> partial_;  // oldest first
 };
 

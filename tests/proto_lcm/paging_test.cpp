@@ -186,6 +186,32 @@ TEST(Paging, InconsistentPagesAreRefusedNamingTheField) {
   EXPECT_FALSE(joiner.add(p).has_value());
 }
 
+TEST(Paging, HostilePagesThatNeverCompleteAListHoldBoundedMemory) {
+  const uvd::subgoals_t list = list_of(40, 3072, 3000, 0);
+  const std::vector<uvd::subgoals_t> pages = split_pages(list, kBudget);
+  constexpr std::size_t kHeld = 1 << 20;
+  SubgoalPages joiner(8, kHeld);
+  // One list of 2^31 - 1 pages, each page a new index; then 100 lists of one page each.
+  for (int i = 0; i < 200; ++i) {
+    uvd::subgoals_t p = pages[0];
+    p.num_pages = 2147483647;
+    p.page = i;
+    EXPECT_FALSE(joiner.add(p).has_value());
+    EXPECT_LE(joiner.bytes_held(), kHeld);
+  }
+  for (int i = 0; i < 100; ++i) {
+    uvd::subgoals_t p = pages[0];
+    p.episode = "junk-" + std::to_string(i);
+    EXPECT_FALSE(joiner.add(p).has_value());
+    EXPECT_LE(joiner.bytes_held(), kHeld);
+  }
+  // A real list is still joined.
+  std::optional<uvd::subgoals_t> whole;
+  for (const auto& p : pages) whole = joiner.add(p);
+  ASSERT_TRUE(whole.has_value());
+  expect_same_list(*whole, list);
+}
+
 TEST(Paging, ALargeTaskLibraryIsSplitAndJoined) {
   uvd::task_list_t list{};
   list.utime = 77;
