@@ -1,6 +1,8 @@
 # LCM message types: generated at build time into the build tree.
 #   uvd_lcm_types  INTERFACE target with the generated C++ headers (#include "uvd/frame_t.hpp").
 #   uvd_lcm_jar    build/share/java/uvd_lcm_types.jar, the Java classes lcm-spy needs.
+#   uvd_lcm_python build/python/{uvd,bot_core}/, the Python classes (lcm-gen -p): they encode
+#                  and decode without the `lcm` module; installed as packages.
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_program(JAVAC javac)
 find_program(JAR jar)
@@ -16,14 +18,18 @@ set(LCM_GEN_DIR ${CMAKE_BINARY_DIR}/lcm_gen)
 set(LCM_CPP_DIR ${LCM_GEN_DIR}/cpp)
 set(LCM_JAVA_DIR ${LCM_GEN_DIR}/java)
 
+set(UVD_LCM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "Generated Python message types")
+
 set(cpp_headers "")
 set(java_sources "")
+set(python_modules "")
 foreach(f ${LCM_FILES})
   get_filename_component(pkg ${f} DIRECTORY)
   get_filename_component(pkg ${pkg} NAME)
   get_filename_component(type ${f} NAME_WE)
   list(APPEND cpp_headers ${LCM_CPP_DIR}/${pkg}/${type}.hpp)
   list(APPEND java_sources ${LCM_JAVA_DIR}/${pkg}/${type}.java)
+  list(APPEND python_modules ${UVD_LCM_PYTHON_DIR}/${pkg}/${type}.py)
 endforeach()
 
 add_custom_command(
@@ -33,6 +39,17 @@ add_custom_command(
   COMMENT "lcm-gen: C++ message types"
   VERBATIM)
 add_custom_target(uvd_lcm_cpp DEPENDS ${cpp_headers})
+
+add_custom_command(
+  OUTPUT ${python_modules}
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lcm_gen_python.sh ${LCM_GEN} ${UVD_LCM_PYTHON_DIR} ${LCM_FILES}
+  DEPENDS ${LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_gen_python.sh
+  COMMENT "lcm-gen: Python message types"
+  VERBATIM)
+add_custom_target(uvd_lcm_python ALL DEPENDS ${python_modules})
+include(GNUInstallDirs)
+install(DIRECTORY ${UVD_LCM_PYTHON_DIR}/uvd ${UVD_LCM_PYTHON_DIR}/bot_core
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
 
 add_library(uvd_lcm_types INTERFACE)
 add_dependencies(uvd_lcm_types uvd_lcm_cpp)

@@ -20,6 +20,16 @@ add_executable(image_codec_test image_codec_test.cpp)
 target_link_libraries(image_codec_test PRIVATE uvd_image_codec GTest::gtest_main)
 gtest_discover_tests(image_codec_test DISCOVERY_TIMEOUT 30)
 
+# The Python bindings (lcm-gen -p) against the C++ types, every type, both directions.
+add_executable(lcm_roundtrip lcm_roundtrip.cpp)
+target_link_libraries(lcm_roundtrip PRIVATE uvd_lcm_types)
+target_compile_options(lcm_roundtrip PRIVATE -Wno-maybe-uninitialized)  # as lcm_types_test
+add_dependencies(lcm_roundtrip uvd_lcm_python)
+add_test(NAME python_bindings_roundtrip
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_roundtrip.py
+                 ${PROJECT_SOURCE_DIR}/proto_lcm ${UVD_LCM_PYTHON_DIR} $<TARGET_FILE:lcm_roundtrip>
+                 ${CMAKE_CURRENT_BINARY_DIR}/python_roundtrip)
+
 if(UVD_LCM_JAR)
   # The jar holds every type, and Java computes the same bot_core.image_t fingerprint.
   add_test(NAME lcm_jar_has_every_type
