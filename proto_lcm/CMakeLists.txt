@@ -77,10 +77,12 @@ else()
 endif()
 
 # uvd_proto: the rest of the wire contract in C++: channel names, the default LCM URL, the
-# error codes, the goal/reward mode names, the paging of long lists and the checks of input bytes before decoding. Needs
+# error codes, the goal/reward mode names, stream and task ids, the paging of long lists, the
+# task file and the checks of input bytes before decoding. Needs
 # only the generated types.
 find_package(fmt REQUIRED)
-add_library(uvd_proto channels.h lcm_url.cpp error_code.cpp modes.cpp paging.cpp wire_check.cpp)
+add_library(uvd_proto channels.h error_code.cpp ids.cpp lcm_url.cpp modes.cpp paging.cpp task_file.cpp
+                      wire_check.cpp)
 target_include_directories(uvd_proto PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uvd_proto PUBLIC uvd_lcm_types PRIVATE fmt::fmt)
 

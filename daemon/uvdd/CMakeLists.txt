@@ -5,7 +5,6 @@ add_library(uvdd_lib
   demo_recorder.cpp
   error_limiter.cpp
   index_ranges.cpp
-  ids.cpp
   latency_stats.cpp
   live_follower.cpp
   logging.cpp

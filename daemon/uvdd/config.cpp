@@ -11,7 +11,7 @@
 #include "daemon/core/goal_relay.h"
 #include "daemon/options/decompose_options.h"
 #include "daemon/options/option_table.h"
-#include "daemon/uvdd/ids.h"
+#include "proto_lcm/ids.h"
 #include "proto_lcm/channels.h"
 #include "proto_lcm/lcm_url.h"
 #include "proto_lcm/modes.h"
@@ -146,7 +146,7 @@ BotCoreMapping parse_bot_core_mapping(const std::string& text) {
   if (eq == std::string::npos || eq == 0)
     throw std::invalid_argument(fmt::format("bot-core: '{}' is not CHANNEL=STREAM", text));
   BotCoreMapping mapping{text.substr(0, eq), text.substr(eq + 1)};
-  if (auto problem = stream_id_problem(mapping.stream))
+  if (auto problem = proto::stream_id_problem(mapping.stream))
     throw std::invalid_argument(fmt::format("bot-core: stream of '{}' {}", text, *problem));
   return mapping;
 }
@@ -156,7 +156,7 @@ StreamPixelCap parse_stream_pixel_cap(const std::string& text) {
   if (eq == std::string::npos || eq == 0)
     throw std::invalid_argument(fmt::format("stream-max-pixels: '{}' is not STREAM=PIXELS", text));
   StreamPixelCap cap{text.substr(0, eq), 0};
-  if (auto problem = stream_id_problem(cap.stream))
+  if (auto problem = proto::stream_id_problem(cap.stream))
     throw std::invalid_argument(
         fmt::format("stream-max-pixels: stream of '{}' {}", text, *problem));
   const std::string value = text.substr(eq + 1);

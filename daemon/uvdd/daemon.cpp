@@ -8,7 +8,7 @@
 
 #include <algorithm>
 
-#include "daemon/uvdd/ids.h"
+#include "proto_lcm/ids.h"
 #include "daemon/uvdd/subgoal_list.h"
 #include "proto_lcm/image_codec.h"
 #include "proto_lcm/modes.h"
@@ -127,7 +127,7 @@ bool Daemon::allowed(const std::string& stream) const {
 }
 
 StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorContext& where) {
-  if (auto problem = stream_id_problem(stream)) {
+  if (auto problem = proto::stream_id_problem(stream)) {
     outputs_.error(where, ErrorCode::kBadStream, "stream: " + *problem);
     return nullptr;
   }
@@ -258,7 +258,7 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
       publish_task_subgoals(control, where);
       return;
     case uvd::control_t::COMMAND_DELETE_TASK: {
-      if (auto problem = task_id_problem(control.task_id)) {
+      if (auto problem = proto::task_id_problem(control.task_id)) {
         outputs_.error(context, ErrorCode::kBadTaskId, "task_id: " + *problem);
         return;
       }
@@ -296,12 +296,12 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
 void Daemon::publish_task_subgoals(const uvd::control_t& control, const bus::Received& where) {
   // Errors name the task in the episode field: the task id is the demo's episode id.
   const ErrorContext context{control.stream, control.task_id, -1, where.channel};
-  if (auto problem = task_id_problem(control.task_id)) {
+  if (auto problem = proto::task_id_problem(control.task_id)) {
     outputs_.error(context, ErrorCode::kBadTaskId, "task_id: " + *problem);
     return;
   }
   if (!control.stream.empty()) {
-    if (auto problem = stream_id_problem(control.stream)) {
+    if (auto problem = proto::stream_id_problem(control.stream)) {
       outputs_.error(context, ErrorCode::kBadStream, "stream: " + *problem);
       return;
     }

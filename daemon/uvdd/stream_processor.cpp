@@ -8,7 +8,7 @@
 #include <chrono>
 #include <exception>
 
-#include "daemon/uvdd/ids.h"
+#include "proto_lcm/ids.h"
 #include "daemon/uvdd/subgoal_list.h"
 #include "proto_lcm/error_code.h"
 #include "proto_lcm/image_codec.h"
@@ -246,7 +246,7 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
   const std::string& episode = job.control.episode;
   const ErrorContext where{stream_, episode, -1, job.channel};
   last_stored_demo_.clear();  // an END_DEMO from now on belongs to this demo, not the last one
-  if (auto problem = task_id_problem(episode)) {
+  if (auto problem = proto::task_id_problem(episode)) {
     error(where, ErrorCode::kBadTaskId, "episode: " + *problem + " (it becomes the task id)");
     return;
   }

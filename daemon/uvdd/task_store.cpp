@@ -1,4 +1,4 @@
-/// @file TaskStore: atomic task files and their validation.
+/// @file TaskStore: atomic task files.
 
 #include "daemon/uvdd/task_store.h"
 
@@ -9,12 +9,9 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <optional>
 
-#include "daemon/uvdd/ids.h"
-#include "proto_lcm/wire_check.h"
+#include "proto_lcm/task_file.h"
 
 namespace uvd::uvdd {
 namespace fs = std::filesystem;
@@ -81,44 +78,7 @@ void remove_quietly(const fs::path& path) {
     spdlog::warn("tasks: cannot remove {}: {}", path.string(), errno_text());
 }
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
-}
-
 }  // namespace
-
-void validate_task(const uvd::task_t& r) {
-  if (auto problem = task_id_problem(r.id)) throw std::invalid_argument("id: " + *problem);
-  require(!r.encoder.empty(), "encoder: is empty");
-  require(r.num_frames >= 1, fmt::format("num_frames: {} is not >= 1", r.num_frames));
-  require(r.dim >= 1, fmt::format("dim: {} is not >= 1", r.dim));
-  require(static_cast<int>(r.embeddings.size()) == r.num_frames,
-          "embeddings: row count differs from num_frames");
-  for (const auto& row : r.embeddings)
-    require(static_cast<int>(row.size()) == r.dim, "embeddings: a row's length differs from dim");
-  require(static_cast<int>(r.frame_indices.size()) == r.num_frames,
-          "frame_indices: length differs from num_frames");
-  require(static_cast<int>(r.labels.size()) == r.num_frames,
-          "labels: length differs from num_frames");
-  require(r.num_subgoals >= 1, "num_subgoals: must be >= 1");
-  require(static_cast<int>(r.subgoals.size()) == r.num_subgoals &&
-              static_cast<int>(r.budgets.size()) == r.num_subgoals &&
-              static_cast<int>(r.thumbnails.size()) == r.num_subgoals,
-          "subgoals/budgets/thumbnails: lengths differ from num_subgoals");
-  for (int k = 0; k < r.num_subgoals; ++k) {
-    require(r.thumbnails[k].size == static_cast<int>(r.thumbnails[k].data.size()),
-            fmt::format("thumbnails[{}]: size differs from the number of data bytes", k));
-    require(r.subgoals[k] >= 0 && r.subgoals[k] < r.num_frames,
-            fmt::format("subgoals[{}]: {} is outside [0, {})", k, r.subgoals[k], r.num_frames));
-    require(k == 0 || r.subgoals[k] > r.subgoals[k - 1],
-            fmt::format("subgoals[{}]: not increasing", k));
-  }
-  for (int t = 0; t < r.num_frames; ++t)
-    require(r.labels[t] >= 0 && r.labels[t] < r.num_subgoals,
-            fmt::format("labels[{}]: {} is outside [0, {})", t, r.labels[t], r.num_subgoals));
-  require(static_cast<int>(r.missing_frames.size()) == r.num_missing,
-          "missing_frames: length differs from num_missing");
-}
 
 std::shared_ptr<const StoredTask> make_stored_task(uvd::task_t record) {
   auto task = std::make_shared<StoredTask>();
@@ -190,31 +150,17 @@ void TaskStore::load_tasks(bool remove_temporaries) {
 }
 
 uvd::task_t TaskStore::read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw StorageError(fmt::format("{}: cannot open", path.string()));
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
-                                std::istreambuf_iterator<char>());
-  // decode() allocates what the counts declare and trusts string lengths: check them first.
-  if (const proto::WireProblem problem = proto::task_wire_problem(
-          reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()))
-    throw StorageError(fmt::format("{}: not a uvd.task_t file: {}", path.string(), *problem));
-  uvd::task_t record{};
-  if (record.decode(bytes.data(), 0, static_cast<int>(bytes.size())) !=
-      static_cast<int>(bytes.size()))
-    throw StorageError(
-        fmt::format("{}: not a uvd.task_t file (corrupt or truncated)", path.string()));
   try {
-    validate_task(record);
-  } catch (const std::invalid_argument& e) {
-    throw StorageError(fmt::format("{}: {}", path.string(), e.what()));
+    return proto::read_task_file(path.string());
+  } catch (const proto::TaskFileError& e) {
+    throw StorageError(e.what());
   }
-  return record;
 }
 
 fs::path TaskStore::path_of(const std::string& id) const { return directory_ / (id + kExtension); }
 
 std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
-  validate_task(record);
+  proto::validate_task(record);
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(record.getEncodedSize()));
   record.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
   const fs::path final_path = path_of(record.id);

@@ -32,11 +32,7 @@ struct StoredTask {
   std::vector<int> labels;   ///< Subgoal index of every demo frame.
 };
 
-/// Checks the internal consistency of a task record (sizes, ranges, ids); throws
-/// std::invalid_argument naming the field.
-void validate_task(const uvd::task_t& record);
-
-/// Builds the matrices of a validated record.
+/// Builds the matrices of a validated record (proto::validate_task).
 std::shared_ptr<const StoredTask> make_stored_task(uvd::task_t record);
 
 /// The summary of a task published on the TASKS channel.

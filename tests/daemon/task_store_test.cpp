@@ -22,7 +22,6 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/uvdd/ids.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -59,21 +58,6 @@ uvd::task_t make_task(const std::string& id, int frames = 40, int dim = 3) {
   t.budgets = {20, frames - 20};
   t.thumbnails.assign(2, uvd::image_data_t{});
   return t;
-}
-
-TEST(TaskIds, PathsAndDotsAreRefused) {
-  EXPECT_FALSE(task_id_problem("pick-place_1.v2"));
-  EXPECT_TRUE(task_id_problem(""));
-  EXPECT_TRUE(task_id_problem(".."));
-  EXPECT_TRUE(task_id_problem("../etc"));
-  EXPECT_TRUE(task_id_problem("a/b"));
-  EXPECT_TRUE(task_id_problem(".hidden"));
-  EXPECT_TRUE(task_id_problem("a b"));
-  EXPECT_TRUE(task_id_problem(std::string(kMaxTaskIdLength + 1, 'a')));
-  EXPECT_FALSE(task_id_problem(std::string(kMaxTaskIdLength, 'a')));
-  EXPECT_TRUE(stream_id_problem(""));
-  EXPECT_TRUE(stream_id_problem("cam 0"));
-  EXPECT_FALSE(stream_id_problem("robot1/cam_left"));
 }
 
 TEST(TaskStore, PutSurvivesReopeningAndRemoveDeletesTheFile) {

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "daemon/uvdd/task_store.h"
+#include "proto_lcm/task_file.h"
 #include "proto_lcm/image_codec.h"
 
 namespace uvd::fuzz {
@@ -47,7 +48,7 @@ uvd::task_t test_task(encode::Encoder& encoder, const std::string& id, int frame
   task.budgets = {frames / 2, frames - frames / 2};
   for (int k : task.subgoals) task.thumbnails.push_back(proto::thumbnail(images[k], 16));
   task.num_missing = 0;
-  uvdd::validate_task(task);
+  proto::validate_task(task);
   return task;
 }
 

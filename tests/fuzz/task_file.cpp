@@ -11,6 +11,7 @@
 #include <string>
 
 #include "daemon/uvdd/task_store.h"
+#include "proto_lcm/task_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace uvd::uvdd;
@@ -23,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     uvd::task_t record = TaskStore::read_file(path);
-    validate_task(record);  // read_file validated it: must not throw now
+    uvd::proto::validate_task(record);  // read_file validated it: must not throw now
     const uvd::task_info_t info = task_info(record);
     const auto task = make_stored_task(std::move(record));
     if (task->frames.rows() != info.num_frames || task->subgoals.rows() != info.num_subgoals)

@@ -1,10 +1,10 @@
 /// @file Id validation.
 
-#include "daemon/uvdd/ids.h"
+#include "proto_lcm/ids.h"
 
 #include <fmt/format.h>
 
-namespace uvd::uvdd {
+namespace uvd::proto {
 
 std::optional<std::string> task_id_problem(const std::string& id) {
   if (id.empty()) return "is empty";
@@ -33,4 +33,4 @@ std::optional<std::string> stream_id_problem(const std::string& id) {
   return std::nullopt;
 }
 
-}  // namespace uvd::uvdd
+}  // namespace uvd::proto

@@ -1,10 +1,11 @@
 #pragma once
-/// @file Validation of the ids that come in over the bus.
+/// @file Validation of the ids that come in over the bus: stream ids and task ids (which name
+/// task files).
 
 #include <optional>
 #include <string>
 
-namespace uvd::uvdd {
+namespace uvd::proto {
 
 /// Longest task id accepted.
 inline constexpr std::size_t kMaxTaskIdLength = 128;
@@ -18,4 +19,4 @@ std::optional<std::string> task_id_problem(const std::string& id);
 /// Why `id` is not a valid stream id, or nothing: 1 to 64 printable ASCII characters, no spaces.
 std::optional<std::string> stream_id_problem(const std::string& id);
 
-}  // namespace uvd::uvdd
+}  // namespace uvd::proto

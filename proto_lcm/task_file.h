@@ -1,0 +1,25 @@
+#pragma once
+/// @file The task file: a stored task as uvdd keeps it on disk (DATA_DIR/tasks/<id>.task, the
+/// LCM encoding of uvd.task_t), and the checks every reader applies before trusting one.
+
+#include <stdexcept>
+#include <string>
+
+#include "uvd/task_t.hpp"
+
+namespace uvd::proto {
+
+/// A task file that cannot be read or is not a valid task; the message names the file and why.
+struct TaskFileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Checks the internal consistency of a task record (sizes, ranges, ids); throws
+/// std::invalid_argument naming the field.
+void validate_task(const uvd::task_t& record);
+
+/// Reads and validates one task file. Its length fields are checked against the file's size
+/// before decoding, so a corrupt file never allocates what it claims. Throws TaskFileError.
+uvd::task_t read_task_file(const std::string& path);
+
+}  // namespace uvd::proto
