@@ -9,6 +9,11 @@
 
 namespace uvd::proto {
 
+/// uvdd's default --data-dir; task files are DATA_DIR/kTasksSubdir/<id>kTaskFileExtension.
+inline constexpr const char* kDefaultDataDir = "uvd-data";
+inline constexpr const char* kTasksSubdir = "tasks";
+inline constexpr const char* kTaskFileExtension = ".task";
+
 /// A task file that cannot be read or is not a valid task; the message names the file and why.
 struct TaskFileError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -1,26 +1,39 @@
-/// @file `uvd tasks list|show ID|delete ID`: the task library of a running uvdd.
+/// @file `uvd tasks list|show ID|delete ID`: the task library of a running uvdd; `uvd tasks
+/// export ID --out DIR`: a stored task's files as NumPy, JSON and PNG.
 
 #include <fmt/format.h>
 
 #include <chrono>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "clients/cli/bus_options.h"
 #include "clients/cli/commands.h"
 #include "clients/lib/uvd_client.h"
+#include "daemon/io/npy.h"
+#include "proto_lcm/ids.h"
+#include "proto_lcm/image_codec.h"
+#include "proto_lcm/task_file.h"
 
 namespace uvd::cli {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct TasksOptions {
   std::string id;
   bool json = false;
   BusOptions bus;
+  std::string data_dir = proto::kDefaultDataDir;
+  std::string out_dir;
 };
 
 std::string iso_time(std::int64_t utime) {
@@ -109,6 +122,77 @@ void delete_task(const TasksOptions& o) {
   }
 }
 
+// The stored task's file, read directly: all of it (every frame's embedding and label) is
+// more than the bus carries on request, and it works while uvdd is stopped.
+uvd::task_t read_stored_task(const TasksOptions& o) {
+  if (auto problem = proto::task_id_problem(o.id)) throw InputError("ID: " + *problem);
+  const fs::path file =
+      fs::path(o.data_dir) / proto::kTasksSubdir / (o.id + proto::kTaskFileExtension);
+  if (!fs::exists(file))
+    throw InputError(fmt::format("task '{}': no {} (is --data-dir {} uvdd's?)", o.id, file.string(),
+                                 o.data_dir));
+  try {
+    return proto::read_task_file(file.string());
+  } catch (const proto::TaskFileError& e) {
+    throw InputError(e.what());
+  }
+}
+
+void export_task(const TasksOptions& o) {
+  const uvd::task_t t = read_stored_task(o);
+  const fs::path out(o.out_dir);
+  fs::create_directories(out / "thumbnails");
+  std::vector<float> rows;
+  rows.reserve(static_cast<std::size_t>(t.num_frames) * static_cast<std::size_t>(t.dim));
+  for (const auto& row : t.embeddings) rows.insert(rows.end(), row.begin(), row.end());
+  const std::size_t frames = static_cast<std::size_t>(t.num_frames);
+  io::write_npy((out / "embeddings.npy").string(), rows.data(),
+                {frames, static_cast<std::size_t>(t.dim)});
+  io::write_npy((out / "labels.npy").string(), t.labels.data(), {frames});
+  io::write_npy((out / "frame_indices.npy").string(), t.frame_indices.data(), {frames});
+
+  nlohmann::json thumbnails = nlohmann::json::array();
+  for (int k = 0; k < t.num_subgoals; ++k) {
+    const std::string name = fmt::format("thumbnails/subgoal_{:03d}.png", k);
+    cv::Mat bgr;
+    cv::cvtColor(proto::decode(t.thumbnails[k]), bgr, cv::COLOR_RGB2BGR);
+    if (!cv::imwrite((out / name).string(), bgr))
+      throw InputError("--out: cannot write " + (out / name).string());
+    thumbnails.push_back(name);
+  }
+  std::vector<int> subgoal_frames;
+  for (const int row : t.subgoals) subgoal_frames.push_back(t.frame_indices[row]);
+  const nlohmann::json json = {
+      {"id", t.id},
+      {"encoder", t.encoder},
+      {"dim", t.dim},
+      {"num_frames", t.num_frames},
+      {"created", iso_time(t.created_utime)},
+      {"params",
+       {{"min_interval", t.min_interval},
+        {"gamma", t.gamma},
+        {"window", t.window == 0 ? nlohmann::json(nullptr) : nlohmann::json(t.window)},
+        {"normalize", t.normalize}}},
+      {"subgoals", t.subgoals},
+      {"subgoal_frames", subgoal_frames},
+      {"budgets", t.budgets},
+      {"missing_frames", t.missing_frames},
+      {"thumbnails", thumbnails},
+      {"files",
+       {{"embeddings", "embeddings.npy"},
+        {"labels", "labels.npy"},
+        {"frame_indices", "frame_indices.npy"}}}};
+  std::ofstream(out / "task.json") << json.dump(2) << "\n";
+  if (o.json) {
+    std::cout << nlohmann::json({{"exported", t.id}, {"out", out.string()}}).dump() << "\n";
+  } else {
+    std::cout << fmt::format(
+        "exported task '{}' to {}: embeddings.npy ({} x {}), labels.npy, "
+        "frame_indices.npy, task.json, {} thumbnail(s)\n",
+        t.id, out.string(), t.num_frames, t.dim, t.num_subgoals);
+  }
+}
+
 }  // namespace
 
 void add_tasks_command(CLI::App& app) {
@@ -118,8 +202,17 @@ void add_tasks_command(CLI::App& app) {
   CLI::App* list = command->add_subcommand("list", "List every task");
   CLI::App* show = command->add_subcommand("show", "Show one task");
   CLI::App* remove = command->add_subcommand("delete", "Delete one task");
+  CLI::App* exporter = command->add_subcommand(
+      "export",
+      "Write a stored task as files: embeddings.npy (every frame, float32), labels.npy and "
+      "frame_indices.npy (int32), task.json (subgoals, budgets, encoder, parameters) and "
+      "thumbnails/*.png; reads the task file, uvdd need not run");
   show->add_option("ID", o->id, "Task id")->required();
   remove->add_option("ID", o->id, "Task id")->required();
+  exporter->add_option("ID", o->id, "Task id")->required();
+  exporter->add_option("--out", o->out_dir, "Output directory (created)")->required();
+  exporter->add_option("--data-dir", o->data_dir, "uvdd's --data-dir")->capture_default_str();
+  exporter->add_flag("--json", o->json, "Print JSON");
   for (CLI::App* sub : {list, show, remove}) {
     sub->add_flag("--json", o->json, "Print JSON");
     add_bus_options(sub, o->bus);
@@ -127,6 +220,7 @@ void add_tasks_command(CLI::App& app) {
   list->callback([o] { list_tasks(*o); });
   show->callback([o] { show_task(*o); });
   remove->callback([o] { delete_task(*o); });
+  exporter->callback([o] { export_task(*o); });
 }
 
 }  // namespace uvd::cli

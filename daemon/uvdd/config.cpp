@@ -11,11 +11,12 @@
 #include "daemon/core/goal_relay.h"
 #include "daemon/options/decompose_options.h"
 #include "daemon/options/option_table.h"
-#include "proto_lcm/ids.h"
 #include "proto_lcm/channels.h"
+#include "proto_lcm/ids.h"
 #include "proto_lcm/lcm_url.h"
 #include "proto_lcm/modes.h"
 #include "proto_lcm/paging.h"
+#include "proto_lcm/task_file.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -37,7 +38,7 @@ options::OptionTable<Config> build_table() {
                "LCM provider URL (ttl=0 keeps traffic on this host)"),
           text("prefix", &C::prefix, proto::kDefaultPrefix, "printable ASCII, no spaces",
                "prefix of every channel name, so deployments can share a network"),
-          text("data-dir", &C::data_dir, "uvd-data", "path",
+          text("data-dir", &C::data_dir, proto::kDefaultDataDir, "path",
                "task library root; tasks live in DATA_DIR/tasks and survive restarts"),
           text("encoder", &C::encoder, "pixel", "pixel|onnx:PATH", "frozen visual encoder"),
           number("encoder-threads", &C::encoder_threads, 0, 0, 256,

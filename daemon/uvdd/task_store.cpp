@@ -17,7 +17,6 @@ namespace uvd::uvdd {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr const char* kExtension = ".task";
 constexpr const char* kTemporaryExtension = ".tmp";
 
 std::string errno_text() { return std::strerror(errno); }
@@ -107,7 +106,7 @@ uvd::task_info_t task_info(const uvd::task_t& r) {
   return info;
 }
 
-TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / "tasks") {
+TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / proto::kTasksSubdir) {
   const std::optional<std::string> read_only = write_problem(directory_);
   // A read-only data directory may have no tasks directory: then it has no tasks.
   std::error_code ec;
@@ -135,7 +134,7 @@ void TaskStore::load_tasks(bool remove_temporaries) {
       }
       continue;
     }
-    if (path.extension() != kExtension) continue;
+    if (path.extension() != proto::kTaskFileExtension) continue;
     try {
       uvd::task_t record = read_file(path);
       if (record.id != path.stem().string())
@@ -157,7 +156,9 @@ uvd::task_t TaskStore::read_file(const fs::path& path) {
   }
 }
 
-fs::path TaskStore::path_of(const std::string& id) const { return directory_ / (id + kExtension); }
+fs::path TaskStore::path_of(const std::string& id) const {
+  return directory_ / (id + proto::kTaskFileExtension);
+}
 
 std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
   proto::validate_task(record);

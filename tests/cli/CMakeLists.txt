@@ -3,3 +3,10 @@ target_link_libraries(decompose_command_test PRIVATE uvd_io nlohmann_json::nlohm
 target_compile_definitions(decompose_command_test PRIVATE UVD_CLI="$<TARGET_FILE:uvd>")
 add_dependencies(decompose_command_test uvd)
 gtest_discover_tests(decompose_command_test DISCOVERY_TIMEOUT 30)
+
+add_executable(tasks_export_test tasks_export_test.cpp)
+target_link_libraries(tasks_export_test PRIVATE uvdd_lib uvd_io uvd_image_codec
+                                                nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(tasks_export_test PRIVATE UVD_CLI="$<TARGET_FILE:uvd>")
+add_dependencies(tasks_export_test uvd)
+gtest_discover_tests(tasks_export_test DISCOVERY_TIMEOUT 30)
