@@ -1,5 +1,7 @@
 /// @file `uvd decompose`: subgoals of one demonstration from its embeddings, a video or frames.
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdint>
 #include <fstream>
@@ -32,6 +34,7 @@ struct DecomposeOptions {
   std::string method = "uvd";
   std::string json_path;
   std::string labels_path;
+  std::string csv_path;
   FrameInputOptions input;
   EncoderChoice encoder;
   std::string save_embeddings_path;
@@ -128,6 +131,32 @@ void write_labels(const std::string& path, const std::vector<int>& subgoals, int
   }
 }
 
+// Time of frame `i` in seconds: the source's, else i / fps; empty if neither is known.
+std::string frame_time(const Demonstration& demo, int i) {
+  if (static_cast<std::size_t>(i) < demo.times.size() && demo.times[i])
+    return fmt::format("{:.6f}", *demo.times[i]);
+  if (demo.fps.is_number() && demo.fps.get<double>() > 0)
+    return fmt::format("{:.6f}", i / demo.fps.get<double>());
+  return "";
+}
+
+// One row per subgoal segment, as PySceneDetect lists scenes: segment k runs from the frame
+// after subgoal k - 1 to subgoal k, both included, so its length is the budget.
+void write_csv(const std::string& path, const std::vector<int>& subgoals,
+               const Demonstration& demo) {
+  std::ofstream out(path);
+  if (!out) throw InputError("--csv: cannot open '" + path + "' for writing");
+  out << "segment,start_frame,end_frame,start_time_s,end_time_s,budget\n";
+  const std::vector<int> b = budgets(subgoals);
+  int start = 0;
+  for (std::size_t k = 0; k < subgoals.size(); ++k) {
+    out << k << ',' << start << ',' << subgoals[k] << ',' << frame_time(demo, start) << ','
+        << frame_time(demo, subgoals[k]) << ',' << b[k] << '\n';
+    start = subgoals[k] + 1;
+  }
+  if (!out) throw InputError("--csv: cannot write '" + path + "'");
+}
+
 void run(const DecomposeOptions& options) {
   const DecomposeParams params = uvd::options::decompose_params(options, kDecomposeFields);
   const SubgoalMethod method = parse_subgoal_method(options.method);
@@ -177,6 +206,7 @@ void run(const DecomposeOptions& options) {
     }
   }
   if (!options.labels_path.empty()) write_labels(options.labels_path, subgoals, num_frames);
+  if (!options.csv_path.empty()) write_csv(options.csv_path, subgoals, demo);
   if (!options.json_path.empty()) {
     write_json(options.json_path, json);
   } else {
@@ -212,6 +242,9 @@ void add_decompose_command(CLI::App& app) {
   command->add_option("--json", options->json_path, "Write the result as JSON here ('-': stdout)");
   command->add_option("--labels", options->labels_path,
                       "Write the subgoal index of every frame here (int32 .npy)");
+  command->add_option("--csv", options->csv_path,
+                      "Write one row per subgoal segment here: segment, start_frame, end_frame, "
+                      "start_time_s, end_time_s (empty without frame times or fps), budget");
   command->callback([options] { run(*options); });
 }
 

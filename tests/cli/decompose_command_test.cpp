@@ -76,6 +76,64 @@ TEST_F(DecomposeCommandTest, JsonMatchesTheCoreAndLabelsRelabelEveryFrame) {
   EXPECT_EQ(labels, relabel(expected, int(embeddings.rows())));
 }
 
+// Reads a CSV file into rows of cells.
+std::vector<std::vector<std::string>> read_csv(const std::string& file) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells(1);
+    for (const char c : line) {
+      if (c == ',')
+        cells.emplace_back();
+      else
+        cells.back() += c;
+    }
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST_F(DecomposeCommandTest, CsvListsEverySegmentWithItsFramesTimesAndBudget) {
+  ASSERT_EQ(uvd("synth --out " + path("e.npy") + " --subtasks 5 --seed 3").exit_code, 0);
+  const auto embeddings = std::get<Embeddings>(io::read_embeddings_npy(path("e.npy")));
+  const std::vector<int> expected = decompose(embeddings, DecomposeParams{});
+  ASSERT_GE(expected.size(), 3u);
+
+  // No frame times: the time cells are empty.
+  ASSERT_EQ(uvd("decompose --embeddings " + path("e.npy") + " --csv " + path("a.csv")).exit_code,
+            0);
+  auto rows = read_csv(path("a.csv"));
+  ASSERT_EQ(rows.size(), expected.size() + 1);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"segment", "start_frame", "end_frame",
+                                               "start_time_s", "end_time_s", "budget"}));
+  const std::vector<int> b = budgets(expected);
+  int start = 0;
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(rows[k + 1],
+              (std::vector<std::string>{std::to_string(k), std::to_string(start),
+                                        std::to_string(expected[k]), "", "", std::to_string(b[k])}))
+        << k;
+    EXPECT_EQ(expected[k] - start + 1, b[k]);
+    start = expected[k] + 1;
+  }
+
+  // With the sidecar uvd embed writes: its frame times where known, else index / fps.
+  nlohmann::json times = nlohmann::json::array();
+  for (int i = 0; i < embeddings.rows(); ++i)
+    times.push_back(i == 0 ? nlohmann::json(nullptr) : nlohmann::json(0.5 + i * 0.04));
+  std::ofstream(path("e.encoder.json")) << nlohmann::json({{"fps", 25.0}, {"times_s", times}});
+  ASSERT_EQ(uvd("decompose --embeddings " + path("e.npy") + " --csv " + path("b.csv")).exit_code,
+            0);
+  rows = read_csv(path("b.csv"));
+  ASSERT_EQ(rows.size(), expected.size() + 1);
+  EXPECT_EQ(rows[1][3], "0.000000");  // frame 0 has no time: 0 / 25
+  EXPECT_NEAR(std::stod(rows[1][4]), 0.5 + expected[0] * 0.04, 1e-9);
+  EXPECT_NEAR(std::stod(rows[2][3]), 0.5 + (expected[0] + 1) * 0.04, 1e-9);
+
+  EXPECT_EQ(uvd("decompose --embeddings " + path("e.npy") + " --csv /no/such/dir/x.csv").exit_code,
+            2);
+}
+
 TEST_F(DecomposeCommandTest, ParametersReachTheCore) {
   ASSERT_EQ(uvd("synth --out " + path("e.npy") + " --subtasks 6 --seed 9").exit_code, 0);
   const auto embeddings = std::get<Embeddings>(io::read_embeddings_npy(path("e.npy")));
