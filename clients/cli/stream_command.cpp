@@ -1,5 +1,7 @@
 /// @file `uvd stream`: publishes a video or a frames folder to uvdd as a demo or a live stream.
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -40,14 +42,20 @@ struct StreamOptions {
   BusOptions bus;
 };
 
-// Error codes after which a live run cannot produce anything.
+// Error codes of a command (SET_TASK, BEGIN_DEMO) after which the run cannot produce anything:
+// sending the rest of the video would be pointless.
 const std::set<proto::ErrorCode> kLiveFatalCodes = {
-    proto::ErrorCode::kUnknownTask, proto::ErrorCode::kEncoderMismatch, proto::ErrorCode::kBadField,
-    proto::ErrorCode::kBadStream, proto::ErrorCode::kTooManyStreams};
+    proto::ErrorCode::kUnknownTask,    proto::ErrorCode::kEncoderMismatch,
+    proto::ErrorCode::kBadField,       proto::ErrorCode::kBadStream,
+    proto::ErrorCode::kTooManyStreams, proto::ErrorCode::kStreamNotAllowed};
+const std::set<proto::ErrorCode> kDemoFatalCodes = {
+    proto::ErrorCode::kTaskExists,     proto::ErrorCode::kBadTaskId,
+    proto::ErrorCode::kDemoActive,     proto::ErrorCode::kBadStream,
+    proto::ErrorCode::kTooManyStreams, proto::ErrorCode::kStreamNotAllowed};
 
-bool ends_live_run(const uvd::error_t& e) {
+bool ends_run(const uvd::error_t& e, bool demo) {
   const auto code = proto::error_code_from_wire(e.code);
-  return code && kLiveFatalCodes.count(*code) != 0;
+  return code && (demo ? kDemoFatalCodes : kLiveFatalCodes).count(*code) != 0;
 }
 
 class JsonOut {
@@ -156,8 +164,15 @@ void run(const StreamOptions& o) {
     if (e.frame_index >= 0 && !(demo && e.code == proto::wire_name(proto::ErrorCode::kDemoGap)))
       std::cerr << "uvd: uvdd rejected frame " << e.frame_index << ": " << e.code << ": " << e.text
                 << "\n";
-    if (!demo && e.frame_index < 0 && ends_live_run(e)) fatal = e;
+    if (e.frame_index < 0 && (demo ? e.episode == episode : true) && ends_run(e, demo)) fatal = e;
   });
+  // Live: any goal or error for this stream shows that uvdd is there.
+  const auto no_daemon = [&] {
+    return InputError(fmt::format(
+        "no answer from uvdd within {} ms of the first frame (is it running with --prefix {} on "
+        "this LCM URL?)",
+        timeout_of(o.bus).count(), o.bus.client.prefix));
+  };
   const auto start_run = [&] {
     if (demo) {
       client->begin_demo(o.stream, episode);
@@ -190,6 +205,9 @@ void run(const StreamOptions& o) {
             std::chrono::duration_cast<std::chrono::milliseconds>(due - now).count()));
       }
       if (fatal) throw InputError("uvdd refused the stream: " + fatal->code + ": " + fatal->text);
+      if (!demo && answered == 0 && sent > 0 &&
+          std::chrono::steady_clock::now() - start > timeout_of(o.bus))
+        throw no_daemon();
       if (start_lost) {
         std::cerr << "uvd: " << (demo ? "BEGIN_DEMO" : "SET_TASK")
                   << " was lost (a later frame got " << lost_start_code << "); sending it again\n";
@@ -226,6 +244,7 @@ void run(const StreamOptions& o) {
     while (answered < sent && !fatal && std::chrono::steady_clock::now() < deadline)
       client->handle(50);
     if (fatal) throw InputError("uvdd refused the stream: " + fatal->code + ": " + fatal->text);
+    if (answered == 0 && sent > 0) throw no_daemon();
     if (answered < sent)
       std::cerr << "uvd: " << sent - answered << " of " << sent
                 << " frames got no answer (dropped as stale by uvdd, or lost)\n";

@@ -175,6 +175,32 @@ TEST_F(E2e, TasksAndMonitorCommandsTalkToTheDaemon) {
   EXPECT_EQ(run(cli("stream --frames " + demo + " --stream arm --live shown 2>&1")).first, 2);
 }
 
+// What a newcomer tripped on: with no uvdd, `uvd stream --live` exited 0 after the whole video;
+// a demo whose id exists was refused at BEGIN_DEMO, and every frame was still sent.
+TEST_F(E2e, StreamStopsWhenNoDaemonAnswersOrTheDemoIsRefused) {
+  const std::string video = write_frames("demo", range(3 * kStage));  // 4 s at 30 Hz
+  using Clock = std::chrono::steady_clock;
+  auto started = Clock::now();
+  auto [rc, out] =
+      run(cli("stream --frames " + video + " --stream arm --live t --fps 30 --timeout 1 2>&1"));
+  double took_s = std::chrono::duration<double>(Clock::now() - started).count();
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("no answer from uvdd within 1000 ms of the first frame"), std::string::npos)
+      << out;
+  EXPECT_LT(took_s, 3.0);
+
+  start_daemon();
+  ASSERT_EQ(run(cli("stream --frames " + video + " --stream cam0 --demo t --fps 200 --wait")).first,
+            0);
+  started = Clock::now();
+  std::tie(rc, out) =
+      run(cli("stream --frames " + video + " --stream cam1 --demo t --fps 30 2>&1"));
+  took_s = std::chrono::duration<double>(Clock::now() - started).count();
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("task_exists"), std::string::npos) << out;
+  EXPECT_LT(took_s, 3.0);
+}
+
 TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
   start_daemon({"--bot-core", "CAMERA_FRONT=front"});
   const std::string demo = write_frames("demo", range(3 * kStage));
