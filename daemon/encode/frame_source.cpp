@@ -40,12 +40,15 @@ class VideoSource : public FrameSource {
     if (!capture_.read(bgr) || bgr.empty()) return std::nullopt;
     Frame frame;
     frame.index = index_++;
+    // The position, unless it does not move forward: while FFmpeg flushes the frames it held
+    // back for B-frames at the end, OpenCV reports 0.
     const double ms = capture_.get(cv::CAP_PROP_POS_MSEC);
-    if (std::isfinite(ms) && ms >= 0) {
+    if (std::isfinite(ms) && ms >= 0 && (!last_time_s_ || ms / 1000.0 > *last_time_s_)) {
       frame.time_s = ms / 1000.0;
     } else if (fps_) {
       frame.time_s = frame.index / *fps_;
     }
+    if (frame.time_s) last_time_s_ = frame.time_s;
     if (bgr.type() == CV_8UC1) {
       cv::cvtColor(bgr, frame.rgb, cv::COLOR_GRAY2RGB);
     } else {
@@ -63,6 +66,7 @@ class VideoSource : public FrameSource {
   cv::VideoCapture capture_;
   std::optional<double> fps_;
   std::optional<int> count_;
+  std::optional<double> last_time_s_;
   int index_ = 0;
 };
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -73,6 +74,26 @@ TEST(FramesDir, ErrorsNameTheProblem) {
   auto source = open_frames_dir(bad.string());
   EXPECT_NE(error_of([&] { source->next(); }).find("0.png"), std::string::npos);
   EXPECT_NE(error_of([&] { open_frames_dir(bad.string(), -1.0); }).find("fps"), std::string::npos);
+}
+
+// An H.264 video with B-frames (made by the ffmpeg program): OpenCV reports position 0 for the
+// frames FFmpeg flushes at the end; their times come from the index and the frame rate.
+TEST(Video, FramesFlushedAtTheEndKeepIncreasingTimes) {
+  const fs::path path = temp("bframes") / "bframes.mp4";
+  ASSERT_EQ(std::system(("ffmpeg -y -loglevel error -f lavfi -i testsrc=size=160x120:rate=25 -t 2 "
+                         "-c:v libx264 -bf 3 -pix_fmt yuv420p " +
+                         path.string())
+                            .c_str()),
+            0);
+  auto source = open_video(path.string());
+  std::vector<double> times;
+  while (auto frame = source->next()) {
+    ASSERT_TRUE(frame->time_s.has_value()) << frame->index;
+    times.push_back(*frame->time_s);
+  }
+  ASSERT_EQ(times.size(), 50u);
+  for (std::size_t i = 0; i < times.size(); ++i)
+    EXPECT_NEAR(times[i], static_cast<double>(i) / 25.0, 1e-6) << "frame " << i;
 }
 
 TEST(Video, ReadsBackWhatWasWritten) {
