@@ -32,7 +32,8 @@ void run(const SimConfig& config) {
       ExpertParams::with_timing(parse_expert_timing(config.timing, "--timing"));
   KitchenEnv env;
   Renderer renderer(env.model(), config.width, config.height);
-  term::ProgressBar progress("generate", !config.quiet && term::stderr_is_terminal());
+  term::ProgressBar progress("generate", !config.quiet && term::stderr_is_terminal(), "episodes",
+                             "episodes/s");
   nlohmann::json index = nlohmann::json::array();
   int failures = 0;
   for (int i = 0; i < total; ++i) {

@@ -51,7 +51,8 @@ void run(const SimConfig& config) {
       ExpertParams::with_timing(parse_expert_timing(config.timing, "--timing"));
   KitchenEnv env;
   Renderer renderer(env.model(), config.width, config.height);
-  term::ProgressBar progress("quality", !config.quiet && term::stderr_is_terminal());
+  term::ProgressBar progress("quality", !config.quiet && term::stderr_is_terminal(), "episodes",
+                             "episodes/s");
   MethodScores uvd, equal, random;
   nlohmann::json episodes = nlohmann::json::array();
   int incomplete = 0;
