@@ -80,6 +80,7 @@ nlohmann::json goal_json(const uvd::goal_t& g) {
           {"next_goal_index", g.next_goal_index},
           {"num_goals", g.num_goals},
           {"goal_frame", g.goal_frame},
+          {"next_goal_frame", g.next_goal_frame},
           {"steps_on_goal", g.steps_on_goal},
           {"distance", g.distance},
           {"normalized_distance", g.normalized_distance},

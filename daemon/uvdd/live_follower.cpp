@@ -76,6 +76,8 @@ uvd::goal_t LiveFollower::step(const std::string& episode,
     out.done = out.goal_index == out.num_goals - 1 && terms.final_normalized_distance < epsilon_;
   }
   out.goal_frame = spec_.goal_frames[out.goal_index];
+  out.next_goal_frame =
+      out.next_goal_index < out.num_goals ? spec_.goal_frames[out.next_goal_index] : -1;
   out.reward.progress = terms.progress;
   out.reward.subgoal_bonus = terms.subgoal_bonus;
   out.reward.final_bonus = terms.final_bonus;

@@ -64,7 +64,7 @@ class ExpertProcess {
     if (goal.stream != config_.stream || goal.episode != episode_) return;
     if (goal.next_goal_index != goal_index_ && !config_.quiet) {
       std::printf("expert: uvdd's goal is subgoal g%d of %d (frame %d of the demo)\n",
-                  goal.next_goal_index, goal.num_goals, goal.goal_frame);
+                  goal.next_goal_index, goal.num_goals, goal.next_goal_frame);
     }
     goal_index_ = goal.next_goal_index;
   }

@@ -160,6 +160,9 @@ TEST(Daemon, LiveGoalsAndRewardsEqualTheCoreOffline) {
       ASSERT_EQ(g.next_goal_index, step.next_goal_index) << "frame " << i;
       ASSERT_EQ(g.num_goals, task->subgoals.rows());
       ASSERT_EQ(g.goal_frame, task->record.subgoals[step.goal_index]);
+      ASSERT_EQ(g.next_goal_frame, step.next_goal_index < task->subgoals.rows()
+                                       ? task->record.subgoals[step.next_goal_index]
+                                       : -1);
       ASSERT_DOUBLE_EQ(g.distance, step.distance);
       ASSERT_DOUBLE_EQ(g.normalized_distance, step.normalized_distance);
       ASSERT_EQ(g.switched != 0, step.switched);

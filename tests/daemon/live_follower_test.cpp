@@ -96,6 +96,9 @@ TEST(LiveFollower, DistanceModeFollowsTheRelayAndTheShaper) {
     EXPECT_EQ(got.reward_mode, uvd::control_t::REWARD_MODE_UVD);
     EXPECT_EQ(got.nearest_frame, -1);
     EXPECT_EQ(got.goal_frame, spec.goal_frames[got.goal_index]) << t;
+    EXPECT_EQ(got.next_goal_frame,
+              got.next_goal_index < 3 ? spec.goal_frames[got.next_goal_index] : -1)
+        << t;
     if (got.switched) switches.push_back(static_cast<int>(t));
   }
   // Switches at 0.85 (0.15 < 0.2 of the first distance), 1.9 and 3.0; done from then on.
