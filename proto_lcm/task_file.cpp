@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -19,6 +20,14 @@ void require(bool ok, const std::string& what) {
 }
 
 }  // namespace
+
+std::string default_data_dir() {
+  const char* xdg = std::getenv("XDG_DATA_HOME");
+  if (xdg != nullptr && xdg[0] == '/') return std::string(xdg) + "/uvd";
+  const char* home = std::getenv("HOME");
+  if (home != nullptr && home[0] != '\0') return std::string(home) + "/.local/share/uvd";
+  return "uvd-data";
+}
 
 void validate_task(const uvd::task_t& r) {
   if (auto problem = task_id_problem(r.id)) throw std::invalid_argument("id: " + *problem);

@@ -9,10 +9,14 @@
 
 namespace uvd::proto {
 
-/// uvdd's default --data-dir; task files are DATA_DIR/kTasksSubdir/<id>kTaskFileExtension.
-inline constexpr const char* kDefaultDataDir = "uvd-data";
+/// Task files are DATA_DIR/kTasksSubdir/<id>kTaskFileExtension.
 inline constexpr const char* kTasksSubdir = "tasks";
 inline constexpr const char* kTaskFileExtension = ".task";
+
+/// uvdd's default --data-dir, per user (the XDG base directories): $XDG_DATA_HOME/uvd when
+/// that is an absolute path, else $HOME/.local/share/uvd, else "uvd-data" in the working
+/// directory when HOME is not set either.
+std::string default_data_dir();
 
 /// A task file that cannot be read or is not a valid task; the message names the file and why.
 struct TaskFileError : std::runtime_error {

@@ -32,7 +32,7 @@ struct TasksOptions {
   std::string id;
   bool json = false;
   BusOptions bus;
-  std::string data_dir = proto::kDefaultDataDir;
+  std::string data_dir = proto::default_data_dir();
   std::string out_dir;
 };
 

@@ -38,8 +38,9 @@ options::OptionTable<Config> build_table() {
                "LCM provider URL (ttl=0 keeps traffic on this host)"),
           text("prefix", &C::prefix, proto::kDefaultPrefix, "printable ASCII, no spaces",
                "prefix of every channel name, so deployments can share a network"),
-          text("data-dir", &C::data_dir, proto::kDefaultDataDir, "path",
-               "task library root; tasks live in DATA_DIR/tasks and survive restarts"),
+          text("data-dir", &C::data_dir, proto::default_data_dir(), "path",
+               "task library root; tasks live in DATA_DIR/tasks and survive restarts (default: "
+               "$XDG_DATA_HOME/uvd, else ~/.local/share/uvd)"),
           text("encoder", &C::encoder, "pixel", "pixel|onnx:PATH", "frozen visual encoder"),
           number("encoder-threads", &C::encoder_threads, 0, 0, 256,
                  "inference threads of the encoder (0 = one per core)"),

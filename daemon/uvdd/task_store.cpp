@@ -112,7 +112,7 @@ TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / proto::kT
   std::error_code ec;
   if (fs::exists(directory_, ec)) load_tasks(!read_only);
   if (ec) throw StorageError(fmt::format("{}: cannot open: {}", directory_.string(), ec.message()));
-  spdlog::info("tasks: {} loaded from {}", tasks_.size(), directory_.string());
+  spdlog::info("tasks: {} loaded from {}", tasks_.size(), fs::absolute(directory_).string());
   if (read_only)
     spdlog::warn(
         "tasks: {} is read-only ({}): serving its {} tasks; new tasks cannot be stored "
