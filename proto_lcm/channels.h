@@ -10,20 +10,22 @@ inline constexpr const char* kDefaultPrefix = "UVD_";
 
 /// Every channel of one deployment: uvdd's and the simulator's.
 struct Channels {
-  std::string frame;        ///< in: uvd.frame_t
-  std::string control;      ///< in: uvd.control_t
-  std::string embedding;    ///< out: uvd.embedding_t, one per decoded frame
-  std::string subgoals;     ///< out: uvd.subgoals_t, provisional, final and GET_TASK answers
-  std::string goal;         ///< out: uvd.goal_t, one per live frame
-  std::string status;       ///< out: uvd.status_t, 1 Hz
-  std::string error;        ///< out: uvd.error_t, one per rejected input
-  std::string tasks;        ///< out: uvd.task_list_t, on start, change and LIST_TASKS
-  std::string observation;  ///< sim out: uvd.sim_observation_t, one per rollout control step
-  std::string action;       ///< sim in: uvd.sim_action_t, one per observation, from the policy
+  std::string frame;            ///< in: uvd.frame_t
+  std::string frame_embedding;  ///< in: uvd.frame_embedding_t, instead of a frame
+  std::string control;          ///< in: uvd.control_t
+  std::string embedding;        ///< out: uvd.embedding_t, one per decoded frame
+  std::string subgoals;         ///< out: uvd.subgoals_t, provisional, final and GET_TASK answers
+  std::string goal;             ///< out: uvd.goal_t, one per live frame
+  std::string status;           ///< out: uvd.status_t, 1 Hz
+  std::string error;            ///< out: uvd.error_t, one per rejected input
+  std::string tasks;            ///< out: uvd.task_list_t, on start, change and LIST_TASKS
+  std::string observation;      ///< sim out: uvd.sim_observation_t, one per rollout control step
+  std::string action;           ///< sim in: uvd.sim_action_t, one per observation, from the policy
 
   /// The channels for `prefix`.
   explicit Channels(const std::string& prefix = kDefaultPrefix)
       : frame(prefix + "FRAME"),
+        frame_embedding(prefix + "FRAME_EMBEDDING"),
         control(prefix + "CONTROL"),
         embedding(prefix + "EMBEDDING"),
         subgoals(prefix + "SUBGOALS"),

@@ -11,6 +11,10 @@ namespace uvd::proto {
 inline constexpr std::size_t kMaxTaskIdLength = 128;
 /// Longest stream id accepted.
 inline constexpr std::size_t kMaxStreamIdLength = 64;
+/// Longest encoder fingerprint accepted from a sender (frame_embedding_t.encoder).
+inline constexpr std::size_t kMaxEncoderFingerprintLength = 256;
+/// Longest encoder name accepted from a sender (frame_embedding_t.encoder_name).
+inline constexpr std::size_t kMaxEncoderNameLength = 128;
 
 /// Why `id` is not a valid task id (it becomes a file name), or nothing if it is: 1 to 128
 /// characters from [A-Za-z0-9._-], not starting with '.', so no separators and no "..".
@@ -18,5 +22,9 @@ std::optional<std::string> task_id_problem(const std::string& id);
 
 /// Why `id` is not a valid stream id, or nothing: 1 to 64 printable ASCII characters, no spaces.
 std::optional<std::string> stream_id_problem(const std::string& id);
+
+/// Why `fingerprint` is not a valid encoder fingerprint, or nothing: 1 to 256 printable ASCII
+/// characters, no spaces.
+std::optional<std::string> encoder_fingerprint_problem(const std::string& fingerprint);
 
 }  // namespace uvd::proto

@@ -101,6 +101,18 @@ WireProblem frame_wire_problem(const std::uint8_t* data, std::size_t size) {
   });
 }
 
+WireProblem frame_embedding_wire_problem(const std::uint8_t* data, std::size_t size) {
+  return check(data, size, [](WireReader& r) {
+    r.skip(8, "utime");
+    r.string("stream");
+    r.string("episode");
+    r.skip(4 + 1, "frame_index/role");
+    r.string("encoder_name");
+    r.string("encoder");
+    r.elements(r.count("dim", 4), 4, "values");
+  });
+}
+
 WireProblem control_wire_problem(const std::uint8_t* data, std::size_t size) {
   return check(data, size, [](WireReader& r) {
     r.skip(8, "utime");

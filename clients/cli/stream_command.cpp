@@ -7,10 +7,12 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include "clients/cli/bus_options.h"
@@ -19,6 +21,8 @@
 #include "clients/cli/subgoal_method.h"
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
+#include "daemon/core/embeddings.h"
+#include "daemon/io/npy.h"
 #include "proto_lcm/error_code.h"
 #include "proto_lcm/image_codec.h"
 #include "proto_lcm/modes.h"
@@ -29,6 +33,8 @@ namespace {
 struct StreamOptions {
   std::string video;
   std::string frames;
+  std::string embeddings;
+  std::string encoder_fingerprint;
   std::string stream;
   std::string demo;
   std::string live;
@@ -118,6 +124,42 @@ nlohmann::json subgoals_json(const uvd::subgoals_t& s, double fps, double stream
   return json;
 }
 
+// Embeddings to send instead of frames (--embeddings), with the encoder that made them.
+struct EmbeddingsInput {
+  Embeddings rows;
+  std::string fingerprint;
+  std::string name;
+  std::optional<double> fps;
+};
+
+EmbeddingsInput load_embeddings(const StreamOptions& o) {
+  EmbeddingsInput in;
+  try {
+    in.rows = std::visit([](const auto& m) { return Embeddings(m.template cast<float>()); },
+                         io::read_embeddings_npy(o.embeddings));
+  } catch (const io::NpyError& e) {
+    throw InputError(std::string("--embeddings: ") + e.what());
+  }
+  // uvd embed (and decompose --save-embeddings) write which encoder made them beside them.
+  if (std::ifstream meta_file(embeddings_meta_path(o.embeddings)); meta_file) {
+    try {
+      const nlohmann::json meta = nlohmann::json::parse(meta_file);
+      const nlohmann::json encoder = meta.value("encoder", nlohmann::json::object());
+      in.fingerprint = encoder.value("fingerprint", "");
+      in.name = encoder.value("name", "");
+      if (meta.contains("fps") && meta["fps"].is_number()) in.fps = meta["fps"].get<double>();
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("--embeddings: bad " + embeddings_meta_path(o.embeddings) + ": " + e.what());
+    }
+  }
+  if (!o.encoder_fingerprint.empty()) in.fingerprint = o.encoder_fingerprint;
+  if (in.fingerprint.empty())
+    throw InputError(
+        "--embeddings: no encoder fingerprint: give --encoder-fingerprint, or keep "
+        "the .encoder.json uvd embed wrote beside the .npy");
+  return in;
+}
+
 // The accepted names of a mode option: "default" (the daemon's choice) and every mode.
 std::vector<std::string> or_default(const std::vector<std::string>& names) {
   std::vector<std::string> out{proto::kDefaultModeName};
@@ -126,13 +168,19 @@ std::vector<std::string> or_default(const std::vector<std::string>& names) {
 }
 
 void run(const StreamOptions& o) {
-  if (o.video.empty() == o.frames.empty())
-    throw InputError("give exactly one of --video FILE or --frames DIR");
-  FrameInputOptions input;
-  input.video = o.video;
-  input.frames = o.frames;
-  auto source = open_frame_input(input);
-  const double fps = o.fps > 0 ? o.fps : source->fps().value_or(30.0);
+  if (!o.video.empty() + !o.frames.empty() + !o.embeddings.empty() != 1)
+    throw InputError("give exactly one of --video FILE, --frames DIR or --embeddings FILE.npy");
+  std::unique_ptr<encode::FrameSource> source;
+  std::optional<EmbeddingsInput> given;
+  if (o.embeddings.empty()) {
+    FrameInputOptions input;
+    input.video = o.video;
+    input.frames = o.frames;
+    source = open_frame_input(input);
+  } else {
+    given = load_embeddings(o);
+  }
+  const double fps = o.fps > 0 ? o.fps : (source ? source->fps() : given->fps).value_or(30.0);
   const auto encoding = static_cast<client::Encoding>(proto::encoding_from_name(o.encoding));
   const bool demo = !o.demo.empty();
   const std::string episode = demo ? o.demo : o.episode;
@@ -166,6 +214,8 @@ void run(const StreamOptions& o) {
       std::cerr << "uvd: uvdd rejected frame " << e.frame_index << ": " << e.code << ": " << e.text
                 << "\n";
     if (e.frame_index < 0 && (demo ? e.episode == episode : true) && ends_run(e, demo)) fatal = e;
+    // Live frames of another encoder than the task's: every later one would be refused too.
+    if (!demo && e.code == proto::wire_name(proto::ErrorCode::kEncoderMismatch)) fatal = e;
   });
   // Live: any goal or error for this stream shows that uvdd is there.
   const auto no_daemon = [&] {
@@ -196,8 +246,23 @@ void run(const StreamOptions& o) {
 
   const auto period = std::chrono::duration<double>(1.0 / fps);
   const auto start = std::chrono::steady_clock::now();
+  // The next frame or embedding as a send; false at the end.
+  const auto send_next = [&]() -> bool {
+    const client::Role role = demo ? client::Role::kDemo : client::Role::kLive;
+    if (given) {
+      if (sent >= given->rows.rows()) return false;
+      const Embedding row = given->rows.row(sent).transpose();
+      client->send_embedding(o.stream, episode, sent, role, given->fingerprint,
+                             std::vector<float>(row.data(), row.data() + row.size()), given->name);
+      return true;
+    }
+    auto frame = source->next();
+    if (!frame) return false;
+    client->send_frame(o.stream, episode, sent, role, frame->rgb, encoding);
+    return true;
+  };
   try {
-    while (auto frame = source->next()) {
+    for (;;) {
       const auto due =
           start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * sent);
       for (auto now = std::chrono::steady_clock::now(); now < due;
@@ -214,8 +279,7 @@ void run(const StreamOptions& o) {
                   << " was lost (a later frame got " << lost_start_code << "); sending it again\n";
         start_run();
       }
-      client->send_frame(o.stream, episode, sent, demo ? client::Role::kDemo : client::Role::kLive,
-                         frame->rgb, encoding);
+      if (!send_next()) break;
       ++sent;
       client->handle(0);
     }
@@ -263,7 +327,19 @@ void add_stream_command(CLI::App& app) {
   auto* video = command->add_option("--video", o->video, "Video file")->check(CLI::ExistingFile);
   auto* frames = command->add_option("--frames", o->frames, "Folder of .png/.jpg frames")
                      ->check(CLI::ExistingDirectory);
+  auto* embeddings =
+      command
+          ->add_option("--embeddings", o->embeddings,
+                       "Send these embeddings (.npy, frames x dims, e.g. from uvd embed or the "
+                       "lab's own encoder) instead of frames, as uvd.frame_embedding_t")
+          ->check(CLI::ExistingFile);
+  command
+      ->add_option("--encoder-fingerprint", o->encoder_fingerprint,
+                   "With --embeddings: the encoder's fingerprint (default: from the "
+                   ".encoder.json beside the .npy)")
+      ->needs(embeddings);
   video->excludes(frames);
+  embeddings->excludes(video)->excludes(frames);
   command->add_option("--stream", o->stream, "Stream id")->required();
   auto* demo = command->add_option("--demo", o->demo,
                                    "Record a demo with this episode id (it becomes the task id)");

@@ -153,6 +153,10 @@ void export_task(const TasksOptions& o) {
 
   nlohmann::json thumbnails = nlohmann::json::array();
   for (int k = 0; k < t.num_subgoals; ++k) {
+    if (t.thumbnails[k].size == 0) {  // the demo was sent as embeddings: no images
+      thumbnails.push_back(nullptr);
+      continue;
+    }
     const std::string name = fmt::format("thumbnails/subgoal_{:03d}.png", k);
     cv::Mat bgr;
     cv::cvtColor(proto::decode(t.thumbnails[k]), bgr, cv::COLOR_RGB2BGR);

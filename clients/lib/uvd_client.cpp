@@ -182,6 +182,24 @@ void Client::send_frame(const uvd::frame_t& frame) {
   bus_.publish(channels_.frame, frame);
 }
 
+std::int64_t Client::send_embedding(const std::string& stream, const std::string& episode,
+                                    int frame_index, Role role, const std::string& encoder,
+                                    const std::vector<float>& values,
+                                    const std::string& encoder_name, std::int64_t utime) {
+  uvd::frame_embedding_t m{};
+  m.utime = utime != 0 ? utime : bus::now_utime();
+  m.stream = stream;
+  m.episode = episode;
+  m.frame_index = frame_index;
+  m.role = static_cast<std::int8_t>(role);
+  m.encoder_name = encoder_name;
+  m.encoder = encoder;
+  m.dim = static_cast<int>(values.size());
+  m.values = values;
+  bus_.publish(channels_.frame_embedding, m);
+  return m.utime;
+}
+
 void Client::follow_task(const std::string& stream, const std::string& task_id, GoalMode goal_mode,
                          RewardMode reward_mode) {
   uvd::control_t c{};

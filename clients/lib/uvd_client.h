@@ -26,6 +26,7 @@
 #include "uvd/control_t.hpp"
 #include "uvd/embedding_t.hpp"
 #include "uvd/error_t.hpp"
+#include "uvd/frame_embedding_t.hpp"
 #include "uvd/frame_t.hpp"
 #include "uvd/goal_t.hpp"
 #include "uvd/image_data_t.hpp"
@@ -113,6 +114,14 @@ class Client {
   /// from the number of data bytes or the message would exceed proto::kMaxMessageBytes (it
   /// would vanish on the way: encode it smaller, e.g. as JPEG).
   void send_frame(const uvd::frame_t& frame);
+  /// Sends the embedding of one frame, computed by the caller's own encoder, instead of the
+  /// frame (uvd.frame_embedding_t): uvdd treats it as it would the embedding of a frame it
+  /// decoded. `encoder` is the encoder's fingerprint (a stream, a demo and a task never mix
+  /// two), `encoder_name` a name for people; `utime` 0 means now. Returns the utime sent.
+  std::int64_t send_embedding(const std::string& stream, const std::string& episode,
+                              int frame_index, Role role, const std::string& encoder,
+                              const std::vector<float>& values,
+                              const std::string& encoder_name = "", std::int64_t utime = 0);
   /// Makes `stream` follow stored task `task_id`.
   void follow_task(const std::string& stream, const std::string& task_id,
                    GoalMode goal_mode = GoalMode::kDefault,

@@ -7,9 +7,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
+#include <utility>
 
-#include "proto_lcm/ids.h"
 #include "daemon/uvdd/subgoal_list.h"
+#include "proto_lcm/ids.h"
 #include "proto_lcm/image_codec.h"
 #include "proto_lcm/modes.h"
 #include "proto_lcm/wire_check.h"
@@ -21,6 +24,44 @@ using bus::steady_ns;
 
 // Messages LCM may hold for the bus thread before it drops newer ones.
 constexpr int kFrameChannelQueue = 10000;
+// Largest embedding a sender may send (frame_embedding_t.dim): beyond any encoder in use.
+constexpr int kMaxEmbeddingDim = 65536;
+
+using Problem = std::optional<std::pair<ErrorCode, std::string>>;
+
+// Why a frame's role or index is refused, if it is.
+Problem frame_problem(std::int8_t role, int frame_index) {
+  if (role != uvd::frame_t::ROLE_DEMO && role != uvd::frame_t::ROLE_LIVE &&
+      role != uvd::frame_t::ROLE_EMBED_ONLY)
+    return std::pair(ErrorCode::kBadField,
+                     fmt::format("role: unknown value {}; expected 1 (demo), 2 (live) or 3 "
+                                 "(embed-only)",
+                                 int{role}));
+  if (frame_index < 0)
+    return std::pair(ErrorCode::kBadField, fmt::format("frame_index: {} is negative", frame_index));
+  return std::nullopt;
+}
+
+// Why an embedding a sender computed is refused, if it is.
+Problem embedding_problem(const uvd::frame_embedding_t& in) {
+  const auto bad = [](std::string text) {
+    return std::pair(ErrorCode::kBadField, std::move(text));
+  };
+  if (auto problem = proto::encoder_fingerprint_problem(in.encoder))
+    return bad("encoder: " + *problem);
+  if (in.encoder_name.size() > proto::kMaxEncoderNameLength)
+    return bad(fmt::format("encoder_name: {} characters, more than {}", in.encoder_name.size(),
+                           proto::kMaxEncoderNameLength));
+  if (in.dim < 1 || in.dim > kMaxEmbeddingDim)
+    return bad(fmt::format("dim: {} is not in 1 .. {}", in.dim, kMaxEmbeddingDim));
+  for (int k = 0; k < in.dim; ++k)
+    if (!std::isfinite(in.values[static_cast<std::size_t>(k)]))
+      return std::pair(
+          ErrorCode::kBadEmbedding,
+          fmt::format("values[{}]: {} is not finite", k, in.values[static_cast<std::size_t>(k)]));
+  return std::nullopt;
+}
+
 constexpr int kControlChannelQueue = 1000;
 constexpr int kBotCoreChannelQueue = 100;
 
@@ -79,6 +120,8 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
   // Input bytes are checked before decoding: decode() allocates what length fields declare.
   subscriptions_.push_back(bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue,
                                           proto::frame_wire_problem));
+  subscriptions_.push_back(bus_.subscribe(ch.frame_embedding, &Daemon::on_frame_embedding, this,
+                                          kFrameChannelQueue, proto::frame_embedding_wire_problem));
   subscriptions_.push_back(bus_.subscribe(ch.control, &Daemon::on_control, this,
                                           kControlChannelQueue, proto::control_wire_problem));
   for (const auto& entry : config_.bot_core) {
@@ -166,19 +209,9 @@ void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
   StreamProcessor* processor = processor_for(frame.stream, context);
   if (processor == nullptr) return;
   processor->count_received();
-  if (frame.role != uvd::frame_t::ROLE_DEMO && frame.role != uvd::frame_t::ROLE_LIVE &&
-      frame.role != uvd::frame_t::ROLE_EMBED_ONLY) {
+  if (const auto problem = frame_problem(frame.role, frame.frame_index)) {
     processor->count_rejected();
-    outputs_.error(context, ErrorCode::kBadField,
-                   fmt::format("role: unknown value {}; expected 1 (demo), 2 (live) or 3 "
-                               "(embed-only)",
-                               int{frame.role}));
-    return;
-  }
-  if (frame.frame_index < 0) {
-    processor->count_rejected();
-    outputs_.error(context, ErrorCode::kBadField,
-                   fmt::format("frame_index: {} is negative", frame.frame_index));
+    outputs_.error(context, problem->first, problem->second);
     return;
   }
   if (frame.image.size > config_.max_frame_bytes) {
@@ -191,6 +224,30 @@ void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
     return;
   }
   enqueue_frame(*processor, frame, where);
+}
+
+void Daemon::on_frame_embedding(const uvd::frame_embedding_t& in, const bus::Received& where) {
+  const ErrorContext context{in.stream, in.episode, in.frame_index, where.channel};
+  StreamProcessor* processor = processor_for(in.stream, context);
+  if (processor == nullptr) return;
+  processor->count_received();
+  auto problem = frame_problem(in.role, in.frame_index);
+  if (!problem) problem = embedding_problem(in);
+  if (problem) {
+    processor->count_rejected();
+    if (in.role == uvd::frame_t::ROLE_DEMO && in.frame_index >= 0)
+      processor->count_dropped_demo(in.episode, in.frame_index);
+    outputs_.error(context, problem->first, problem->second);
+    return;
+  }
+  uvd::frame_t frame{};
+  frame.utime = in.utime;
+  frame.stream = in.stream;
+  frame.episode = in.episode;
+  frame.frame_index = in.frame_index;
+  frame.role = in.role;
+  GivenEmbedding given{in.encoder, Eigen::Map<const Embedding>(in.values.data(), in.dim)};
+  enqueue_frame(*processor, std::move(frame), where, std::move(given));
 }
 
 void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& image,
@@ -222,11 +279,12 @@ void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& ima
 }
 
 void Daemon::enqueue_frame(StreamProcessor& processor, uvd::frame_t frame,
-                           const bus::Received& where) {
+                           const bus::Received& where, std::optional<GivenEmbedding> given) {
   const std::string episode = frame.episode;
   const int index = frame.frame_index;
   const bool demo = frame.role == uvd::frame_t::ROLE_DEMO;
-  switch (queue_.push(processor.lane(), FrameJob{std::move(frame), where.channel, where.recv_ns})) {
+  switch (queue_.push(processor.lane(),
+                      FrameJob{std::move(frame), where.channel, where.recv_ns, std::move(given)})) {
     case PushResult::kQueued:
       break;
     case PushResult::kQueuedDroppedOldest:

@@ -20,6 +20,7 @@
 #include "daemon/uvdd/task_store.h"
 #include "daemon/uvdd/work_queue.h"
 #include "uvd/control_t.hpp"
+#include "uvd/frame_embedding_t.hpp"
 #include "uvd/frame_t.hpp"
 
 namespace uvd::uvdd {
@@ -46,11 +47,13 @@ class Daemon {
 
  private:
   void on_frame(const uvd::frame_t& frame, const bus::Received& where);
+  void on_frame_embedding(const uvd::frame_embedding_t& embedding, const bus::Received& where);
   void on_control(const uvd::control_t& control, const bus::Received& where);
   void on_bot_core(const std::string& stream, const bot_core::image_t& image,
                    const bus::Received& where);
   void on_fault(const bus::Received& where, const std::string& what);
-  void enqueue_frame(StreamProcessor& processor, uvd::frame_t frame, const bus::Received& where);
+  void enqueue_frame(StreamProcessor& processor, uvd::frame_t frame, const bus::Received& where,
+                     std::optional<GivenEmbedding> given = std::nullopt);
   // The processor of `stream` (created if new), or null after publishing why not: a bad or
   // not allowed id, too many streams, or over its message rate.
   StreamProcessor* processor_for(const std::string& stream, const ErrorContext& where);

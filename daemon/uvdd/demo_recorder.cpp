@@ -13,18 +13,24 @@
 
 namespace uvd::uvdd {
 
-DemoRecorder::DemoRecorder(std::string episode, std::string encoder, int dim,
-                           DecomposeParams params, int max_frames)
-    : episode_(std::move(episode)),
-      encoder_(std::move(encoder)),
-      dim_(dim),
-      params_(params),
-      max_frames_(max_frames) {
+DemoRecorder::DemoRecorder(std::string episode, DecomposeParams params, int max_frames)
+    : episode_(std::move(episode)), params_(params), max_frames_(max_frames) {
   validate(params_);
 }
 
-std::optional<FrameGap> DemoRecorder::add(int frame_index, const float* embedding,
+std::optional<FrameGap> DemoRecorder::add(int frame_index, const std::string& encoder,
+                                          const float* embedding, int dim,
                                           uvd::image_data_t thumbnail) {
+  if (!frame_indices_.empty() && encoder != encoder_)
+    throw proto::ProtocolError(
+        proto::ErrorCode::kEncoderMismatch,
+        fmt::format("encoder: '{}' is not the encoder of this demo's earlier frames ('{}'); "
+                    "embeddings of different encoders are never mixed",
+                    encoder, encoder_));
+  if (!frame_indices_.empty() && dim != dim_)
+    throw proto::ProtocolError(
+        proto::ErrorCode::kEncoderMismatch,
+        fmt::format("dim: {} is not the dim {} of this demo's earlier frames", dim, dim_));
   if (frame_index >= max_frames_)
     throw proto::ProtocolError(
         proto::ErrorCode::kDemoTooLong,
@@ -47,6 +53,8 @@ std::optional<FrameGap> DemoRecorder::add(int frame_index, const float* embeddin
       gap = FrameGap{added->first, added->last};
   }
   next_index_ = frame_index + 1;
+  encoder_ = encoder;
+  dim_ = dim;
   embeddings_.insert(embeddings_.end(), embedding, embedding + dim_);
   frame_indices_.push_back(frame_index);
   thumbnails_.push_back(std::move(thumbnail));

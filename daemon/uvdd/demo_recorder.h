@@ -24,17 +24,19 @@ struct FrameGap {
 /// Accumulates one demo episode of one stream. Not thread-safe (one worker at a time).
 class DemoRecorder {
  public:
-  /// Records `episode` with the encoder of fingerprint `encoder` and dimension `dim`; frame
-  /// indices run from 0 to `max_frames` - 1. Throws std::invalid_argument naming the field if
-  /// `params` is out of bounds.
-  DemoRecorder(std::string episode, std::string encoder, int dim, DecomposeParams params,
-               int max_frames);
+  /// Records `episode`; frame indices run from 0 to `max_frames` - 1. Throws
+  /// std::invalid_argument naming the field if `params` is out of bounds.
+  DemoRecorder(std::string episode, DecomposeParams params, int max_frames);
 
-  /// Adds the embedding of frame `frame_index` with its thumbnail. Returns the frames skipped
-  /// since the previous one that were not already known missing (a gap). Throws
+  /// Adds the `dim`-d embedding of frame `frame_index`, made by the encoder of fingerprint
+  /// `encoder` (uvdd's own, or the sender's for frame_embedding_t), with its thumbnail (empty
+  /// without an image). The first frame sets the demo's encoder and dim. Returns the frames
+  /// skipped since the previous one that were not already known missing (a gap). Throws
   /// proto::ProtocolError: kDemoTooLong if `frame_index` is not below max_frames,
-  /// kDemoOutOfOrder if it is not after the previous frame or was reported missing.
-  std::optional<FrameGap> add(int frame_index, const float* embedding, uvd::image_data_t thumbnail);
+  /// kDemoOutOfOrder if it is not after the previous frame or was reported missing,
+  /// kEncoderMismatch if `encoder` or `dim` differ from the demo's earlier frames'.
+  std::optional<FrameGap> add(int frame_index, const std::string& encoder, const float* embedding,
+                              int dim, uvd::image_data_t thumbnail);
   /// Marks a frame that will never be added: dropped on a full queue or rejected (indices
   /// outside [0, max_frames) are ignored: they were refused, not lost).
   void mark_missing(int frame_index, bool dropped);
@@ -61,8 +63,8 @@ class DemoRecorder {
   uvd::task_t record(const std::vector<int>& rows, std::int64_t created_utime) const;
 
   std::string episode_;
-  std::string encoder_;
-  int dim_;
+  std::string encoder_;  // set by the first frame
+  int dim_ = 0;
   DecomposeParams params_;
   int max_frames_;
   std::vector<float> embeddings_;  // row-major, num_frames x dim

@@ -17,6 +17,7 @@ namespace uvd::uvdd {
 /// What a live stream follows.
 struct FollowSpec {
   std::string task_id;                     ///< Stored task id, empty for inline subgoals.
+  std::string encoder;                     ///< Fingerprint of the subgoal embeddings.
   std::shared_ptr<const StoredTask> task;  ///< The stored task (null for inline subgoals).
   Embeddings subgoals;                     ///< K x D subgoal embeddings.
   std::vector<int> budgets;                ///< Budgets (stored tasks only).
@@ -37,8 +38,8 @@ class LiveFollower {
   /// Starts over at the first subgoal.
   void reset();
 
-  /// The followed task id (empty for inline subgoals).
-  const std::string& task_id() const { return spec_.task_id; }
+  /// What is followed.
+  const FollowSpec& spec() const { return spec_; }
 
  private:
   FollowSpec spec_;

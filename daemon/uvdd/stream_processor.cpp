@@ -8,9 +8,9 @@
 #include <chrono>
 #include <exception>
 
-#include "proto_lcm/ids.h"
 #include "daemon/uvdd/subgoal_list.h"
 #include "proto_lcm/error_code.h"
+#include "proto_lcm/ids.h"
 #include "proto_lcm/image_codec.h"
 #include "uvd/control_t.hpp"
 
@@ -108,17 +108,24 @@ void StreamProcessor::take_dropped_demo_frames() {
 void StreamProcessor::run_frame(FrameJob& job) {
   const uvd::frame_t& frame = job.frame;
   const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
-  cv::Mat rgb;
+  cv::Mat rgb;  // empty for an embedding the sender computed
   Embedding embedding;
-  try {
-    rgb = proto::decode(frame.image, limits_);
-    embedding = services_.encoder.encode_one(rgb);
-  } catch (const std::exception& e) {
-    ++rejected_;
-    if (frame.role == uvd::frame_t::ROLE_DEMO && demo_ && demo_->episode() == frame.episode)
-      demo_->mark_missing(frame.frame_index, false);
-    error(where, ErrorCode::kDecodeFailed, e.what());
-    return;
+  std::string encoder;
+  if (job.given) {
+    embedding = std::move(job.given->values);
+    encoder = std::move(job.given->encoder);
+  } else {
+    try {
+      rgb = proto::decode(frame.image, limits_);
+      embedding = services_.encoder.encode_one(rgb);
+    } catch (const std::exception& e) {
+      ++rejected_;
+      if (frame.role == uvd::frame_t::ROLE_DEMO && demo_ && demo_->episode() == frame.episode)
+        demo_->mark_missing(frame.frame_index, false);
+      error(where, ErrorCode::kDecodeFailed, e.what());
+      return;
+    }
+    encoder = services_.encoder.fingerprint();
   }
   ++decoded_;
 
@@ -128,7 +135,7 @@ void StreamProcessor::run_frame(FrameJob& job) {
   out.stream = stream_;
   out.episode = frame.episode;
   out.frame_index = frame.frame_index;
-  out.encoder = services_.encoder.fingerprint();
+  out.encoder = encoder;
   out.dim = static_cast<int>(embedding.size());
   out.values.assign(embedding.data(), embedding.data() + embedding.size());
   services_.outputs.embedding(out);
@@ -139,15 +146,15 @@ void StreamProcessor::run_frame(FrameJob& job) {
     episode_ = frame.episode;
   }
   if (frame.role == uvd::frame_t::ROLE_DEMO) {
-    on_demo_frame(job, rgb, embedding);
+    on_demo_frame(job, rgb, embedding, encoder);
   } else if (frame.role == uvd::frame_t::ROLE_LIVE) {
-    on_live_frame(job, embedding);
+    on_live_frame(job, embedding, encoder);
   }
   latency_.add(steady_ns() - job.recv_ns);
 }
 
 void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
-                                    const Embedding& embedding) {
+                                    const Embedding& embedding, const std::string& encoder) {
   const uvd::frame_t& frame = job.frame;
   const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
   if (!demo_ || demo_->episode() != frame.episode) {
@@ -163,8 +170,9 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
   take_dropped_demo_frames();
   std::optional<FrameGap> gap;
   try {
-    gap = demo_->add(frame.frame_index, embedding.data(),
-                     proto::thumbnail(rgb, services_.thumbnail_size));
+    gap = demo_->add(
+        frame.frame_index, encoder, embedding.data(), static_cast<int>(embedding.size()),
+        rgb.empty() ? uvd::image_data_t{} : proto::thumbnail(rgb, services_.thumbnail_size));
   } catch (const proto::ProtocolError& e) {
     ++rejected_;
     error(where, e.code(), e.what());
@@ -190,12 +198,26 @@ void StreamProcessor::publish_provisional(std::int64_t now_ns) {
   }
 }
 
-void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedding) {
+void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedding,
+                                    const std::string& encoder) {
   const uvd::frame_t& frame = job.frame;
+  const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
   if (!follower_) {
     ++rejected_;
-    error({stream_, frame.episode, frame.frame_index, job.channel}, ErrorCode::kNoTask,
+    error(where, ErrorCode::kNoTask,
           "stream: follows no task; send SET_TASK first (the embedding was still published)");
+    return;
+  }
+  const FollowSpec& spec = follower_->spec();
+  if (encoder != spec.encoder || embedding.size() != spec.subgoals.cols()) {
+    ++rejected_;
+    error(where, ErrorCode::kEncoderMismatch,
+          fmt::format(
+              "encoder: this frame's embedding is {} ({}-d), the subgoals of {} are {} "
+              "({}-d); embeddings of different encoders are not comparable",
+              encoder, embedding.size(),
+              spec.task_id.empty() ? "the inline subgoal images" : "task '" + spec.task_id + "'",
+              spec.encoder, spec.subgoals.cols()));
     return;
   }
   uvd::goal_t goal = follower_->step(frame.episode, embedding);
@@ -271,8 +293,7 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
           fmt::format("BEGIN_DEMO '{}': the unfinished demo was discarded, not stored", episode));
     services_.demos.release(demo_->episode());
   }
-  demo_.emplace(episode, services_.encoder.fingerprint(), services_.encoder.dim(),
-                services_.decompose, services_.max_demo_frames);
+  demo_.emplace(episode, services_.decompose, services_.max_demo_frames);
   set_open_demo(episode);
   take_dropped_demo_frames();
   last_provisional_ns_ = steady_ns();
@@ -382,7 +403,7 @@ void StreamProcessor::set_task(const ControlJob& job) {
   follower_.emplace(std::move(spec), services_.relay, services_.reward);
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    task_id_ = follower_->task_id();
+    task_id_ = follower_->spec().task_id;
     goal_index_ = 0;
     num_goals_ = 0;
   }
@@ -421,15 +442,10 @@ bool StreamProcessor::resolve_stored_task(const uvd::control_t& c, const ErrorCo
           fmt::format("task_id: no task '{}' in the library", c.task_id));
     return false;
   }
-  if (spec.task->record.encoder != services_.encoder.fingerprint()) {
-    error(where, ErrorCode::kEncoderMismatch,
-          fmt::format("task_id: task '{}' was embedded by encoder {}, this daemon runs {} ({}); "
-                      "embeddings of different encoders are not comparable",
-                      c.task_id, spec.task->record.encoder, services_.encoder.fingerprint(),
-                      services_.encoder.name()));
-    return false;
-  }
+  // Any encoder: the stream's live inputs are checked against it, whether uvdd embeds them or
+  // the sender does (frame_embedding_t).
   spec.task_id = c.task_id;
+  spec.encoder = spec.task->record.encoder;
   spec.subgoals = spec.task->subgoals;
   spec.budgets = spec.task->budgets;
   for (const int row : spec.task->record.subgoals)
@@ -450,6 +466,7 @@ bool StreamProcessor::encode_inline_subgoals(const uvd::control_t& c, const Erro
           "GOAL_MODE_DISTANCE");
     return false;
   }
+  spec.encoder = services_.encoder.fingerprint();
   spec.subgoals.resize(c.num_subgoal_images, services_.encoder.dim());
   for (int k = 0; k < c.num_subgoal_images; ++k) {
     try {

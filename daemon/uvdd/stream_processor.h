@@ -112,8 +112,10 @@ class StreamProcessor {
   bool resolve_modes(const uvd::control_t& c, const ErrorContext& where, FollowSpec& spec);
   bool resolve_stored_task(const uvd::control_t& c, const ErrorContext& where, FollowSpec& spec);
   bool encode_inline_subgoals(const uvd::control_t& c, const ErrorContext& where, FollowSpec& spec);
-  void on_demo_frame(const FrameJob& job, const cv::Mat& rgb, const Embedding& embedding);
-  void on_live_frame(const FrameJob& job, const Embedding& embedding);
+  // `rgb` is empty and `encoder` the sender's for a frame_embedding_t.
+  void on_demo_frame(const FrameJob& job, const cv::Mat& rgb, const Embedding& embedding,
+                     const std::string& encoder);
+  void on_live_frame(const FrameJob& job, const Embedding& embedding, const std::string& encoder);
   void publish_provisional(std::int64_t now_ns);
   // Marks the frames the bus thread refused (count_dropped_demo) missing in the demo being
   // recorded, if they are its frames.

@@ -10,9 +10,11 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <variant>
 
+#include "daemon/core/embeddings.h"
 #include "uvd/control_t.hpp"
 #include "uvd/frame_t.hpp"
 
@@ -21,10 +23,19 @@ namespace uvd::uvdd {
 class StreamProcessor;
 
 /// A frame waiting to be decoded and embedded.
+/// An embedding the sender computed (uvd.frame_embedding_t), checked on arrival.
+struct GivenEmbedding {
+  std::string encoder;  ///< The sender's encoder fingerprint.
+  Embedding values;     ///< Finite values.
+};
+
+/// One frame to embed (or already embedded), with where it came from.
 struct FrameJob {
-  uvd::frame_t frame;        ///< The frame as received (bot_core images converted).
+  uvd::frame_t frame;        ///< The frame as received (bot_core images converted); no image
+                             ///< when `given`.
   std::string channel;       ///< Channel it arrived on (for error messages).
   std::int64_t recv_ns = 0;  ///< Steady-clock receive time.
+  std::optional<GivenEmbedding> given;  ///< Set for a frame_embedding_t: nothing to decode.
 };
 
 /// A control command, ordered with the stream's frames.

@@ -242,7 +242,9 @@ TEST(Daemon, BotCoreJpegStreamIsServedLikeNativeFrames) {
   EXPECT_EQ(bot_goals.size(), static_cast<std::size_t>((3 * kStage + 4) / 5));
 }
 
-TEST(Daemon, TaskOfAnotherEncoderIsRefused) {
+// A task of another encoder can be followed only by embeddings of that encoder: frames uvdd
+// embeds itself are refused one by one (the sender may also send that encoder's embeddings).
+TEST(Daemon, TaskOfAnotherEncoderIsRefusedForFramesOfThisOne) {
   Harness h("mismatch");
   record_demo(h, "cam0", "mine");
   uvd::task_t foreign = h.store->get("mine")->record;
@@ -250,9 +252,11 @@ TEST(Daemon, TaskOfAnotherEncoderIsRefused) {
   foreign.encoder = "ffffffffffffffff";
   h.store->put(foreign);
   h.client->follow_task("arm", "foreign");
+  h.client->send_frame("arm", "r", 0, client::Role::kLive, scene(0), client::Encoding::kPng);
   const uvd::error_t* e = h.wait_error("encoder_mismatch");
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(e->stream, "arm");
+  EXPECT_EQ(e->frame_index, 0);
   EXPECT_NE(e->text.find("ffffffffffffffff"), std::string::npos) << e->text;
   EXPECT_NE(e->text.find(h.encoder->fingerprint()), std::string::npos) << e->text;
 }

@@ -201,6 +201,62 @@ TEST_F(E2e, StreamStopsWhenNoDaemonAnswersOrTheDemoIsRefused) {
   EXPECT_LT(took_s, 3.0);
 }
 
+// Bring your own embeddings: `uvd embed` computes them in one process, `uvd stream
+// --embeddings` sends them from another; the subgoals and rewards are those of sending frames.
+TEST_F(E2e, EmbeddingsFromAnotherProcessGiveTheSubgoalsAndRewardsOfItsFrames) {
+  start_daemon();
+  const std::string demo = write_frames("demo", range(3 * kStage));
+  std::vector<int> ts;
+  for (int i = 0; i < 2 * kStage; ++i) ts.push_back((i * 3 / 2) % (3 * kStage));
+  const std::string rollout = write_frames("rollout", ts);
+  // uvd embed reads the PNG files; frames go as PNG so uvdd decodes the same pixels.
+  for (const std::string name : {"demo", "rollout"})
+    ASSERT_EQ(run(std::string(UVD_BIN) + " embed --frames " + (dir_ / name).string() + " --out " +
+                  (dir_ / (name + ".npy")).string() + " --quiet")
+                  .first,
+              0);
+
+  const auto record = [&](const std::string& input, const std::string& stream,
+                          const std::string& id) {
+    const auto [rc, out] = run(cli("stream " + input + " --stream " + stream + " --demo " + id +
+                                   " --encoding png --fps 100 --wait"));
+    EXPECT_EQ(rc, 0) << out;
+    return json::parse(out);
+  };
+  const json img = record("--frames " + demo, "cam0", "img");
+  const json emb = record("--embeddings " + (dir_ / "demo.npy").string(), "cam1", "emb");
+  EXPECT_EQ(emb["subgoals"], img["subgoals"]);
+  EXPECT_EQ(emb["budgets"], img["budgets"]);
+  EXPECT_EQ(emb["encoder"]["fingerprint"], img["encoder"]["fingerprint"]);
+  const auto img_task = uvdd::TaskStore::read_file(dir_ / "data" / "tasks" / "img.task");
+  const auto emb_task = uvdd::TaskStore::read_file(dir_ / "data" / "tasks" / "emb.task");
+  EXPECT_EQ(emb_task.embeddings, img_task.embeddings);
+
+  const auto follow = [&](const std::string& input, const std::string& stream) {
+    const fs::path file = dir_ / (stream + ".jsonl");
+    const auto [rc, out] = run(cli("stream " + input + " --stream " + stream +
+                                   " --live img --encoding png --fps 30 --json " + file.string()));
+    EXPECT_EQ(rc, 0) << out;
+    std::vector<json> goals;
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);) goals.push_back(json::parse(line));
+    return goals;
+  };
+  const std::vector<json> a = follow("--frames " + rollout, "arm0");
+  const std::vector<json> b = follow("--embeddings " + (dir_ / "rollout.npy").string(), "arm1");
+  ASSERT_EQ(a.size(), ts.size());
+  ASSERT_EQ(b.size(), ts.size());
+  int switches = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i]["frame"], b[i]["frame"]);
+    EXPECT_EQ(a[i]["goal_index"], b[i]["goal_index"]) << i;
+    EXPECT_EQ(a[i]["distance"], b[i]["distance"]) << i;
+    EXPECT_EQ(a[i]["reward"]["total"], b[i]["reward"]["total"]) << i;
+    switches += a[i]["switched"].get<bool>() ? 1 : 0;
+  }
+  EXPECT_GT(switches, 0);  // the rollout moves through the task
+}
+
 TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
   start_daemon({"--bot-core", "CAMERA_FRONT=front"});
   const std::string demo = write_frames("demo", range(3 * kStage));

@@ -2,8 +2,8 @@
 #   fuzz_replay_<target>  (every build) replays corpus/<target> and regressions/<target> as a test
 #   fuzz_<target>         (UVD_FUZZ, clang) the libFuzzer binary deploy/fuzz.sh runs
 # fuzz_make_corpus regenerates the seed corpus: fuzz_make_corpus tests/fuzz/corpus
-set(UVD_FUZZ_TARGETS frame_message control_message bot_core_image_message image_decode npy_reader
-                     config_parser task_file)
+set(UVD_FUZZ_TARGETS frame_message frame_embedding_message control_message bot_core_image_message
+                     image_decode npy_reader config_parser task_file)
 
 add_library(uvd_fuzz_support STATIC fuzz_inputs.cpp fuzz_daemon.cpp)
 target_link_libraries(uvd_fuzz_support PUBLIC uvdd_lib uvd_io)

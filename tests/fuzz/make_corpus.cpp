@@ -13,6 +13,7 @@
 #include "daemon/uvdd/config.h"
 #include "proto_lcm/image_codec.h"
 #include "tests/fuzz/fuzz_inputs.h"
+#include "uvd/frame_embedding_t.hpp"
 
 namespace {
 
@@ -57,6 +58,32 @@ void frame_corpus() {
   write("frame_message", "demo_last_index",
         encoded(frame_message(kDemoStream, kDemoEpisode, 2147483647, frame_t::ROLE_DEMO, image,
                               image_data_t::ENCODING_RGB8)));
+}
+
+// Embeddings of uvdd's encoder (the fuzz daemon's task is pixel-encoded), for a demo and a live
+// stream, and one of a sender's own encoder.
+void frame_embedding_corpus(uvd::encode::Encoder& encoder) {
+  const uvd::Embedding e = encoder.encode_one(test_image(32, 24, 3));
+  const auto message = [&](const std::string& stream, const std::string& episode, int index,
+                           std::int8_t role, const std::string& fingerprint, int dim) {
+    uvd::frame_embedding_t m{};
+    m.stream = stream;
+    m.episode = episode;
+    m.frame_index = index;
+    m.role = role;
+    m.encoder_name = encoder.name();
+    m.encoder = fingerprint;
+    m.dim = dim;
+    for (int k = 0; k < dim; ++k) m.values.push_back(e(k % e.size()));
+    return encoded(m);
+  };
+  const int dim = static_cast<int>(e.size());
+  write("frame_embedding_message", "demo",
+        message(kDemoStream, kDemoEpisode, 0, frame_t::ROLE_DEMO, encoder.fingerprint(), dim));
+  write("frame_embedding_message", "live",
+        message(kLiveStream, "", 1, frame_t::ROLE_LIVE, encoder.fingerprint(), dim));
+  write("frame_embedding_message", "own_encoder",
+        message(kLiveStream, "", 2, frame_t::ROLE_LIVE, "lab:vit:1", 8));
 }
 
 void control_corpus() {
@@ -178,6 +205,7 @@ int main(int argc, char** argv) {
   root = argv[1];
   uvd::encode::PixelEncoder encoder;
   frame_corpus();
+  frame_embedding_corpus(encoder);
   control_corpus();
   bot_core_corpus();
   image_decode_corpus();

@@ -12,6 +12,7 @@
 #include "bot_core/image_t.hpp"
 #include "uvd/control_t.hpp"
 #include "uvd/embedding_t.hpp"
+#include "uvd/frame_embedding_t.hpp"
 #include "uvd/error_t.hpp"
 #include "uvd/frame_t.hpp"
 #include "uvd/goal_t.hpp"
@@ -190,6 +191,18 @@ TEST(LcmTypes, EveryUvdMessageRoundTrips) {
   e.values = {0.5f, -1.25f, 3e6f};
   e.dim = 3;
   check(e);
+
+  uvd::frame_embedding_t fe{};
+  fe.utime = 13;
+  fe.stream = "cam0";
+  fe.episode = "ep-1";
+  fe.frame_index = 6;
+  fe.role = uvd::frame_t::ROLE_LIVE;
+  fe.encoder_name = "dinov2-vitl14";
+  fe.encoder = "torchscript:dinov2:0123";
+  fe.values = {0.25f, -2.0f};
+  fe.dim = 2;
+  check(fe);
 
   uvd::error_t err{};
   err.utime = 12;

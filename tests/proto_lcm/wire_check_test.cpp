@@ -13,6 +13,7 @@
 #include "bot_core/image_t.hpp"
 #include "tests/proto_lcm/wire_bytes.h"
 #include "uvd/control_t.hpp"
+#include "uvd/frame_embedding_t.hpp"
 #include "uvd/frame_t.hpp"
 #include "uvd/task_t.hpp"
 
@@ -52,6 +53,21 @@ TEST(WireCheck, FrameImageSizeBeyondTheMessageIsNamed) {
   EXPECT_NE(problem->find("image.size: declares 2147483647"), std::string::npos) << *problem;
   put_int32(bytes, bytes.size() - 10000 - 4, -1);
   EXPECT_NE(frame_wire_problem(bytes.data(), bytes.size())->find("negative"), std::string::npos);
+}
+
+TEST(WireCheck, FrameEmbeddingDimBeyondTheMessageIsNamed) {
+  uvd::frame_embedding_t f{};
+  f.stream = "cam";
+  f.episode = "e";
+  f.encoder = "sender:vit";
+  f.dim = 1000;
+  f.values.assign(1000, 0.5f);
+  std::vector<std::uint8_t> bytes = encoded(f);
+  expect_only_whole_passes(bytes, frame_embedding_wire_problem);
+  put_int32(bytes, bytes.size() - 4000 - 4, 20000000);
+  const WireProblem problem = frame_embedding_wire_problem(bytes.data(), bytes.size());
+  ASSERT_TRUE(problem);
+  EXPECT_NE(problem->find("dim: declares 20000000"), std::string::npos) << *problem;
 }
 
 TEST(WireCheck, ControlImageCountAndSizesAreChecked) {
