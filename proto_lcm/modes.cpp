@@ -88,4 +88,10 @@ std::string reward_mode_name(std::int8_t mode) {
   return to_name(reward_modes(), mode, uvd::control_t::REWARD_MODE_DEFAULT, "reward_mode");
 }
 
+std::vector<std::string> with_default_mode(const std::vector<std::string>& names) {
+  std::vector<std::string> out{kDefaultModeName};
+  out.insert(out.end(), names.begin(), names.end());
+  return out;
+}
+
 }  // namespace uvd::proto

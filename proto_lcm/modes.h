@@ -15,6 +15,9 @@ const std::vector<std::string>& goal_mode_names();
 /// The names of the rewards: uvd, final-goal.
 const std::vector<std::string>& reward_mode_names();
 
+/// "default" followed by `names`: what a client's mode option accepts.
+std::vector<std::string> with_default_mode(const std::vector<std::string>& names);
+
 /// control_t::GOAL_MODE_* of a name; "default" gives GOAL_MODE_DEFAULT. Throws
 /// std::invalid_argument naming the accepted names.
 std::int8_t goal_mode_from_name(const std::string& name);

@@ -6,6 +6,7 @@ add_library(uvd_cli_commands
   subgoal_method.cpp
   synth_command.cpp
   bus_options.cpp
+  control_commands.cpp
   monitor_command.cpp
   stream_command.cpp
   tasks_command.cpp

@@ -24,7 +24,9 @@ void add_synth_command(CLI::App& app);
 void add_stream_command(CLI::App& app);
 /// `uvd monitor`: live view of every stream of uvdd.
 void add_monitor_command(CLI::App& app);
-/// `uvd tasks list|show|delete`: the task library of uvdd.
+/// `uvd tasks list|show|delete|export`: the task library of uvdd.
 void add_tasks_command(CLI::App& app);
+/// `uvd follow`, `uvd reset`, `uvd demo begin|end`: commands for one stream.
+void add_control_commands(CLI::App& app);
 
 }  // namespace uvd::cli

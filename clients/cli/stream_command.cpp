@@ -160,13 +160,6 @@ EmbeddingsInput load_embeddings(const StreamOptions& o) {
   return in;
 }
 
-// The accepted names of a mode option: "default" (the daemon's choice) and every mode.
-std::vector<std::string> or_default(const std::vector<std::string>& names) {
-  std::vector<std::string> out{proto::kDefaultModeName};
-  out.insert(out.end(), names.begin(), names.end());
-  return out;
-}
-
 void run(const StreamOptions& o) {
   if (!o.video.empty() + !o.frames.empty() + !o.embeddings.empty() != 1)
     throw InputError("give exactly one of --video FILE, --frames DIR or --embeddings FILE.npy");
@@ -355,10 +348,10 @@ void add_stream_command(CLI::App& app) {
       ->check(CLI::IsMember({"jpeg", "png", "raw"}));
   command->add_option("--goal-mode", o->goal_mode, "Live: goal mode")
       ->capture_default_str()
-      ->check(CLI::IsMember(or_default(proto::goal_mode_names())));
+      ->check(CLI::IsMember(proto::with_default_mode(proto::goal_mode_names())));
   command->add_option("--reward-mode", o->reward_mode, "Live: reward")
       ->capture_default_str()
-      ->check(CLI::IsMember(or_default(proto::reward_mode_names())));
+      ->check(CLI::IsMember(proto::with_default_mode(proto::reward_mode_names())));
   command->add_flag("--wait", o->wait, "Demo: wait for the final subgoals and print them as JSON");
   command->add_option("--json", o->json_path, "Where JSON goes ('-' or unset: stdout)");
   add_bus_options(command, o->bus);

@@ -262,17 +262,21 @@ void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& ima
                                config_.max_frame_bytes));
     return;
   }
+  const StreamProcessor::AutoFrame next = processor->next_auto_frame();
   uvd::frame_t frame{};
   frame.utime = image.utime;
   frame.stream = stream;
-  frame.frame_index = processor->next_auto_index();
-  frame.role = uvd::frame_t::ROLE_LIVE;
+  frame.episode = next.episode;
+  frame.frame_index = next.index;
+  frame.role = next.role;
   try {
     frame.image = proto::from_bot_core(image);
   } catch (const std::exception& e) {
     processor->count_rejected();
-    outputs_.error({stream, "", frame.frame_index, where.channel}, ErrorCode::kDecodeFailed,
-                   e.what());
+    if (next.role == uvd::frame_t::ROLE_DEMO)
+      processor->count_dropped_demo(next.episode, next.index);
+    outputs_.error({stream, next.episode, frame.frame_index, where.channel},
+                   ErrorCode::kDecodeFailed, e.what());
     return;
   }
   enqueue_frame(*processor, std::move(frame), where);
@@ -346,8 +350,10 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
   }
   StreamProcessor* processor = processor_for(control.stream, context);
   if (processor == nullptr) return;
-  if (queue_.push(processor->lane(), ControlJob{control, where.channel, false, where.recv_ns}) !=
-      PushResult::kQueued)
+  uvd::control_t command = control;
+  processor->on_control_received(command);
+  if (queue_.push(processor->lane(), ControlJob{std::move(command), where.channel, false,
+                                                where.recv_ns}) != PushResult::kQueued)
     outputs_.error(context, ErrorCode::kShuttingDown, "command refused: uvdd is shutting down");
 }
 

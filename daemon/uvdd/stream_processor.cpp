@@ -86,6 +86,30 @@ void StreamProcessor::run(Job& job) noexcept {
   }
 }
 
+StreamProcessor::AutoFrame StreamProcessor::next_auto_frame() {
+  if (auto_demo_) return {uvd::frame_t::ROLE_DEMO, *auto_demo_, auto_demo_index_++};
+  return {uvd::frame_t::ROLE_LIVE, "", auto_live_index_++};
+}
+
+void StreamProcessor::on_control_received(uvd::control_t& control) {
+  switch (control.command) {
+    case uvd::control_t::COMMAND_BEGIN_DEMO:
+      auto_demo_ = control.episode;
+      auto_demo_index_ = 0;
+      break;
+    case uvd::control_t::COMMAND_END_DEMO:
+      if (auto_demo_ != control.episode) break;
+      if (control.num_frames < 0 && auto_demo_index_ > 0) control.num_frames = auto_demo_index_;
+      auto_demo_.reset();
+      break;
+    case uvd::control_t::COMMAND_RESET:
+      auto_demo_.reset();
+      break;
+    default:
+      break;
+  }
+}
+
 void StreamProcessor::count_dropped_demo(const std::string& episode, int frame_index) {
   ++dropped_;
   std::lock_guard<std::mutex> lock(state_mutex_);

@@ -90,8 +90,18 @@ class StreamProcessor {
   void count_dropped_demo(const std::string& episode, int frame_index);
   /// An input was rejected before queueing (its error is already published).
   void count_rejected() { ++rejected_; }
-  /// Next frame index for a stream without its own numbering (bot_core images).
-  int next_auto_index() { return auto_index_++; }
+  /// What the next frame of a stream without its own numbering (bot_core images) is: a demo
+  /// frame 0, 1, ... of the demo begun on the control channel, else a live frame. Bus thread.
+  struct AutoFrame {
+    std::int8_t role;     ///< frame_t::ROLE_DEMO or ROLE_LIVE.
+    std::string episode;  ///< The demo's episode, empty for live frames.
+    int index;            ///< The frame index.
+  };
+  AutoFrame next_auto_frame();
+  /// A control command for this stream arrived (bus thread): BEGIN_DEMO, END_DEMO and RESET
+  /// steer next_auto_frame(); an END_DEMO without num_frames (-1) after auto-numbered demo
+  /// frames gets their count, so that frames lost at the end are reported.
+  void on_control_received(uvd::control_t& control);
 
   /// The counters for the heartbeat; `period_s` is the time since the previous call.
   uvd::stream_status_t status(int queue_depth, double period_s);
@@ -138,7 +148,9 @@ class StreamProcessor {
   std::atomic<std::int64_t> rejected_{0};
   std::atomic<std::int64_t> dropped_{0};
   std::int64_t decoded_at_last_status_ = 0;
-  int auto_index_ = 0;
+  std::optional<std::string> auto_demo_;  // bus thread: the demo auto frames belong to
+  int auto_demo_index_ = 0;
+  int auto_live_index_ = 0;
   std::atomic<std::int64_t> last_input_ns_;
   TokenBucket admission_;  // bus thread only
 

@@ -197,6 +197,53 @@ TEST(Daemon, NearestModeGivesTheSubgoalOfTheNearestDemoFrame) {
   }
 }
 
+bot_core::image_t bot_core_png(int t) {
+  const uvd::image_data_t png = proto::encode(scene(t), uvd::image_data_t::ENCODING_RGB8);
+  bot_core::image_t image{};
+  image.utime = bus::now_utime();
+  image.width = png.width;
+  image.height = png.height;
+  image.row_stride = png.width * 3;
+  image.pixelformat = bot_core::image_t::PIXEL_FORMAT_RGB;
+  image.data = png.data;
+  image.size = static_cast<int>(png.data.size());
+  return image;
+}
+
+// A bot_core camera records demos too: between BEGIN_DEMO and END_DEMO for its stream id
+// (END_DEMO without a frame count), its images are the demo's frames 0, 1, ...; the task is
+// the one the same frames sent natively give, and afterwards the camera is live again.
+TEST(Daemon, BotCoreCameraRecordsADemoBetweenBeginAndEnd) {
+  Harness h("botcore_demo", [](Config& c) { c.bot_core = {"CAMERA_LEFT=botcam"}; });
+  const uvd::subgoals_t native = record_demo(h, "cam0", "native");
+  h.bus->publish("CAMERA_LEFT", bot_core_png(0));  // live before the demo: not part of it
+  h.client->begin_demo("botcam", "bot");
+  for (int t = 0; t < 3 * kStage; ++t) {
+    h.bus->publish("CAMERA_LEFT", bot_core_png(t));
+    h.daemon->poll(0);
+  }
+  h.client->end_demo("botcam", "bot", -1);
+  const uvd::subgoals_t bot = h.client->wait_final_subgoals("botcam", "bot");
+  ASSERT_TRUE(bot.stored);
+  EXPECT_EQ(bot.num_frames, 3 * kStage);
+  EXPECT_TRUE(bot.missing_frames.empty());
+  EXPECT_EQ(bot.subgoals, native.subgoals);
+  EXPECT_EQ(bot.embeddings, native.embeddings);
+  h.client->follow_task("botcam", "bot");
+  std::optional<uvd::goal_t> goal;
+  h.client->on_goal([&](const uvd::goal_t& g) {
+    if (g.stream == "botcam") goal = g;
+  });
+  h.bus->publish("CAMERA_LEFT", bot_core_png(3 * kStage - 1));
+  ASSERT_TRUE(h.pump_until([&] { return goal.has_value(); }));
+  EXPECT_EQ(goal->task_id, "bot");
+  EXPECT_EQ(goal->frame_index, 1);  // live frames count on from the one before the demo
+  // The only error: the live frame before the demo, which followed no task.
+  ASSERT_EQ(h.errors.size(), 1u) << h.errors.back().code << ": " << h.errors.back().text;
+  EXPECT_EQ(h.errors[0].code, "no_task");
+  EXPECT_EQ(h.errors[0].frame_index, 0);
+}
+
 TEST(Daemon, BotCoreJpegStreamIsServedLikeNativeFrames) {
   Harness h("botcore", [](Config& c) { c.bot_core = {"CAMERA_LEFT=botcam"}; });
   record_demo(h, "cam0", "task-b");

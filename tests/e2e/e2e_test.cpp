@@ -294,6 +294,59 @@ TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
   EXPECT_EQ(goals.back().task_id, "bc");
 }
 
+// A lab points its existing bot_core camera at uvd without writing C++: record a demo with
+// `uvd demo begin/end`, then `uvd follow` the task; refusals exit 2 naming the reason.
+TEST_F(E2e, ABotCoreCameraRecordsAndFollowsATaskFromTheCommandLine) {
+  start_daemon({"--bot-core", "CAMERA_FRONT=front"});
+  auto camera = bus::make_lcm_bus(kUrl);  // the robot stack's own publisher
+  const auto publish = [&](int t) {
+    uvd::image_data_t jpeg = proto::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
+    bot_core::image_t image{};
+    image.utime = bus::now_utime();
+    image.width = jpeg.width;
+    image.height = jpeg.height;
+    image.pixelformat = bot_core::image_t::PIXEL_FORMAT_MJPEG;
+    image.size = jpeg.size;
+    image.data = std::move(jpeg.data);
+    camera->publish("CAMERA_FRONT", image);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  };
+  auto [rc, out] = run(cli("demo begin front bc"));
+  ASSERT_EQ(rc, 0) << out;
+  for (int t = 0; t < 3 * kStage; ++t) publish(t);
+  std::tie(rc, out) = run(cli("demo end front bc --json"));
+  ASSERT_EQ(rc, 0) << out;
+  const json list = json::parse(out);
+  EXPECT_TRUE(list["stored"].get<bool>());
+  EXPECT_EQ(list["num_frames"], 3 * kStage);
+  EXPECT_TRUE(list["missing_frames"].empty());
+
+  std::tie(rc, out) = run(cli("follow front bc --goal-mode budgeted"));
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("stream 'front' follows task 'bc'"), std::string::npos) << out;
+  client::Client client({kUrl, prefix_});
+  std::vector<uvd::goal_t> goals;
+  client.on_goal([&](const uvd::goal_t& g) {
+    if (g.stream == "front") goals.push_back(g);
+  });
+  for (int t = 0; t < 3 * kStage; t += 10) {
+    publish(t);
+    client.handle(20);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (goals.size() < 12 && std::chrono::steady_clock::now() < deadline) client.handle(50);
+  ASSERT_EQ(goals.size(), 12u);
+  EXPECT_EQ(goals.back().task_id, "bc");
+  EXPECT_EQ(run(cli("reset front")).first, 0);
+
+  std::tie(rc, out) = run(cli("follow front nosuch 2>&1"));
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("unknown_task"), std::string::npos) << out;
+  std::tie(rc, out) = run(cli("demo begin front bc 2>&1"));
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("task_exists"), std::string::npos) << out;
+}
+
 TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
   start_daemon();
   const std::string demo = write_frames("demo", range(3 * kStage));
