@@ -89,6 +89,11 @@ options::OptionTable<Config> build_table() {
           number("error-rate", &C::error_rate, 1.0, 0.0, 1e6,
                  "errors per second of one code on one stream beyond the burst (the rest are "
                  "counted as suppressed)"),
+          // Short: a sender learns from no_task that its SET_TASK was lost (uvd stream sends it
+          // again), so a second loss in a row costs at most this long.
+          number("no-task-reminder", &C::no_task_reminder, 1.0, 0.1, 1e6,
+                 "a live stream that follows no task gets one no_task error, then one reminder "
+                 "per this many seconds (not one per frame)"),
           // Decoding costs about the same per pixel whatever the file size, so this bounds
           // what one small hostile JPEG can cost. 2560 x 1600: 1080p, 1440p and ZED 2K
           // cameras fit; give 4K cameras their own cap with stream-max-pixels.

@@ -38,6 +38,7 @@ struct Config {
   double demo_idle_timeout = 0;     ///< Seconds without input after which a demo is closed.
   int error_burst = 0;              ///< Errors per stream and code published back to back.
   double error_rate = 0;            ///< Errors per second per stream and code beyond the burst.
+  double no_task_reminder = 0;      ///< Seconds between no_task reminders of one stream.
   std::int64_t max_pixels = 0;      ///< Largest accepted image, width * height.
   std::vector<std::string> stream_max_pixels;  ///< Per-stream caps, STREAM=PIXELS each.
   double provisional_interval = 0;    ///< Seconds between provisional subgoal lists (0 = off).

@@ -29,6 +29,15 @@ constexpr int kMaxEmbeddingDim = 65536;
 
 using Problem = std::optional<std::pair<ErrorCode, std::string>>;
 
+OutputLimits output_limits(const Config& config) {
+  OutputLimits limits;
+  limits.errors = {config.error_burst, config.error_rate};
+  // A live stream without a task: told once, then reminded (not once per frame).
+  limits.errors_per_code[ErrorCode::kNoTask] = {1, 1.0 / config.no_task_reminder};
+  limits.max_page_bytes = static_cast<std::size_t>(config.max_output_bytes);
+  return limits;
+}
+
 // Why a frame's role or index is refused, if it is.
 Problem frame_problem(std::int8_t role, int frame_index) {
   if (role != uvd::frame_t::ROLE_DEMO && role != uvd::frame_t::ROLE_LIVE &&
@@ -109,9 +118,7 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
       bus_(bus),
       encoder_(encoder),
       tasks_(tasks),
-      outputs_(bus, proto::Channels(config.prefix),
-               ErrorRateLimit{config.error_burst, config.error_rate},
-               static_cast<std::size_t>(config.max_output_bytes)),
+      outputs_(bus, proto::Channels(config.prefix), output_limits(config)),
       services_(make_services(config_, encoder, tasks, outputs_, demos_)),
       queue_(config.live_queue, config.demo_queue, config.workers),
       started_(std::chrono::steady_clock::now()),

@@ -15,9 +15,14 @@ constexpr std::size_t kKeyLength = 64;
 
 }  // namespace
 
-bool ErrorLimiter::refill(Bucket& bucket, std::int64_t now_ns) const {
-  bucket.tokens.refill(limit_.per_second, limit_.burst, now_ns);
-  return bucket.tokens.tokens >= limit_.burst && bucket.suppressed == 0;
+const ErrorRateLimit& ErrorLimiter::limit_of(proto::ErrorCode code) const {
+  const auto it = per_code_.find(code);
+  return it != per_code_.end() ? it->second : limit_;
+}
+
+bool ErrorLimiter::refill(Bucket& bucket, const ErrorRateLimit& limit, std::int64_t now_ns) const {
+  bucket.tokens.refill(limit.per_second, limit.burst, now_ns);
+  return bucket.tokens.tokens >= limit.burst && bucket.suppressed == 0;
 }
 
 std::optional<std::int64_t> ErrorLimiter::admit(const std::string& stream, proto::ErrorCode code,
@@ -25,12 +30,14 @@ std::optional<std::int64_t> ErrorLimiter::admit(const std::string& stream, proto
   std::lock_guard<std::mutex> lock(mutex_);
   if (buckets_.size() > kPruneAbove) {
     for (auto it = buckets_.begin(); it != buckets_.end();)
-      it = refill(it->second, now_ns) ? buckets_.erase(it) : std::next(it);
+      it = refill(it->second, limit_of(it->first.second), now_ns) ? buckets_.erase(it)
+                                                                  : std::next(it);
   }
+  const ErrorRateLimit& limit = limit_of(code);
   auto [it, inserted] = buckets_.try_emplace({stream.substr(0, kKeyLength), code});
   Bucket& bucket = it->second;
-  if (inserted) bucket.tokens = TokenBucket::full(limit_.burst, now_ns);
-  if (!bucket.tokens.take(limit_.per_second, limit_.burst, now_ns)) {
+  if (inserted) bucket.tokens = TokenBucket::full(limit.burst, now_ns);
+  if (!bucket.tokens.take(limit.per_second, limit.burst, now_ns)) {
     ++bucket.suppressed;
     ++suppressed_;
     return std::nullopt;

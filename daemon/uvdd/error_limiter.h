@@ -23,8 +23,10 @@ struct ErrorRateLimit {
 /// Decides which errors are published. Thread-safe; memory stays bounded whatever the ids.
 class ErrorLimiter {
  public:
-  /// Limits every (stream, code) pair to `limit`.
-  explicit ErrorLimiter(ErrorRateLimit limit) : limit_(limit) {}
+  /// Limits every (stream, code) pair to `limit`, or to the limit `per_code` gives its code.
+  explicit ErrorLimiter(ErrorRateLimit limit,
+                        std::map<proto::ErrorCode, ErrorRateLimit> per_code = {})
+      : limit_(limit), per_code_(std::move(per_code)) {}
 
   /// Called for each error at steady time `now_ns`: nullopt if it is to be suppressed, else
   /// how many errors of the same stream and code were suppressed since the last published one.
@@ -41,9 +43,11 @@ class ErrorLimiter {
     std::int64_t suppressed = 0;
   };
   // Refills `bucket` up to now_ns; true if it is full and owes no suppressed count (forgettable).
-  bool refill(Bucket& bucket, std::int64_t now_ns) const;
+  bool refill(Bucket& bucket, const ErrorRateLimit& limit, std::int64_t now_ns) const;
+  const ErrorRateLimit& limit_of(proto::ErrorCode code) const;
 
   ErrorRateLimit limit_;
+  std::map<proto::ErrorCode, ErrorRateLimit> per_code_;
   mutable std::mutex mutex_;
   std::map<std::pair<std::string, proto::ErrorCode>, Bucket> buckets_;
   std::int64_t suppressed_ = 0;

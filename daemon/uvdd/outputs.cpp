@@ -12,12 +12,11 @@
 
 namespace uvd::uvdd {
 
-Outputs::Outputs(bus::Bus& bus, proto::Channels channels, ErrorRateLimit error_limit,
-                 std::size_t max_page_bytes)
+Outputs::Outputs(bus::Bus& bus, proto::Channels channels, OutputLimits limits)
     : bus_(bus),
       channels_(std::move(channels)),
-      max_page_bytes_(max_page_bytes),
-      limiter_(error_limit) {}
+      max_page_bytes_(limits.max_page_bytes),
+      limiter_(limits.errors, std::move(limits.errors_per_code)) {}
 
 template <typename Message>
 void Outputs::send(const std::string& channel, const Message& message) {

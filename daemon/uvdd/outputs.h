@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "daemon/bus/bus.h"
@@ -30,15 +31,20 @@ struct ErrorContext {
   std::string channel;   ///< Channel the input arrived on.
 };
 
+/// How much Outputs publishes.
+struct OutputLimits {
+  ErrorRateLimit errors;                                       ///< Errors per stream and code.
+  std::map<proto::ErrorCode, ErrorRateLimit> errors_per_code;  ///< Codes limited otherwise.
+  std::size_t max_page_bytes = proto::kMaxMessageBytes;        ///< Largest list page.
+};
+
 /// Publishes uvdd's output messages. Publishing never throws: a transport failure is logged.
 /// Thread-safe.
 class Outputs {
  public:
-  /// Publishes on `bus` with the channel names of `channels`; errors are limited to
-  /// `error_limit` per stream and code; subgoal and task lists are sent in pages of at most
-  /// `max_page_bytes` each.
-  Outputs(bus::Bus& bus, proto::Channels channels, ErrorRateLimit error_limit = {},
-          std::size_t max_page_bytes = proto::kMaxMessageBytes);
+  /// Publishes on `bus` with the channel names of `channels`, within `limits`: errors per
+  /// stream and code, and subgoal and task lists in pages.
+  Outputs(bus::Bus& bus, proto::Channels channels, OutputLimits limits = {});
 
   /// One rejected input: logs it and publishes an error_t whose code is wire_name(code), unless
   /// the stream had too many errors of that code lately (then it is only counted; the next one

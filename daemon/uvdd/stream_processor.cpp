@@ -228,8 +228,11 @@ void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedd
   const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
   if (!follower_) {
     ++rejected_;
+    ++no_task_frames_;
     error(where, ErrorCode::kNoTask,
-          "stream: follows no task; send SET_TASK first (the embedding was still published)");
+          fmt::format("stream: follows no task; send SET_TASK first (the embedding was still "
+                      "published; {} live frame(s) of this stream refused so far)",
+                      no_task_frames_.load()));
     return;
   }
   const FollowSpec& spec = follower_->spec();
@@ -520,6 +523,7 @@ uvd::stream_status_t StreamProcessor::status(int queue_depth, double period_s) {
   s.received = received_.load();
   s.decoded = decoded_.load();
   s.rejected = rejected_.load();
+  s.no_task_frames = no_task_frames_.load();
   s.dropped = dropped_.load();
   s.queue_depth = queue_depth;
   s.fps = period_s > 0 ? static_cast<double>(s.decoded - decoded_at_last_status_) / period_s : 0;

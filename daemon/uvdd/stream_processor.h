@@ -146,6 +146,7 @@ class StreamProcessor {
   std::atomic<std::int64_t> received_{0};
   std::atomic<std::int64_t> decoded_{0};
   std::atomic<std::int64_t> rejected_{0};
+  std::atomic<std::int64_t> no_task_frames_{0};
   std::atomic<std::int64_t> dropped_{0};
   std::int64_t decoded_at_last_status_ = 0;
   std::optional<std::string> auto_demo_;  // bus thread: the demo auto frames belong to

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
 #include <limits>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -408,39 +409,60 @@ TEST_F(Hardening, ALongDemosSubgoalListArrivesInPagesOfOneDatagramEach) {
 
 // Finding 8: a live stream with no task got one error per frame (459 per second at 500 Hz).
 TEST_F(Hardening, RepeatedErrorsAreRateLimitedAndCounted) {
-  start_daemon({"--error-burst", "5", "--error-rate", "2"});
+  start_daemon({"--error-burst", "5", "--error-rate", "2", "--no-task-reminder", "1"});
   client::Client client({kUrl, prefix_});
-  int no_task = 0;
-  std::string last_text;
+  std::map<std::string, int> published;  // by stream
+  std::map<std::string, std::string> last_text;
   client.on_error([&](const uvd::error_t& e) {
-    if (e.stream == "notask" && e.code == "no_task") {
-      ++no_task;
-      last_text = e.text;
-    }
+    ++published[e.stream];
+    last_text[e.stream] = e.text;
   });
+  // Two streams flood for 3 s at 200 Hz each: "badrole" with frames of an unknown role
+  // (bad_field, the general limit), "notask" with live frames but no task (no_task: one error,
+  // then a reminder per --no-task-reminder).
   const cv::Mat small = scene(0)(cv::Rect(0, 0, 16, 16)).clone();
-  const int frames = 600;  // 3 s at 200 Hz
+  const int frames = 600;
   const auto start = Clock::now();
   for (int i = 0; i < frames; ++i) {
     while (Clock::now() < start + std::chrono::microseconds(5000) * i) client.handle(1);
     client.send_frame("notask", "r", i, client::Role::kLive, small, client::Encoding::kRgb8);
+    client.send_frame("badrole", "r", i, static_cast<client::Role>(9), small,
+                      client::Encoding::kRgb8);
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   while (client.handle(300) > 0) {
   }
   const uvd::status_t status = client.wait_status();
-  const auto s = std::find_if(status.streams.begin(), status.streams.end(),
-                              [](const uvd::stream_status_t& x) { return x.stream == "notask"; });
-  ASSERT_TRUE(s != status.streams.end());
-  std::printf("%d no_task errors published for %lld rejected frames in %.1f s; %lld suppressed\n",
-              no_task, static_cast<long long>(s->rejected), seconds,
-              static_cast<long long>(status.errors_suppressed));
-  // The burst, then 2 per second.
-  EXPECT_GE(no_task, 5);
-  EXPECT_LE(no_task, 5 + static_cast<int>(2 * seconds) + 2);
-  EXPECT_GT(s->rejected, frames / 2);  // every frame still counts as rejected
-  EXPECT_EQ(status.errors_suppressed + no_task, s->rejected);
-  EXPECT_NE(last_text.find("suppressed since the previous one"), std::string::npos) << last_text;
+  const auto stream = [&](const std::string& id) {
+    const auto s = std::find_if(status.streams.begin(), status.streams.end(),
+                                [&](const uvd::stream_status_t& x) { return x.stream == id; });
+    EXPECT_TRUE(s != status.streams.end()) << id;
+    return *s;
+  };
+  const uvd::stream_status_t badrole = stream("badrole");
+  const uvd::stream_status_t notask = stream("notask");
+  std::printf(
+      "in %.1f s: badrole %d errors published for %lld rejected frames, notask %d for "
+      "%lld (status no_task_frames %lld); %lld suppressed\n",
+      seconds, published["badrole"], static_cast<long long>(badrole.rejected), published["notask"],
+      static_cast<long long>(notask.rejected), static_cast<long long>(notask.no_task_frames),
+      static_cast<long long>(status.errors_suppressed));
+  // The general limit: the burst, then 2 per second.
+  EXPECT_GE(published["badrole"], 5);
+  EXPECT_LE(published["badrole"], 5 + static_cast<int>(2 * seconds) + 2);
+  EXPECT_EQ(badrole.rejected, frames);  // every frame still counts as rejected
+  EXPECT_NE(last_text["badrole"].find("suppressed since the previous one"), std::string::npos)
+      << last_text["badrole"];
+  // No task: one error, then one reminder a second, saying how many frames were refused.
+  EXPECT_GE(published["notask"], 1 + static_cast<int>(seconds) - 1);
+  EXPECT_LE(published["notask"], 1 + static_cast<int>(seconds) + 1);
+  EXPECT_GT(notask.no_task_frames, frames / 2);
+  EXPECT_EQ(notask.no_task_frames, notask.rejected);
+  EXPECT_NE(last_text["notask"].find("live frame(s) of this stream refused so far"),
+            std::string::npos)
+      << last_text["notask"];
+  EXPECT_EQ(status.errors_suppressed + published["badrole"] + published["notask"],
+            badrole.rejected + notask.rejected);
 }
 
 // Isolation: an allow-list of stream ids, and per-stream message rate and frame size limits.
