@@ -12,6 +12,16 @@ namespace {
 using proto::ErrorCode;
 constexpr std::int64_t kSecond = 1'000'000'000;
 
+TEST(ErrorLimiter, ACodeWithItsOwnLimitKeepsIt) {
+  ErrorLimiter limiter({5, 1.0}, {{ErrorCode::kNoTask, {1, 0.5}}});
+  EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, 0), 0);
+  for (int k = 0; k < 20; ++k)
+    EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, kSecond), std::nullopt);
+  EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, 2 * kSecond), 20);  // the reminder
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(limiter.admit("s", ErrorCode::kBadField, 0), 0);
+  EXPECT_EQ(limiter.admit("s", ErrorCode::kBadField, 0), std::nullopt);
+}
+
 TEST(ErrorLimiter, BurstThenRateWithTheSuppressedCountOnTheNextOne) {
   ErrorLimiter limiter({3, 2.0});
   for (int k = 0; k < 3; ++k) EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, 0), 0);
