@@ -257,6 +257,19 @@ TEST_F(E2e, EmbeddingsFromAnotherProcessGiveTheSubgoalsAndRewardsOfItsFrames) {
   EXPECT_GT(switches, 0);  // the rollout moves through the task
 }
 
+// Scene frame t as a robot stack's MJPEG camera publishes it.
+bot_core::image_t bot_core_jpeg(int t) {
+  uvd::image_data_t jpeg = proto::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
+  bot_core::image_t image{};
+  image.utime = bus::now_utime();
+  image.width = jpeg.width;
+  image.height = jpeg.height;
+  image.pixelformat = bot_core::image_t::PIXEL_FORMAT_MJPEG;
+  image.size = jpeg.size;
+  image.data = std::move(jpeg.data);
+  return image;
+}
+
 TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
   start_daemon({"--bot-core", "CAMERA_FRONT=front"});
   const std::string demo = write_frames("demo", range(3 * kStage));
@@ -273,15 +286,7 @@ TEST_F(E2e, BotCoreJpegStreamIsServedLikeNativeFrames) {
   });
   const int frames = 3 * kStage;
   for (int t = 0; t < frames; ++t) {
-    const uvd::image_data_t jpeg = proto::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
-    bot_core::image_t image{};
-    image.utime = bus::now_utime();
-    image.width = jpeg.width;
-    image.height = jpeg.height;
-    image.pixelformat = bot_core::image_t::PIXEL_FORMAT_MJPEG;
-    image.data = jpeg.data;
-    image.size = jpeg.size;
-    camera->publish("CAMERA_FRONT", image);
+    camera->publish("CAMERA_FRONT", bot_core_jpeg(t));
     client.handle(33);  // 30 Hz
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
@@ -300,15 +305,7 @@ TEST_F(E2e, ABotCoreCameraRecordsAndFollowsATaskFromTheCommandLine) {
   start_daemon({"--bot-core", "CAMERA_FRONT=front"});
   auto camera = bus::make_lcm_bus(kUrl);  // the robot stack's own publisher
   const auto publish = [&](int t) {
-    uvd::image_data_t jpeg = proto::encode(scene(t), uvd::image_data_t::ENCODING_JPEG);
-    bot_core::image_t image{};
-    image.utime = bus::now_utime();
-    image.width = jpeg.width;
-    image.height = jpeg.height;
-    image.pixelformat = bot_core::image_t::PIXEL_FORMAT_MJPEG;
-    image.size = jpeg.size;
-    image.data = std::move(jpeg.data);
-    camera->publish("CAMERA_FRONT", image);
+    camera->publish("CAMERA_FRONT", bot_core_jpeg(t));
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   };
   auto [rc, out] = run(cli("demo begin front bc"));

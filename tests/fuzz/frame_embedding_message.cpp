@@ -7,18 +7,9 @@
 #include <cstdint>
 
 #include "tests/fuzz/fuzz_daemon.h"
-#include "tests/fuzz/fuzz_inputs.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace uvd::fuzz;
-  static FuzzDaemon daemon("frame_embedding_message");
-  const auto& ch = daemon.channels();
-  static const std::vector<std::uint8_t> begin_demo =
-      encoded(control_message(kDemoStream, uvd::control_t::COMMAND_BEGIN_DEMO, kDemoEpisode));
-  static const std::vector<std::uint8_t> set_task =
-      encoded(control_message(kLiveStream, uvd::control_t::COMMAND_SET_TASK, "", kTaskId));
-  daemon.run({{ch.control, begin_demo},
-              {ch.control, set_task},
-              {ch.frame_embedding, std::vector<std::uint8_t>(data, data + size)}});
+  static uvd::fuzz::FuzzDaemon daemon("frame_embedding_message");
+  daemon.run_with_demo_and_task(daemon.channels().frame_embedding, data, size);
   return 0;
 }

@@ -83,4 +83,15 @@ void FuzzDaemon::run(const std::vector<Published>& messages) {
   bus_->handle(0);  // what the workers published (to the listeners, if any)
 }
 
+void FuzzDaemon::run_with_demo_and_task(const std::string& channel, const std::uint8_t* bytes,
+                                        std::size_t size) {
+  static const std::vector<std::uint8_t> begin_demo =
+      encoded(control_message(kDemoStream, uvd::control_t::COMMAND_BEGIN_DEMO, kDemoEpisode));
+  static const std::vector<std::uint8_t> set_task =
+      encoded(control_message(kLiveStream, uvd::control_t::COMMAND_SET_TASK, "", kTaskId));
+  run({{channels_.control, begin_demo},
+       {channels_.control, set_task},
+       {channel, std::vector<std::uint8_t>(bytes, bytes + size)}});
+}
+
 }  // namespace uvd::fuzz

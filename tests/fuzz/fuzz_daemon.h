@@ -40,6 +40,11 @@ class FuzzDaemon {
   /// One execution: starts a daemon, publishes `messages` in order, lets it take every one in,
   /// then stops it, which finishes every queued job first.
   void run(const std::vector<Published>& messages);
+  /// One execution of a frame input: `bytes` on `channel` after BEGIN_DEMO on stream
+  /// kDemoStream and SET_TASK kTaskId on kLiveStream, so that a frame reaches the demo
+  /// recorder or the live follower.
+  void run_with_demo_and_task(const std::string& channel, const std::uint8_t* bytes,
+                              std::size_t size);
 
   /// The daemon's channels.
   const proto::Channels& channels() const { return channels_; }
