@@ -1,9 +1,8 @@
 #pragma once
 /// @file The `uvd` CLI's subcommands; each lives in its own `<name>_command.cpp`.
 
-#include <stdexcept>
-
 #include <CLI/CLI.hpp>
+#include <stdexcept>
 
 namespace uvd::cli {
 

@@ -22,7 +22,6 @@
 #include <thread>
 #include <vector>
 
-
 namespace uvd::uvdd {
 namespace {
 

@@ -6,8 +6,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "daemon/uvdd/task_store.h"
-#include "proto_lcm/task_file.h"
 #include "proto_lcm/image_codec.h"
+#include "proto_lcm/task_file.h"
 
 namespace uvd::fuzz {
 

@@ -1,6 +1,8 @@
 /// @file Fuzz target: the task-file loader (read_file, which validates) and the matrices built
 /// from what it accepts.
 
+#include "proto_lcm/task_file.h"
+
 #include <unistd.h>
 
 #include <cstddef>
@@ -11,7 +13,6 @@
 #include <string>
 
 #include "daemon/uvdd/task_store.h"
-#include "proto_lcm/task_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace uvd::uvdd;

@@ -134,8 +134,9 @@ TEST(Decode, HugeDeclaredOrHeaderSizesAreRefusedBeforeDecoding) {
   const std::uint8_t huge[4] = {0xFF, 0xFF, 0xFF, 0xFF};
   std::copy(huge, huge + 4, png.begin() + 16);
   std::copy(huge, huge + 4, png.begin() + 20);
-  EXPECT_NE(error_of(PixelFormat::kPng, 0, 0, 0, png).find("4294967295x4294967295 = "
-                                                            "18446744065119617024 pixels exceeds"),
+  EXPECT_NE(error_of(PixelFormat::kPng, 0, 0, 0, png)
+                .find("4294967295x4294967295 = "
+                      "18446744065119617024 pixels exceeds"),
             std::string::npos)
       << error_of(PixelFormat::kPng, 0, 0, 0, png);
   // A JPEG over a small configured cap.
