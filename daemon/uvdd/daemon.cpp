@@ -24,6 +24,8 @@ using bus::steady_ns;
 
 // Messages LCM may hold for the bus thread before it drops newer ones.
 constexpr int kFrameChannelQueue = 10000;
+constexpr int kControlChannelQueue = 1000;
+constexpr int kBotCoreChannelQueue = 100;
 // Largest embedding a sender may send (frame_embedding_t.dim): beyond any encoder in use.
 constexpr int kMaxEmbeddingDim = 65536;
 
@@ -63,16 +65,12 @@ Problem embedding_problem(const uvd::frame_embedding_t& in) {
                            proto::kMaxEncoderNameLength));
   if (in.dim < 1 || in.dim > kMaxEmbeddingDim)
     return bad(fmt::format("dim: {} is not in 1 .. {}", in.dim, kMaxEmbeddingDim));
-  for (int k = 0; k < in.dim; ++k)
-    if (!std::isfinite(in.values[static_cast<std::size_t>(k)]))
-      return std::pair(
-          ErrorCode::kBadEmbedding,
-          fmt::format("values[{}]: {} is not finite", k, in.values[static_cast<std::size_t>(k)]));
+  for (std::size_t k = 0; k < in.values.size(); ++k)
+    if (!std::isfinite(in.values[k]))
+      return std::pair(ErrorCode::kBadEmbedding,
+                       fmt::format("values[{}]: {} is not finite", k, in.values[k]));
   return std::nullopt;
 }
-
-constexpr int kControlChannelQueue = 1000;
-constexpr int kBotCoreChannelQueue = 100;
 
 Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tasks,
                        Outputs& outputs, ActiveDemos& demos) {
