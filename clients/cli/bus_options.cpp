@@ -3,6 +3,7 @@
 #include "clients/cli/bus_options.h"
 
 #include "clients/cli/commands.h"
+#include "proto_lcm/modes.h"
 
 namespace uvd::cli {
 
@@ -14,6 +15,15 @@ void add_bus_options(CLI::App* command, BusOptions& options) {
   command->add_option("--timeout", options.timeout_s, "Seconds to wait for each answer of uvdd")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+}
+
+void add_mode_options(CLI::App* command, std::string& goal_mode, std::string& reward_mode) {
+  command->add_option("--goal-mode", goal_mode, "Live: goal mode")
+      ->capture_default_str()
+      ->check(CLI::IsMember(proto::with_default_mode(proto::goal_mode_names())));
+  command->add_option("--reward-mode", reward_mode, "Live: reward")
+      ->capture_default_str()
+      ->check(CLI::IsMember(proto::with_default_mode(proto::reward_mode_names())));
 }
 
 std::unique_ptr<client::Client> connect(const BusOptions& options) {

@@ -18,6 +18,9 @@ struct BusOptions {
 /// Registers --lcm-url, --prefix and --timeout on `command`.
 void add_bus_options(CLI::App* command, BusOptions& options);
 
+/// Registers --goal-mode and --reward-mode (a live stream's modes; "default": the daemon's).
+void add_mode_options(CLI::App* command, std::string& goal_mode, std::string& reward_mode);
+
 /// Connects; throws InputError naming --lcm-url if LCM cannot start.
 std::unique_ptr<client::Client> connect(const BusOptions& options);
 

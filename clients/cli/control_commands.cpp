@@ -136,12 +136,7 @@ void add_control_commands(CLI::App& app) {
       app.add_subcommand("follow", "Make a stream (e.g. a bot_core camera) follow a stored task");
   follow_cmd->add_option("STREAM", o->stream, "Stream id")->required();
   follow_cmd->add_option("TASK", o->id, "Stored task id")->required();
-  follow_cmd->add_option("--goal-mode", o->goal_mode, "Goal mode")
-      ->capture_default_str()
-      ->check(CLI::IsMember(proto::with_default_mode(proto::goal_mode_names())));
-  follow_cmd->add_option("--reward-mode", o->reward_mode, "Reward")
-      ->capture_default_str()
-      ->check(CLI::IsMember(proto::with_default_mode(proto::reward_mode_names())));
+  add_mode_options(follow_cmd, o->goal_mode, o->reward_mode);
   add_bus_options(follow_cmd, o->bus);
   follow_cmd->callback([o] { follow(*o); });
 

@@ -77,18 +77,10 @@ Demonstration load_embeddings(const std::string& path) {
   }
   demo.load_ms = ms_since(start);
   // Written by --save-embeddings / uvd embed: which encoder made them, and when frames were.
-  std::ifstream meta_file(embeddings_meta_path(path));
-  if (meta_file) {
-    try {
-      const nlohmann::json meta = nlohmann::json::parse(meta_file);
-      demo.encoder = meta.value("encoder", nlohmann::json(nullptr));
-      demo.fps = meta.value("fps", nlohmann::json(nullptr));
-      for (const auto& t : meta.value("times_s", nlohmann::json::array()))
-        demo.times.push_back(t.is_number() ? std::optional<double>(t.get<double>()) : std::nullopt);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError("--embeddings: bad " + embeddings_meta_path(path) + ": " + e.what());
-    }
-  }
+  EmbeddingsMeta meta = read_embeddings_meta("--embeddings", path);
+  demo.encoder = std::move(meta.encoder);
+  demo.fps = std::move(meta.fps);
+  demo.times = std::move(meta.times);
   return demo;
 }
 

@@ -76,6 +76,22 @@ std::string embeddings_meta_path(const std::string& npy_path) {
          ".encoder.json";
 }
 
+EmbeddingsMeta read_embeddings_meta(const std::string& option, const std::string& npy_path) {
+  EmbeddingsMeta out;
+  std::ifstream file(embeddings_meta_path(npy_path));
+  if (!file) return out;
+  try {
+    const nlohmann::json meta = nlohmann::json::parse(file);
+    out.encoder = meta.value("encoder", nlohmann::json(nullptr));
+    out.fps = meta.value("fps", nlohmann::json(nullptr));
+    for (const auto& t : meta.value("times_s", nlohmann::json::array()))
+      out.times.push_back(t.is_number() ? std::optional<double>(t.get<double>()) : std::nullopt);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(option + ": bad " + embeddings_meta_path(npy_path) + ": " + e.what());
+  }
+  return out;
+}
+
 void save_embeddings(const std::string& option, const std::string& path,
                      const encode::EncodedFrames& encoded, const encode::Encoder& encoder,
                      const encode::FrameSource& source) {

@@ -4,7 +4,9 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "daemon/encode/encoder.h"
 #include "daemon/encode/frame_source.h"
@@ -47,6 +49,17 @@ nlohmann::json encoder_json(const encode::Encoder& encoder);
 /// Where save_embeddings() puts the encoder identity: PATH with ".npy" replaced by
 /// ".encoder.json".
 std::string embeddings_meta_path(const std::string& npy_path);
+
+/// What save_embeddings() wrote beside a .npy; null / empty where the sidecar is absent.
+struct EmbeddingsMeta {
+  nlohmann::json encoder = nullptr;          ///< {"name", "dim", "fingerprint"} or null.
+  nlohmann::json fps = nullptr;              ///< A number or null.
+  std::vector<std::optional<double>> times;  ///< Per frame, seconds (null where unknown).
+};
+
+/// Reads the sidecar of `npy_path` if there is one; throws InputError naming `option` if it
+/// is not valid JSON.
+EmbeddingsMeta read_embeddings_meta(const std::string& option, const std::string& npy_path);
 
 /// Writes L x D float32 embeddings to `path` and the encoder identity (plus fps and frame
 /// times) next to it, so embeddings from different encoders are never mixed silently.

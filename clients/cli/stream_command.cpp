@@ -141,17 +141,12 @@ EmbeddingsInput load_embeddings(const StreamOptions& o) {
     throw InputError(std::string("--embeddings: ") + e.what());
   }
   // uvd embed (and decompose --save-embeddings) write which encoder made them beside them.
-  if (std::ifstream meta_file(embeddings_meta_path(o.embeddings)); meta_file) {
-    try {
-      const nlohmann::json meta = nlohmann::json::parse(meta_file);
-      const nlohmann::json encoder = meta.value("encoder", nlohmann::json::object());
-      in.fingerprint = encoder.value("fingerprint", "");
-      in.name = encoder.value("name", "");
-      if (meta.contains("fps") && meta["fps"].is_number()) in.fps = meta["fps"].get<double>();
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError("--embeddings: bad " + embeddings_meta_path(o.embeddings) + ": " + e.what());
-    }
+  const EmbeddingsMeta meta = read_embeddings_meta("--embeddings", o.embeddings);
+  if (meta.encoder.is_object()) {
+    in.fingerprint = meta.encoder.value("fingerprint", "");
+    in.name = meta.encoder.value("name", "");
   }
+  if (meta.fps.is_number()) in.fps = meta.fps.get<double>();
   if (!o.encoder_fingerprint.empty()) in.fingerprint = o.encoder_fingerprint;
   if (in.fingerprint.empty())
     throw InputError(
@@ -346,12 +341,7 @@ void add_stream_command(CLI::App& app) {
   command->add_option("--encoding", o->encoding, "Frame encoding on the wire")
       ->capture_default_str()
       ->check(CLI::IsMember({"jpeg", "png", "raw"}));
-  command->add_option("--goal-mode", o->goal_mode, "Live: goal mode")
-      ->capture_default_str()
-      ->check(CLI::IsMember(proto::with_default_mode(proto::goal_mode_names())));
-  command->add_option("--reward-mode", o->reward_mode, "Live: reward")
-      ->capture_default_str()
-      ->check(CLI::IsMember(proto::with_default_mode(proto::reward_mode_names())));
+  add_mode_options(command, o->goal_mode, o->reward_mode);
   command->add_flag("--wait", o->wait, "Demo: wait for the final subgoals and print them as JSON");
   command->add_option("--json", o->json_path, "Where JSON goes ('-' or unset: stdout)");
   add_bus_options(command, o->bus);
