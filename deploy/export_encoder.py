@@ -1,24 +1,36 @@
 #!/usr/bin/python3
-"""Exports a frozen visual encoder to ONNX for uvd, writes its JSON sidecar and checks parity.
+"""Exports a frozen visual encoder for uvd (ONNX for ResNets, TorchScript for ViTs), writes its
+JSON sidecar and checks parity.
 
-Presets (the preprocessing numbers live in one place, uvd's C++ preset table, printed by
-`uvd preprocess --list-presets`; this script only knows the architectures):
+Models (--preset; the preprocessing numbers live in one place, uvd's C++ preset table, printed
+by `uvd preprocess --list-presets`; this script only knows the architectures and which preset
+each was trained with; --preprocess picks another, e.g. dinov2-native):
 
-  vip        ResNet-50, fc = Linear(2048, 1024)           (package `vip`, load_vip())
-  r3m        ResNet-50, fc = Identity, 2048-d             (package `r3m`, load_r3m("resnet50"))
-  liv        CLIP ModifiedResNet-50 image tower, 1024-d   (package `liv`, load_liv())
-  clip-rn50  CLIP ModifiedResNet-50 image tower, 1024-d   (package `clip`, clip.load("RN50"))
-  resnet50   torchvision ResNet-50, pooled 2048-d         (torchvision ImageNet weights)
+  vip            ResNet-50, fc = Linear(2048, 1024)         onnx  (package `vip`, load_vip())
+  r3m            ResNet-50, fc = Identity, 2048-d           onnx  (package `r3m`)
+  liv            CLIP ModifiedResNet-50 tower, 1024-d       onnx  (package `liv`, load_liv())
+  clip-rn50      CLIP ModifiedResNet-50 tower, 1024-d       onnx  (package `clip`, "RN50")
+  resnet50       torchvision ResNet-50, pooled 2048-d       onnx  (torchvision ImageNet weights)
+  dinov2-vitl14  DINOv2 ViT-L/14 CLS, 1024-d, preset dinov2 torchscript (torch.hub cache)
+  dinov2-vitb14  DINOv2 ViT-B/14 CLS, 768-d, preset dinov2  torchscript (torch.hub cache)
+  vc1-vitb       VC-1 ViT-B/16 CLS, 768-d, preset vc1       torchscript (package `vc_models`)
+  vc1-vitl       VC-1 ViT-L/16 CLS, 1024-d, preset vc1      torchscript (package `vc_models`)
+  clip-vit-b32   CLIP ViT-B/32 tower, 512-d, preset clip-vit torchscript (package `clip`)
+  clip-vit-b16   CLIP ViT-B/16 tower, 512-d                 torchscript (package `clip`)
+  clip-vit-l14   CLIP ViT-L/14 tower, 768-d                 torchscript (package `clip`)
+  vit-b16        torchvision ViT-B/16 CLS, 768-d            torchscript (torchvision weights)
 
 Weights come from the model's own package when it is installed (and its weights are cached;
 nothing is downloaded here), from --checkpoint FILE, or, with --random-weights, from a seeded
-random initialisation of the same architecture (for tests). ViT presets are refused: OpenCV
-4.6 dnn cannot import torchvision ViT exports.
+random initialisation of the same architecture (for tests). ViTs are TorchScript only: OpenCV
+4.6 dnn cannot import ViT ONNX exports. uvd loads an .onnx as `onnx:PATH` and a .pt as
+`torchscript:PATH`, each with the sidecar PATH.json.
 
 Examples:
   export_encoder.py --preset vip --random-weights --out /tmp/vip.onnx
   export_encoder.py --preset vip --random-weights --out /tmp/vip.onnx \\
       --parity-images DIR --uvd build/bin/uvd --max-rel-err 1e-4
+  export_encoder.py --preset dinov2-vitl14 --checkpoint dinov2_vitl14.pth --out models/dino.pt
   export_encoder.py --preset vip --random-weights --bench-torch 1,16
 """
 
@@ -33,17 +45,10 @@ import subprocess
 import sys
 import tempfile
 import time
+import warnings
 from collections import OrderedDict
 from pathlib import Path
 
-VIT_PRESETS = {
-    "clip-vit-b32": "CLIP ViT-B/32",
-    "clip-vit-b16": "CLIP ViT-B/16",
-    "dinov2-vitb14": "DINOv2 ViT-B/14",
-    "vit-b16": "torchvision ViT-B/16",
-    "vc1-vitb": "VC-1 ViT-B",
-}
-RESNET_PRESETS = ("vip", "r3m", "liv", "clip-rn50", "resnet50")
 
 
 class ExportError(Exception):
@@ -225,14 +230,206 @@ def torchvision_resnet50(head_dim):
     return model
 
 
+def timm_style_vit(embed_dim, depth, heads, patch, grid, layerscale, pos_offset):
+    """The ViT of DINOv2 (DinoVisionTransformer) and VC-1 (timm VisionTransformer, MAE): the
+    same state-dict keys (patch_embed.proj, cls_token, pos_embed, blocks.N.{norm1, attn.qkv,
+    attn.proj, ls1.gamma, norm2, mlp.fc1, mlp.fc2, ls2.gamma}, norm); returns the CLS token
+    after the final LayerNorm. `grid` is the stored position grid side (DINOv2: 37, from its
+    518-pixel training size, interpolated to the input at run time as its
+    interpolate_pos_encoding does, bicubic with offset `pos_offset`; VC-1: 14, no
+    interpolation)."""
+    torch = _torch()
+    nn = torch.nn
+    functional = torch.nn.functional
+
+    class LayerScale(nn.Module):
+        def __init__(self, dim):
+            super().__init__()
+            self.gamma = nn.Parameter(torch.full((dim,), 1e-5))
+
+        def forward(self, x):
+            return x * self.gamma
+
+    class Attention(nn.Module):
+        def __init__(self, dim, num_heads):
+            super().__init__()
+            self.num_heads = num_heads
+            self.scale = (dim // num_heads) ** -0.5
+            self.qkv = nn.Linear(dim, dim * 3)
+            self.proj = nn.Linear(dim, dim)
+
+        def forward(self, x):
+            b, n, c = x.shape
+            qkv = self.qkv(x).reshape(b, n, 3, self.num_heads, c // self.num_heads)
+            q, k, v = qkv.permute(2, 0, 3, 1, 4).unbind(0)
+            attn = ((q * self.scale) @ k.transpose(-2, -1)).softmax(dim=-1)
+            return self.proj((attn @ v).transpose(1, 2).reshape(b, n, c))
+
+    class Mlp(nn.Module):
+        def __init__(self, dim):
+            super().__init__()
+            self.fc1 = nn.Linear(dim, 4 * dim)
+            self.act = nn.GELU()
+            self.fc2 = nn.Linear(4 * dim, dim)
+
+        def forward(self, x):
+            return self.fc2(self.act(self.fc1(x)))
+
+    class Block(nn.Module):
+        def __init__(self, dim):
+            super().__init__()
+            self.norm1 = nn.LayerNorm(dim, eps=1e-6)
+            self.attn = Attention(dim, heads)
+            self.ls1 = LayerScale(dim) if layerscale else nn.Identity()
+            self.norm2 = nn.LayerNorm(dim, eps=1e-6)
+            self.mlp = Mlp(dim)
+            self.ls2 = LayerScale(dim) if layerscale else nn.Identity()
+
+        def forward(self, x):
+            x = x + self.ls1(self.attn(self.norm1(x)))
+            return x + self.ls2(self.mlp(self.norm2(x)))
+
+    class PatchEmbed(nn.Module):
+        def __init__(self):
+            super().__init__()
+            self.proj = nn.Conv2d(3, embed_dim, patch, stride=patch)
+
+        def forward(self, x):
+            return self.proj(x).flatten(2).transpose(1, 2)
+
+    class VisionTransformer(nn.Module):
+        def __init__(self):
+            super().__init__()
+            self.patch_embed = PatchEmbed()
+            self.cls_token = nn.Parameter(torch.zeros(1, 1, embed_dim))
+            self.pos_embed = nn.Parameter(torch.zeros(1, grid * grid + 1, embed_dim))
+            self.blocks = nn.Sequential(*[Block(embed_dim) for _ in range(depth)])
+            self.norm = nn.LayerNorm(embed_dim, eps=1e-6)
+
+        def position_embedding(self, side):
+            if side == grid:
+                return self.pos_embed
+            patches = self.pos_embed[:, 1:].reshape(1, grid, grid, embed_dim).permute(0, 3, 1, 2)
+            scale = (side + pos_offset) / grid
+            patches = functional.interpolate(patches, scale_factor=(scale, scale),
+                                             mode="bicubic", align_corners=False)
+            patches = patches.permute(0, 2, 3, 1).reshape(1, side * side, embed_dim)
+            return torch.cat([self.pos_embed[:, :1], patches], dim=1)
+
+        def forward(self, x):
+            side = int(x.shape[-1]) // patch  # a constant when traced: the input is fixed
+            x = self.patch_embed(x)
+            x = torch.cat([self.cls_token.expand(x.shape[0], -1, -1), x], dim=1)
+            x = self.blocks(x + self.position_embedding(side))
+            return self.norm(x)[:, 0]
+
+    return VisionTransformer()
+
+
+def clip_vision_transformer(width, layers, heads, patch, output_dim, input_resolution=224):
+    """CLIP's VisionTransformer (state-dict compatible with clip's model.visual for ViT-B/32,
+    ViT-B/16 and ViT-L/14): the projected CLS token."""
+    torch = _torch()
+    nn = torch.nn
+
+    class QuickGELU(nn.Module):
+        def forward(self, x):
+            return x * torch.sigmoid(1.702 * x)
+
+    class ResidualAttentionBlock(nn.Module):
+        def __init__(self):
+            super().__init__()
+            self.attn = nn.MultiheadAttention(width, heads)
+            self.ln_1 = nn.LayerNorm(width)
+            self.mlp = nn.Sequential(OrderedDict([
+                ("c_fc", nn.Linear(width, width * 4)),
+                ("gelu", QuickGELU()),
+                ("c_proj", nn.Linear(width * 4, width)),
+            ]))
+            self.ln_2 = nn.LayerNorm(width)
+
+        def forward(self, x):
+            y = self.ln_1(x)
+            x = x + self.attn(y, y, y, need_weights=False)[0]
+            return x + self.mlp(self.ln_2(x))
+
+    class Transformer(nn.Module):
+        def __init__(self):
+            super().__init__()
+            self.resblocks = nn.Sequential(*[ResidualAttentionBlock() for _ in range(layers)])
+
+        def forward(self, x):
+            return self.resblocks(x)
+
+    class VisionTransformer(nn.Module):
+        def __init__(self):
+            super().__init__()
+            scale = width ** -0.5
+            grid = input_resolution // patch
+            self.conv1 = nn.Conv2d(3, width, patch, stride=patch, bias=False)
+            self.class_embedding = nn.Parameter(scale * torch.randn(width))
+            self.positional_embedding = nn.Parameter(scale * torch.randn(grid * grid + 1, width))
+            self.ln_pre = nn.LayerNorm(width)
+            self.transformer = Transformer()
+            self.ln_post = nn.LayerNorm(width)
+            self.proj = nn.Parameter(scale * torch.randn(width, output_dim))
+
+        def forward(self, x):
+            x = self.conv1(x).flatten(2).permute(0, 2, 1)
+            cls = self.class_embedding + torch.zeros(x.shape[0], 1, x.shape[-1], dtype=x.dtype)
+            x = torch.cat([cls, x], dim=1) + self.positional_embedding
+            x = self.transformer(self.ln_pre(x).permute(1, 0, 2)).permute(1, 0, 2)
+            return self.ln_post(x[:, 0, :]) @ self.proj
+
+    return VisionTransformer()
+
+
+def torchvision_vit_b16():
+    """torchvision ViT-B/16 with heads = Identity: the 768-d CLS token after its final norm."""
+    torch = _torch()
+    import torchvision  # noqa: PLC0415
+
+    model = torchvision.models.vit_b_16(weights=None)
+    model.heads = torch.nn.Identity()
+    return model
+
+
+class Architecture:
+    """One exportable model: its layers, embedding dim, the uvd preset it was trained with, and
+    whether it is a Vision Transformer (TorchScript only: OpenCV 4.6 dnn cannot import it)."""
+
+    def __init__(self, description, builder, dim, preset, vit=False):
+        self.description, self.builder, self.dim = description, builder, dim
+        self.preset, self.vit = preset, vit
+
+
 ARCHITECTURES = {
-    # preset: (description, builder, embedding dim)
-    "vip": ("resnet50+fc1024", lambda: torchvision_resnet50(1024), 1024),
-    "r3m": ("resnet50", lambda: torchvision_resnet50(0), 2048),
-    "liv": ("clip-modified-resnet50", clip_modified_resnet, 1024),
-    "clip-rn50": ("clip-modified-resnet50", clip_modified_resnet, 1024),
-    "resnet50": ("resnet50", lambda: torchvision_resnet50(0), 2048),
+    "vip": Architecture("resnet50+fc1024", lambda: torchvision_resnet50(1024), 1024, "vip"),
+    "r3m": Architecture("resnet50", lambda: torchvision_resnet50(0), 2048, "r3m"),
+    "liv": Architecture("clip-modified-resnet50", clip_modified_resnet, 1024, "liv"),
+    "clip-rn50": Architecture("clip-modified-resnet50", clip_modified_resnet, 1024, "clip-rn50"),
+    "resnet50": Architecture("resnet50", lambda: torchvision_resnet50(0), 2048, "resnet50"),
+    # DINOv2 (dinov2/hub/backbones.py: img_size 518, patch 14, layerscale; its position grid
+    # is interpolated with offset 0.1), as the UVD authors' code loads it (ViT-L/14 by default).
+    "dinov2-vitl14": Architecture("dinov2-vit-l14", lambda: timm_style_vit(
+        1024, 24, 16, 14, 37, True, 0.1), 1024, "dinov2", vit=True),
+    "dinov2-vitb14": Architecture("dinov2-vit-b14", lambda: timm_style_vit(
+        768, 12, 12, 14, 37, True, 0.1), 768, "dinov2", vit=True),
+    # VC-1 (eai-vc conf/model/vc1_vit*.yaml: timm ViT, MAE-trained, img_size 224, use_cls).
+    "vc1-vitb": Architecture("vc1-vit-b16", lambda: timm_style_vit(
+        768, 12, 12, 16, 14, False, 0.0), 768, "vc1", vit=True),
+    "vc1-vitl": Architecture("vc1-vit-l16", lambda: timm_style_vit(
+        1024, 24, 16, 16, 14, False, 0.0), 1024, "vc1", vit=True),
+    "clip-vit-b32": Architecture("clip-vit-b32", lambda: clip_vision_transformer(
+        768, 12, 12, 32, 512), 512, "clip-vit", vit=True),
+    "clip-vit-b16": Architecture("clip-vit-b16", lambda: clip_vision_transformer(
+        768, 12, 12, 16, 512), 512, "clip-vit", vit=True),
+    "clip-vit-l14": Architecture("clip-vit-l14", lambda: clip_vision_transformer(
+        1024, 24, 16, 14, 768), 768, "clip-vit", vit=True),
+    "vit-b16": Architecture("torchvision-vit-b16", torchvision_vit_b16, 768, "vit-b16", vit=True),
 }
+VIT_PRESETS = tuple(k for k, a in ARCHITECTURES.items() if a.vit)
+RESNET_PRESETS = tuple(k for k, a in ARCHITECTURES.items() if not a.vit)
 
 
 def randomize(model, seed):
@@ -253,9 +450,24 @@ def randomize(model, seed):
                 module.bias.copy_(0.1 * torch.randn(c, generator=generator))
                 module.running_mean.copy_(0.1 * torch.randn(c, generator=generator))
                 module.running_var.copy_(0.5 + torch.rand(c, generator=generator))
+            elif isinstance(module, torch.nn.LayerNorm):
+                c = module.normalized_shape[0]
+                module.weight.copy_(0.8 + 0.4 * torch.rand(c, generator=generator))
+                module.bias.copy_(0.05 * torch.randn(c, generator=generator))
+        # Parameters outside Conv2d/Linear/norm layers: position and class embeddings, CLIP's
+        # projection and packed attention projection, DINOv2's layer scales.
         for name, param in model.named_parameters():
-            if name.endswith("positional_embedding"):
-                param.copy_(torch.randn(param.shape, generator=generator) / param.shape[1] ** 0.5)
+            leaf = name.rsplit(".", 1)[-1]
+            if leaf in ("positional_embedding", "pos_embed", "pos_embedding", "class_embedding",
+                        "cls_token", "class_token"):
+                param.copy_(torch.randn(param.shape, generator=generator) / param.shape[-1] ** 0.5)
+            elif leaf in ("proj", "in_proj_weight"):
+                param.copy_(torch.randn(param.shape, generator=generator)
+                            * math.sqrt(1.0 / param.shape[-1 if leaf == "in_proj_weight" else 0]))
+            elif leaf == "in_proj_bias":
+                param.copy_(torch.randn(param.shape, generator=generator) * 0.01)
+            elif leaf == "gamma":
+                param.copy_(0.1 + 0.1 * torch.rand(param.shape, generator=generator))
     return model
 
 
@@ -269,7 +481,7 @@ def load_from_checkpoint(model, path):
     wanted = set(model.state_dict().keys())
     best = None
     for prefix in ("", "module.convnet.", "convnet.", "module.model.visual.", "model.visual.",
-                   "visual.", "module."):
+                   "visual.", "module.", "backbone.", "encoder."):
         stripped = {k[len(prefix):]: v for k, v in state.items() if k.startswith(prefix)}
         if wanted <= set(stripped):
             best = {k: stripped[k] for k in wanted}
@@ -306,6 +518,32 @@ def load_from_package(preset):
                 weights=torchvision.models.ResNet50_Weights.IMAGENET1K_V2)
             model.fc = _torch().nn.Identity()
             return model
+        if preset.startswith("dinov2-"):
+            # torch.hub's copy of facebookresearch/dinov2, if it was fetched before (the hub
+            # model's forward is the CLS token after the final norm); nothing is downloaded.
+            torch = _torch()
+            repo = os.path.join(torch.hub.get_dir(), "facebookresearch_dinov2_main")
+            if not os.path.isdir(repo):
+                raise ImportError(f"no torch.hub copy of facebookresearch/dinov2 in {repo}")
+            return torch.hub.load(repo, "dinov2_" + preset.split("-")[1], source="local")
+        if preset.startswith("vc1-"):
+            from vc_models.models.vit import model_utils  # noqa: PLC0415
+
+            name = model_utils.VC1_BASE_NAME if preset == "vc1-vitb" else model_utils.VC1_LARGE_NAME
+            return model_utils.load_model(name)[0]
+        if preset.startswith("clip-vit-"):
+            import clip  # noqa: PLC0415
+
+            name = {"clip-vit-b32": "ViT-B/32", "clip-vit-b16": "ViT-B/16",
+                    "clip-vit-l14": "ViT-L/14"}[preset]
+            return clip.load(name, device="cpu", jit=False)[0].visual.float()
+        if preset == "vit-b16":
+            import torchvision  # noqa: PLC0415
+
+            model = torchvision.models.vit_b_16(
+                weights=torchvision.models.ViT_B_16_Weights.IMAGENET1K_V1)
+            model.heads = _torch().nn.Identity()
+            return model
     except ImportError as e:
         raise ExportError(f"preset {preset}: its package is not installed ({e}); pass "
                           "--checkpoint FILE or --random-weights") from None
@@ -316,7 +554,8 @@ def load_from_package(preset):
 
 
 def build_model(args):
-    description, builder, dim = ARCHITECTURES[args.preset]
+    architecture = ARCHITECTURES[args.preset]
+    description, builder, dim = architecture.description, architecture.builder, architecture.dim
     if args.random_weights:
         model = randomize(builder(), args.seed)
         weights = f"random(seed={args.seed})"
@@ -369,6 +608,29 @@ def remove_identity_nodes(model):
                 name = rename[name]
             node.input[i] = name
     return removed
+
+
+def export_torchscript(model, path, input_size):
+    """Traces the model on a batch of two, freezes it and saves it; checks that the saved
+    module takes another batch size and gives the eager model's embeddings. Returns the
+    largest relative difference seen."""
+    torch = _torch()
+    generator = torch.Generator().manual_seed(0)
+    with torch.no_grad(), warnings.catch_warnings():
+        # Shapes read as Python numbers become constants: right here, the input size is fixed.
+        warnings.simplefilter("ignore", torch.jit.TracerWarning)
+        traced = torch.jit.trace(model, torch.rand(2, 3, input_size, input_size,
+                                                   generator=generator), check_trace=False)
+        frozen = torch.jit.freeze(traced.eval())
+        torch.jit.save(frozen, str(path))
+        loaded = torch.jit.load(str(path))
+        probe = torch.rand(3, 3, input_size, input_size, generator=generator)
+        ours, theirs = loaded(probe), model(probe)
+    rel = float((ours - theirs).norm() / theirs.norm().clamp_min(1e-30))
+    if ours.shape != theirs.shape or not rel < 1e-5:
+        raise ExportError(f"TorchScript export of {path} differs from the eager model "
+                          f"(shape {tuple(ours.shape)} vs {tuple(theirs.shape)}, rel {rel:.2e})")
+    return rel
 
 
 def export_onnx(model, path, input_size, opset):
@@ -458,7 +720,7 @@ def uvd_preset(uvd, name):
     raise ExportError(f"{uvd}: has no preset '{name}'")
 
 
-def parity(args, model, onnx_path, preset_name):
+def parity(args, model, encoder_spec, preset_name):
     """Embeds the same decoded images with torch and with `uvd embed`; returns the report."""
     torch = _torch()
     import numpy as np  # noqa: PLC0415
@@ -467,7 +729,7 @@ def parity(args, model, onnx_path, preset_name):
     preset = uvd_preset(args.uvd, preset_name)
     with tempfile.TemporaryDirectory() as tmp:
         ours_path = os.path.join(tmp, "ours.npy")
-        run_uvd(args.uvd, "embed", "--encoder", f"onnx:{onnx_path}", "--frames",
+        run_uvd(args.uvd, "embed", "--encoder", encoder_spec, "--frames",
                 str(args.parity_images), "--out", ours_path, "--quiet")
         ours = np.load(ours_path)
         # The resize alone, in 0..255 units: the preset without scale and normalisation.
@@ -523,11 +785,15 @@ def bench_torch(model, input_size, batch_sizes, threads, seconds):
 def parse_args(argv):
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--preset", required=True,
-                        help="vip | r3m | liv | clip-rn50 | resnet50 (ViT presets are refused)")
+    parser.add_argument("--preset", required=True, help=" | ".join(ARCHITECTURES))
+    parser.add_argument("--preprocess",
+                        help="uvd preset to write in the sidecar instead of the model's own "
+                             "(e.g. dinov2-native)")
     parser.add_argument("--squash", action="store_true",
                         help="use the '-squash' variant (frames squashed to 224x224)")
-    parser.add_argument("--out", help="ONNX path to write (the sidecar goes next to it, .json)")
+    parser.add_argument("--format", choices=("onnx", "torchscript"),
+                        help="default: onnx for ResNets, torchscript for ViTs")
+    parser.add_argument("--out", help="model path to write (the sidecar goes next to it, .json)")
     weights = parser.add_mutually_exclusive_group()
     weights.add_argument("--random-weights", action="store_true",
                          help="seeded random weights of the same architecture (tests)")
@@ -549,15 +815,17 @@ def parse_args(argv):
     parser.add_argument("--bench-seconds", type=float, default=3.0,
                         help="time per batch size for --bench-torch")
     args = parser.parse_args(argv)
-    if args.preset in VIT_PRESETS:
-        raise ExportError(
-            f"preset {args.preset} ({VIT_PRESETS[args.preset]}) is a Vision Transformer: OpenCV "
-            "4.6 dnn cannot import torchvision/timm ViT ONNX exports (its Expand layer rejects "
-            "the broadcast of the class token). Use a ResNet preset: "
-            + ", ".join(RESNET_PRESETS))
     if args.preset not in ARCHITECTURES:
         raise ExportError(f"--preset {args.preset}: unknown; choose from "
-                          + ", ".join(RESNET_PRESETS) + " (ViT presets are refused)")
+                          + ", ".join(ARCHITECTURES))
+    architecture = ARCHITECTURES[args.preset]
+    if args.format is None:
+        args.format = "torchscript" if architecture.vit else "onnx"
+    if architecture.vit and args.format == "onnx":
+        raise ExportError(
+            f"--preset {args.preset} is a Vision Transformer: OpenCV 4.6 dnn cannot import "
+            "ViT ONNX exports (its Expand layer rejects the broadcast of the class token). "
+            "Export it as TorchScript (the default for ViTs) and load it as torchscript:PATH")
     if not args.out and not args.bench_torch:
         raise ExportError("--out is required unless --bench-torch is given")
     if args.parity_images and not args.uvd:
@@ -568,7 +836,8 @@ def parse_args(argv):
 def main(argv):
     args = parse_args(argv)
     model, description, dim, weights = build_model(args)
-    preset_name = args.preset + ("-squash" if args.squash else "")
+    preset_name = (args.preprocess or ARCHITECTURES[args.preset].preset) + (
+        "-squash" if args.squash else "")
     input_size = 224
 
     if args.bench_torch:
@@ -582,7 +851,6 @@ def main(argv):
 
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    removed = export_onnx(model, out, input_size, args.opset)
     sidecar = {
         "preset": preset_name,
         "input_size": input_size,
@@ -593,16 +861,23 @@ def main(argv):
         "weights": weights,
         "exported_by": "deploy/export_encoder.py",
         "torch": _torch().__version__,
-        "opset": args.opset,
+        "format": args.format,
     }
+    if args.format == "onnx":
+        removed = export_onnx(model, out, input_size, args.opset)
+        sidecar["opset"] = args.opset
+        done = f"{removed} Identity nodes rewritten, onnx.checker ok"
+    else:
+        rel = export_torchscript(model, out, input_size)
+        done = f"traced and frozen, reloaded output vs eager rel {rel:.1e}"
     sidecar_path = out.with_suffix(".json")
     sidecar_path.write_text(json.dumps(sidecar, indent=2) + "\n")
-    print(f"exported {out} ({out.stat().st_size / 1e6:.1f} MB, {removed} Identity nodes "
-          f"rewritten, onnx.checker ok) and {sidecar_path}", file=sys.stderr)
+    print(f"exported {out} ({out.stat().st_size / 1e6:.1f} MB, {done}) and {sidecar_path}",
+          file=sys.stderr)
 
     if not args.parity_images:
         return 0
-    report = parity(args, model, out, preset_name)
+    report = parity(args, model, f"{args.format}:{out}", preset_name)
     if args.report:
         Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
     print(f"parity on {report['images']} images, preset {preset_name}:", file=sys.stderr)

@@ -28,7 +28,8 @@ class Encoder {
  public:
   virtual ~Encoder() = default;
 
-  /// The spec it was made from, e.g. "pixel" or "onnx:/models/vip.onnx".
+  /// The spec it was made from, e.g. "pixel", "onnx:/models/vip.onnx" or
+  /// "torchscript:/models/dinov2.pt".
   virtual const std::string& name() const = 0;
   /// Embedding dimension D.
   virtual int dim() const = 0;
@@ -61,10 +62,11 @@ class Encoder {
   std::mutex mutex_;
 };
 
-/// Builds an encoder from a spec: "pixel" (built-in, no file) or "onnx:PATH" (an ONNX model
-/// with its JSON sidecar next to it: PATH with the extension replaced by ".json"). Throws
+/// Builds an encoder from a spec: "pixel" (built-in, no file), "onnx:PATH" (an ONNX model run by
+/// OpenCV dnn) or "torchscript:PATH" (a TorchScript module run by libtorch, for ViTs), each with
+/// its JSON sidecar next to it: PATH with the extension replaced by ".json". Throws
 /// std::invalid_argument naming the spec and the reason (unknown kind, missing file, bad sidecar,
-/// model rejected by OpenCV dnn).
+/// model rejected by OpenCV dnn or libtorch).
 std::unique_ptr<Encoder> make_encoder(const std::string& spec, const EncoderOptions& options = {});
 
 }  // namespace uvd::encode

@@ -5,24 +5,11 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "daemon/encode/hash.h"
 
 namespace uvd::encode {
-namespace {
-
-// The preprocessing numbers only (not the name or the prose), so equal recipes hash equal.
-std::string preset_identity(const Preset& preset) {
-  nlohmann::json json = preset_to_json(preset);
-  json.erase("name");
-  json.erase("source");
-  return json.dump();
-}
-
-}  // namespace
-
 OnnxEncoder::OnnxEncoder(const std::string& model_path, const EncoderOptions& options)
     : Encoder(options.batch_size), name_("onnx:" + model_path) {
   if (!std::filesystem::is_regular_file(model_path))

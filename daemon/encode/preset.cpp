@@ -54,6 +54,53 @@ std::vector<Preset> make_table() {
       make("resnet50", 256, Interpolation::kBilinear, kImagenetMean, kImagenetStd,
            "torchvision ImageNet eval: Resize(256), CenterCrop(224), [0,1], ImageNet mean/std; "
            "ResNet-50 pooled features (2048)"),
+      // --- Vision Transformers (run as torchscript:PATH; OpenCV 4.6 dnn cannot import them).
+      // The UVD authors' preprocessors (zcczhang/UVD, uvd/models/preprocessors/*.py) all share
+      // base.py Preprocessor.transform_images: uint8 -> float / 255, then T.Resize(224) with
+      // antialias=True and torchvision's default bilinear kernel, then the model's Normalize,
+      // with no centre crop. Their videos are read at 224 x 224 (uvd/__init__.py
+      // get_uvd_subgoals: VideoReader(height=224, width=224)), so the crop here (224 from 224)
+      // changes nothing on their frames; the "-squash" variants are that whole pipeline.
+      // This differs from the models' own published transforms (bicubic Resize(256) +
+      // CenterCrop(224)): those are the "-native" presets.
+      //
+      // UVD dinov2_preprocessor.py DINOv2Preprocessor: model_type "vitl14" via
+      // torch.hub "facebookresearch/dinov2", T.Compose([T.Resize(224), normlayer]) with
+      // ImageNet mean/std; the output is the hub forward(): the CLS token after the final norm.
+      make("dinov2", 224, Interpolation::kBilinear, kImagenetMean, kImagenetStd,
+           "UVD DINOv2Preprocessor (zcczhang/UVD dinov2_preprocessor.py): [0,1] -> Resize(224), "
+           "ImageNet mean/std; DINOv2 ViT-L/14 CLS token after norm (1024; ViT-B/14: 768)"),
+      // facebookresearch/dinov2 dinov2/data/transforms.py make_classification_eval_transform:
+      // Resize(256, BICUBIC), CenterCrop(224), ToTensor, Normalize(IMAGENET_DEFAULT_MEAN/STD).
+      make("dinov2-native", 256, Interpolation::kBicubic, kImagenetMean, kImagenetStd,
+           "DINOv2 make_classification_eval_transform (facebookresearch/dinov2 "
+           "dinov2/data/transforms.py): bicubic Resize(256), CenterCrop(224), [0,1], ImageNet "
+           "mean/std"),
+      // UVD vc1_preprocessor.py VC1Preprocessor: model_type "vc1_vitb" (ViT-B/16),
+      // T.Compose([T.Resize(224), normlayer]) where normlayer = the last of VC-1's own
+      // model_transforms, its Normalize([0.485, 0.456, 0.406], [0.229, 0.224, 0.225]).
+      make("vc1", 224, Interpolation::kBilinear, kImagenetMean, kImagenetStd,
+           "UVD VC1Preprocessor (zcczhang/UVD vc1_preprocessor.py): [0,1] -> Resize(224), VC-1's "
+           "Normalize (ImageNet mean/std); VC-1 ViT-B/16 CLS token after norm (768)"),
+      // facebookresearch/eai-vc vc_models/transforms/__init__.py vit_transforms(resize_size=256,
+      // output_size=224): Resize(256, BICUBIC), CenterCrop(224), ToTensor, ImageNet Normalize;
+      // conf/model/vc1_vitb.yaml and vc1_vitl.yaml use it with img_size 224.
+      make("vc1-native", 256, Interpolation::kBicubic, kImagenetMean, kImagenetStd,
+           "VC-1 vit_transforms (facebookresearch/eai-vc vc_models/transforms): bicubic "
+           "Resize(256), CenterCrop(224), [0,1], ImageNet mean/std"),
+      // openai/CLIP clip/clip.py _transform(n_px): Resize(n_px, BICUBIC), CenterCrop(n_px),
+      // ToTensor, Normalize(CLIP mean/std); n_px = visual.input_resolution = 224 for ViT-B/32,
+      // ViT-B/16 and ViT-L/14. (UVD's ClipPreprocessor defaults to RN50: see clip-rn50.)
+      make("clip-vit", 224, Interpolation::kBicubic, kClipMean, kClipStd,
+           "CLIP _transform(224) (openai/CLIP clip/clip.py): bicubic Resize(224), "
+           "CenterCrop(224), [0,1], CLIP mean/std; projected CLS token (B/32, B/16: 512; "
+           "L/14: 768)"),
+      // torchvision ViT_B_16_Weights.IMAGENET1K_V1: ImageClassification(crop_size=224) with its
+      // defaults resize_size=256, BILINEAR, ImageNet mean/std (torchvision/transforms/_presets.py);
+      // the 768-d CLS token with heads = Identity.
+      make("vit-b16", 256, Interpolation::kBilinear, kImagenetMean, kImagenetStd,
+           "torchvision ViT_B_16 IMAGENET1K_V1: Resize(256), CenterCrop(224), [0,1], ImageNet "
+           "mean/std; CLS token, heads removed (768)"),
   };
   // Squash variants: what the UVD authors' pipeline feeds when it reads videos at 224 x 224.
   const std::size_t base_count = table.size();
@@ -186,6 +233,13 @@ nlohmann::json preset_to_json(const Preset& p) {
           {"mean", p.mean},
           {"std", p.std},
           {"source", p.source}};
+}
+
+std::string preset_identity(const Preset& preset) {
+  nlohmann::json json = preset_to_json(preset);
+  json.erase("name");
+  json.erase("source");
+  return json.dump();
 }
 
 cv::Mat preprocess(const cv::Mat& rgb, const Preset& p) {

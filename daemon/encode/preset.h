@@ -34,7 +34,8 @@ struct Preset {
   std::string source;                           ///< Where these settings come from.
 };
 
-/// The built-in presets (vip, r3m, liv, clip-rn50, resnet50 and their "-squash" variants).
+/// The built-in presets (ResNets: vip, r3m, liv, clip-rn50, resnet50; ViTs: dinov2, dinov2-native,
+/// vc1, vc1-native, clip-vit, vit-b16) and their "-squash" variants.
 const std::vector<Preset>& builtin_presets();
 
 /// A built-in preset by name. Throws std::invalid_argument listing the known names.
@@ -47,6 +48,10 @@ Preset preset_from_json(const nlohmann::json& json);
 
 /// Every field of a preset as a JSON object (preset_from_json reads it back).
 nlohmann::json preset_to_json(const Preset& preset);
+
+/// The preprocessing numbers of a preset as a string (not its name or source), so that equal
+/// recipes hash equal in an encoder's fingerprint.
+std::string preset_identity(const Preset& preset);
 
 /// Throws std::invalid_argument naming the field if a preset is out of bounds.
 void validate(const Preset& preset);

@@ -22,7 +22,7 @@ struct Config {
   std::string lcm_url;      ///< LCM provider URL.
   std::string prefix;       ///< Prefix of every channel name.
   std::string data_dir;     ///< Task library root.
-  std::string encoder;      ///< Encoder spec: pixel | onnx:PATH.
+  std::string encoder;      ///< Encoder spec: pixel | onnx:PATH | torchscript:PATH.
   int encoder_threads = 0;  ///< Inference threads of the encoder (0 = one per core).
   int workers = 0;          ///< Decode+encode worker threads.
   int live_queue = 0;       ///< Live frames waiting per stream (newest wins beyond).

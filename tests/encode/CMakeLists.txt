@@ -35,6 +35,27 @@ add_test(NAME encode_export_parity_liv
 set_tests_properties(encode_export_parity_liv PROPERTIES FIXTURES_REQUIRED encode_media
                                                          TIMEOUT 900 LABELS python)
 
+# ViTs through TorchScript (libtorch): DINOv2 ViT-B/14 (layer scale, position grid interpolated
+# from 37 x 37) and CLIP ViT-B/32 (its own block layout), torch vs `uvd embed`.
+add_test(NAME encode_export_parity_dinov2
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/deploy/export_encoder.py
+                 --preset dinov2-vitb14 --random-weights --seed 6
+                 --out ${UVD_ENCODE_TEST_DIR}/dinov2-vitb14.pt
+                 --parity-images ${UVD_ENCODE_TEST_DIR}/images --uvd $<TARGET_FILE:uvd>
+                 --max-rel-err 1e-4 --max-resize-diff 0.01
+                 --report ${UVD_ENCODE_TEST_DIR}/parity_dinov2.json)
+set_tests_properties(encode_export_parity_dinov2 PROPERTIES
+  FIXTURES_REQUIRED encode_media FIXTURES_SETUP encode_torchscript_model TIMEOUT 900
+  LABELS python)
+add_test(NAME encode_export_parity_clip_vit
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/deploy/export_encoder.py
+                 --preset clip-vit-b32 --random-weights --seed 7
+                 --out ${UVD_ENCODE_TEST_DIR}/clip-vit-b32.pt
+                 --parity-images ${UVD_ENCODE_TEST_DIR}/images --uvd $<TARGET_FILE:uvd>
+                 --max-rel-err 1e-4 --max-resize-diff 0.01)
+set_tests_properties(encode_export_parity_clip_vit PROPERTIES FIXTURES_REQUIRED encode_media
+                                                              TIMEOUT 900 LABELS python)
+
 add_test(NAME encode_export_unit
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_export_encoder.py)
 set_tests_properties(encode_export_unit PROPERTIES TIMEOUT 300 LABELS python)
@@ -45,6 +66,12 @@ target_link_libraries(onnx_encoder_test PRIVATE uvd_test_media GTest::gtest_main
 gtest_discover_tests(onnx_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES
   FIXTURES_REQUIRED encode_vip_model LABELS python
   ENVIRONMENT UVD_TEST_ONNX_MODEL=${UVD_ENCODE_TEST_DIR}/vip.onnx)
+
+add_executable(torchscript_encoder_test torchscript_encoder_test.cpp)
+target_link_libraries(torchscript_encoder_test PRIVATE uvd_test_media GTest::gtest_main)
+gtest_discover_tests(torchscript_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES
+  FIXTURES_REQUIRED encode_torchscript_model LABELS python
+  ENVIRONMENT UVD_TEST_TORCHSCRIPT_MODEL=${UVD_ENCODE_TEST_DIR}/dinov2-vitb14.pt)
 
 # Throughput benchmark (not a ctest): bench_encoders [--model PATH.onnx]
 add_executable(bench_encoders bench_encoders.cpp)

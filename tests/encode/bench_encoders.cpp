@@ -1,10 +1,12 @@
-/// @file Encoder throughput: frames/s of the pixel and ONNX encoders at batch 1 and 16, decode
-/// and preprocessing rates, and PyTorch on the same exported model in the same run.
+/// @file Encoder throughput: frames/s of the pixel, ONNX (ResNet-50) and TorchScript (ViT-B/16)
+/// encoders at batch 1 and 16, decode and preprocessing rates, and PyTorch on the same exported
+/// models in the same run.
 ///
 /// Usage: bench_encoders [--model PATH.onnx] [--uvd-root DIR] [--torch-seconds S]
 ///                       [google benchmark flags]
 /// Without --model a random-weight ResNet-50 (VIP preset) is exported to a temporary folder
-/// with deploy/export_encoder.py (same seed as the torch side, so both run the same network).
+/// with deploy/export_encoder.py, and a random-weight torchvision ViT-B/16 always is (same seed
+/// as the torch side, so both run the same network).
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -21,6 +23,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -37,6 +40,7 @@ namespace fs = std::filesystem;
 using uvd::encode::Encoder;
 
 constexpr double kResnet50Gflop = 8.2;  // per 224 x 224 frame (2 x 4.1 GMAC)
+constexpr double kVitB16Gflop = 35.1;   // per 224 x 224 frame (2 x 17.56 GMAC, torchvision)
 constexpr int kSeed = 3;
 
 std::map<std::string, std::unique_ptr<Encoder>>& encoders() {
@@ -159,6 +163,47 @@ Peak cpu_peak(int cores) {
   return p;
 }
 
+// A model exported by deploy/export_encoder.py with random weights (seed kSeed, the same as the
+// PyTorch side's), kept in a temporary folder between runs.
+std::string exported_model(const std::string& script, const std::string& preset,
+                           const std::string& file) {
+  const fs::path dir = fs::temp_directory_path() / "uvd_bench_encoders";
+  fs::create_directories(dir);
+  const std::string model = (dir / file).string();
+  if (fs::exists(model)) return model;
+  std::cerr << "exporting a random-weight " << preset << " to " << model << "\n";
+  if (std::system(fmt::format("/usr/bin/python3 {} --preset {} --random-weights --seed {} --out {}",
+                              script, preset, kSeed, model)
+                      .c_str()) != 0)
+    throw std::runtime_error("export of " + preset + " failed; pass --model PATH.onnx");
+  return model;
+}
+
+// PyTorch frames/s by batch ("1", "16") for the same architecture and weights, or null.
+nlohmann::json torch_frames_per_second(const std::string& script, const std::string& preset,
+                                       int cores, double seconds) {
+  std::cerr << "running PyTorch " << preset << " (" << cores << " threads)...\n";
+  const std::string out = run_command(
+      fmt::format("/usr/bin/python3 {} --preset {} --random-weights --seed {} --bench-torch 1,16 "
+                  "--bench-threads {} --bench-seconds {} 2>/dev/null",
+                  script, preset, kSeed, cores, seconds));
+  try {
+    return nlohmann::json::parse(out.substr(out.find('{')))["frames_per_second"];
+  } catch (const std::exception&) {
+    std::cerr << "PyTorch side unavailable (python3-torch missing?); no ratio\n";
+    return nullptr;
+  }
+}
+
+// One model of the summary table: our encoder's benchmark key, its row label, its FLOP count
+// and the export_encoder.py preset the PyTorch side runs.
+struct Row {
+  std::string key;
+  std::string label;
+  double gflop_per_frame;
+  std::string torch_preset;
+};
+
 // The program; main() adds the last-resort handler.
 int run(int argc, char** argv) {
   std::string model;
@@ -179,25 +224,12 @@ int run(int argc, char** argv) {
   }
   const std::string script = (root / "deploy" / "export_encoder.py").string();
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
-  if (model.empty()) {
-    const fs::path dir = fs::temp_directory_path() / "uvd_bench_encoders";
-    fs::create_directories(dir);
-    model = (dir / "vip.onnx").string();
-    if (!fs::exists(model)) {
-      std::cerr << "exporting a random-weight ResNet-50 (VIP preset) to " << model << "\n";
-      const int rc = std::system(fmt::format("/usr/bin/python3 {} --preset vip --random-weights "
-                                             "--seed {} --out {}",
-                                             script, kSeed, model)
-                                     .c_str());
-      if (rc != 0) {
-        std::cerr << "export failed; pass --model PATH.onnx\n";
-        return 1;
-      }
-    }
-  }
+  if (model.empty()) model = exported_model(script, "vip", "vip.onnx");
+  const std::string vit = exported_model(script, "vit-b16", "vit-b16.pt");
 
   encoders()["pixel"] = uvd::encode::make_encoder("pixel");
   encoders()["onnx"] = uvd::encode::make_encoder("onnx:" + model, {cores, 16});
+  encoders()["torchscript"] = uvd::encode::make_encoder("torchscript:" + vit, {cores, 16});
   benchmark::RegisterBenchmark("decode_jpeg_640x480", bench_decode_jpeg);
   benchmark::RegisterBenchmark("preprocess_vip_640x480", bench_preprocess);
   for (const int batch : {1, 16}) {
@@ -205,11 +237,13 @@ int run(int argc, char** argv) {
         ->Arg(batch)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
-    benchmark::RegisterBenchmark("embed_onnx", bench_embed, std::string("onnx"))
-        ->Arg(batch)
-        ->Unit(benchmark::kMillisecond)
-        ->MinTime(batch == 1 ? 3.0 : 6.0)
-        ->UseRealTime();
+    for (const char* key : {"onnx", "torchscript"})
+      benchmark::RegisterBenchmark(fmt::format("embed_{}", key).c_str(), bench_embed,
+                                   std::string(key))
+          ->Arg(batch)
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(batch == 1 ? 3.0 : 6.0)
+          ->UseRealTime();
   }
 
   int bench_argc = static_cast<int>(rest.size());
@@ -217,38 +251,36 @@ int run(int argc, char** argv) {
   Collector reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
 
-  // PyTorch on the same architecture and weights (same seed), same threads, same run.
-  std::cerr << "running PyTorch (" << cores << " threads) on the same model...\n";
-  const std::string torch_out = run_command(
-      fmt::format("/usr/bin/python3 {} --preset vip --random-weights --seed {} --bench-torch 1,16 "
-                  "--bench-threads {} --bench-seconds {} 2>/dev/null",
-                  script, kSeed, cores, torch_seconds));
-  nlohmann::json torch = nullptr;
-  try {
-    torch = nlohmann::json::parse(torch_out.substr(torch_out.find('{')))["frames_per_second"];
-  } catch (const std::exception&) {
-    std::cerr << "PyTorch side unavailable (python3-torch missing?); no ratio\n";
-  }
-
+  // PyTorch on the same architectures and weights (same seed), same threads, same run.
+  const std::vector<Row> rows = {
+      {"embed_onnx", "onnx ResNet-50 (vip)", kResnet50Gflop, "vip"},
+      {"embed_torchscript", "torchscript ViT-B/16", kVitB16Gflop, "vit-b16"},
+  };
   const Peak peak = cpu_peak(cores);
+  std::vector<nlohmann::json> torch;
+  for (const Row& row : rows)
+    torch.push_back(torch_frames_per_second(script, row.torch_preset, cores, torch_seconds));
+
   std::cout << "\nEncoder throughput (" << cores << " threads; OpenCV " << cv::getNumThreads()
             << " threads)\n";
   std::cout << fmt::format("{:<26} {:>6} {:>10} {:>10} {:>9} {:>8} {:>8}\n", "encoder", "batch",
                            "frames/s", "torch f/s", "vs torch", "GFLOP/s", "% peak");
-  for (const int batch : {1, 16}) {
-    const std::string key = fmt::format("embed_onnx/{}", batch);
-    if (!results().count(key)) continue;
-    const double fps = results()[key];
-    const double gflops = fps * kResnet50Gflop;
-    std::string torch_fps = "-", ratio = "-";
-    if (torch.is_object() && torch.contains(std::to_string(batch))) {
-      const double t = torch[std::to_string(batch)].get<double>();
-      torch_fps = fmt::format("{:.2f}", t);
-      ratio = fmt::format("{:.2f}x", fps / t);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (const int batch : {1, 16}) {
+      const std::string key = fmt::format("{}/{}", rows[r].key, batch);
+      if (!results().count(key)) continue;
+      const double fps = results()[key];
+      const double gflops = fps * rows[r].gflop_per_frame;
+      std::string torch_fps = "-", ratio = "-";
+      if (torch[r].is_object() && torch[r].contains(std::to_string(batch))) {
+        const double t = torch[r][std::to_string(batch)].get<double>();
+        torch_fps = fmt::format("{:.2f}", t);
+        ratio = fmt::format("{:.2f}x", fps / t);
+      }
+      std::cout << fmt::format("{:<26} {:>6} {:>10.2f} {:>10} {:>9} {:>8.1f} {:>7.1f}%\n",
+                               rows[r].label, batch, fps, torch_fps, ratio, gflops,
+                               100.0 * gflops / peak.gflops);
     }
-    std::cout << fmt::format("{:<26} {:>6} {:>10.2f} {:>10} {:>9} {:>8.1f} {:>7.1f}%\n",
-                             "onnx ResNet-50 (vip)", batch, fps, torch_fps, ratio, gflops,
-                             100.0 * gflops / peak.gflops);
   }
   for (const int batch : {1, 16}) {
     const std::string key = fmt::format("encode_pixel/{}", batch);
@@ -261,7 +293,8 @@ int run(int argc, char** argv) {
     if (results().count(key))
       std::cout << fmt::format("{:<26} {:>6} {:>10.0f}   (one thread)\n", key, 1, results()[key]);
   std::cout << fmt::format("peak {:.1f} GFLOP/s: {}\n", peak.gflops, peak.how);
-  std::cout << "ResNet-50 counted at " << kResnet50Gflop << " GFLOP per 224x224 frame\n";
+  std::cout << "ResNet-50 counted at " << kResnet50Gflop << " GFLOP and ViT-B/16 at "
+            << kVitB16Gflop << " GFLOP per 224x224 frame\n";
   return 0;
 }
 

@@ -16,42 +16,21 @@
 #include <vector>
 
 #include "daemon/encode/pixel_encoder.h"
+#include "tests/encode/model_fixture.h"
 #include "tests/encode/test_media.h"
 
 namespace uvd::encode {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::exported_model;
 
-std::string model_path() {
-  const char* path = std::getenv("UVD_TEST_ONNX_MODEL");
-  if (path == nullptr) ADD_FAILURE() << "UVD_TEST_ONNX_MODEL is not set (run through ctest)";
-  return path ? path : "";
-}
-
-nlohmann::json sidecar_json() {
-  std::ifstream in(sidecar_path(model_path()));
-  return nlohmann::json::parse(in);
-}
-
-// A copy of the model in its own folder with the given sidecar (a symlink: no 100 MB copy).
+std::string model_path() { return exported_model("UVD_TEST_ONNX_MODEL"); }
+nlohmann::json sidecar_json() { return testing::sidecar_of(model_path()); }
 std::string model_with_sidecar(const std::string& name, const std::string& sidecar_text) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("uvd_onnx_" + name);
-  fs::create_directories(dir);
-  const fs::path model = dir / "model.onnx";
-  if (!fs::exists(model)) fs::create_symlink(model_path(), model);
-  std::ofstream(dir / "model.json") << sidecar_text;
-  return model.string();
+  return testing::model_with_sidecar(model_path(), "onnx_" + name, sidecar_text);
 }
-
-std::string load_error(const std::string& path) {
-  try {
-    OnnxEncoder encoder(path, {});
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string load_error(const std::string& path) { return testing::load_error<OnnxEncoder>(path); }
 
 class OnnxEncoderTest : public ::testing::Test {
  protected:
@@ -154,13 +133,13 @@ TEST(OnnxEncoderErrors, SidecarProblemsAreNamed) {
   nlohmann::json no_dim = sidecar_json();
   no_dim.erase("dim");
   nlohmann::json bad_preset = sidecar_json();
-  bad_preset["preset"] = "dinov2";
+  bad_preset["preset"] = "alexnet";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {model_with_sidecar("dim", wrong_dim.dump()), "the sidecar says dim 512"},
       {model_with_sidecar("output", wrong_output.dump()), "forward pass failed"},
       {model_with_sidecar("size", wrong_size.dump()), "input_size: 256 but preset 'vip'"},
       {model_with_sidecar("nodim", no_dim.dump()), "dim: missing"},
-      {model_with_sidecar("preset", bad_preset.dump()), "unknown name 'dinov2'"},
+      {model_with_sidecar("preset", bad_preset.dump()), "unknown name 'alexnet'"},
       {model_with_sidecar("json", "{ not json"), "not valid JSON"},
   };
   for (const auto& [path, reason] : cases)

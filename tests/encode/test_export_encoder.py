@@ -25,11 +25,19 @@ def run_script(*args):
 
 
 class Refusals(unittest.TestCase):
-    def test_vit_preset_fails_with_a_clear_message(self):
-        result = run_script("--preset", "clip-vit-b16", "--random-weights", "--out", "/tmp/x.onnx")
+    def test_vit_as_onnx_fails_with_a_clear_message(self):
+        result = run_script("--preset", "clip-vit-b16", "--format", "onnx", "--random-weights",
+                            "--out", "/tmp/x.onnx")
         self.assertEqual(result.returncode, 2)
         self.assertIn("Vision Transformer", result.stderr)
         self.assertIn("Expand", result.stderr)
+        self.assertIn("torchscript:PATH", result.stderr)
+        self.assertNotIn("Traceback", result.stderr)
+
+    def test_missing_vit_package_points_to_the_alternatives(self):
+        result = run_script("--preset", "vc1-vitb", "--out", "/tmp/x.pt")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("package is not installed", result.stderr)
         self.assertNotIn("Traceback", result.stderr)
 
     def test_unknown_preset(self):
@@ -80,18 +88,60 @@ class IdentityRewrite(unittest.TestCase):
 
 class Checkpoints(unittest.TestCase):
     def test_wrapper_prefixes_are_stripped(self):
-        source = export_encoder.randomize(export_encoder.ARCHITECTURES["r3m"][1](), seed=5)
+        source = export_encoder.randomize(export_encoder.ARCHITECTURES["r3m"].builder(), seed=5)
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "r3m.pt")
             torch.save({"r3m": {"module.convnet." + k: v for k, v in source.state_dict().items()}},
                        path)
             loaded = export_encoder.load_from_checkpoint(
-                export_encoder.ARCHITECTURES["r3m"][1](), path)
+                export_encoder.ARCHITECTURES["r3m"].builder(), path)
             for key, value in source.state_dict().items():
                 self.assertTrue(torch.equal(value, loaded.state_dict()[key]), key)
             torch.save({"unrelated": torch.zeros(3)}, path)
             with self.assertRaises(export_encoder.ExportError):
-                export_encoder.load_from_checkpoint(export_encoder.ARCHITECTURES["r3m"][1](), path)
+                export_encoder.load_from_checkpoint(export_encoder.ARCHITECTURES["r3m"].builder(), path)
+
+
+class VitStateDicts(unittest.TestCase):
+    """The ViTs take the real checkpoints' keys and shapes, so --checkpoint loads them."""
+
+    def test_dinov2_keys_and_shapes(self):
+        # facebookresearch/dinov2 DinoVisionTransformer (vit_base, patch 14, img_size 518).
+        state = export_encoder.ARCHITECTURES["dinov2-vitb14"].builder().state_dict()
+        self.assertEqual(tuple(state["pos_embed"].shape), (1, 37 * 37 + 1, 768))
+        self.assertEqual(tuple(state["patch_embed.proj.weight"].shape), (768, 3, 14, 14))
+        block = sorted(k[len("blocks.11."):] for k in state if k.startswith("blocks.11."))
+        self.assertEqual(block, sorted(
+            ["attn.proj.bias", "attn.proj.weight", "attn.qkv.bias", "attn.qkv.weight",
+             "ls1.gamma", "ls2.gamma", "mlp.fc1.bias", "mlp.fc1.weight", "mlp.fc2.bias",
+             "mlp.fc2.weight", "norm1.bias", "norm1.weight", "norm2.bias", "norm2.weight"]))
+        self.assertNotIn("blocks.12.norm1.weight", state)
+
+    def test_clip_vit_keys_and_shapes(self):
+        # openai/CLIP model.py VisionTransformer for ViT-B/32.
+        state = export_encoder.ARCHITECTURES["clip-vit-b32"].builder().state_dict()
+        self.assertEqual(tuple(state["conv1.weight"].shape), (768, 3, 32, 32))
+        self.assertEqual(tuple(state["positional_embedding"].shape), (50, 768))
+        self.assertEqual(tuple(state["proj"].shape), (768, 512))
+        for key in ("class_embedding", "ln_pre.weight", "ln_post.bias",
+                    "transformer.resblocks.11.attn.in_proj_weight",
+                    "transformer.resblocks.11.attn.out_proj.weight",
+                    "transformer.resblocks.11.mlp.c_fc.weight",
+                    "transformer.resblocks.11.mlp.c_proj.bias", "transformer.resblocks.11.ln_2.bias"):
+            self.assertIn(key, state)
+
+    def test_a_dinov2_checkpoint_with_extra_keys_and_a_prefix_loads(self):
+        architecture = export_encoder.ARCHITECTURES["dinov2-vitb14"]
+        source = export_encoder.randomize(architecture.builder(), seed=2)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "dinov2.pth")
+            state = {"backbone." + k: v for k, v in source.state_dict().items()}
+            state["backbone.mask_token"] = torch.zeros(1, 768)
+            torch.save(state, path)
+            loaded = export_encoder.load_from_checkpoint(architecture.builder(), path).eval()
+        x = torch.rand(2, 3, 224, 224)
+        with torch.no_grad():
+            self.assertTrue(torch.equal(loaded(x), source.eval()(x)))
 
 
 class ClipAttentionPool(unittest.TestCase):

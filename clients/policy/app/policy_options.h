@@ -21,7 +21,7 @@ struct PolicyConfig {
   std::string model;         ///< Model folder `train` wrote.
   std::string labels;        ///< Goal labels for training.
   std::string goals;         ///< Subgoals `evaluate` relays (empty = the model's labels).
-  std::string encoder;       ///< Frozen encoder spec: pixel | onnx:PATH.
+  std::string encoder;       ///< Frozen encoder spec: pixel | onnx:PATH | torchscript:PATH.
   int steps = 0;             ///< Optimiser steps.
   int batch_size = 0;        ///< Samples per step.
   double learning_rate = 0;  ///< Initial AdamW learning rate.
