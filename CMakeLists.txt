@@ -13,6 +13,9 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+# `cmake --install build --prefix P`: programs in P/bin, the client library, its headers and
+# its CMake and pkg-config files (clients/lib), the Python message types.
+include(GNUInstallDirs)
 
 option(UVD_WERROR "Treat warnings in the project's code as errors (on in CI)" OFF)
 set(UVD_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (empty: none)")

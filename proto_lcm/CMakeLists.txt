@@ -47,15 +47,19 @@ add_custom_command(
   COMMENT "lcm-gen: Python message types"
   VERBATIM)
 add_custom_target(uvd_lcm_python ALL DEPENDS ${python_modules})
-include(GNUInstallDirs)
+# Installed: the generated C++ headers beside the client's (P/include/uvd/uvd/*.hpp), the
+# Python packages into dist-packages.
+install(DIRECTORY ${LCM_CPP_DIR}/uvd ${LCM_CPP_DIR}/bot_core
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/uvd)
 install(DIRECTORY ${UVD_LCM_PYTHON_DIR}/uvd ${UVD_LCM_PYTHON_DIR}/bot_core
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
 
 add_library(uvd_lcm_types INTERFACE)
 add_dependencies(uvd_lcm_types uvd_lcm_cpp)
 # SYSTEM: warnings in lcm-gen output are not ours to fix.
-target_include_directories(uvd_lcm_types SYSTEM INTERFACE ${LCM_CPP_DIR} ${LCM_INCLUDE_DIR})
-target_link_libraries(uvd_lcm_types INTERFACE ${LCM_LIBRARY})
+target_include_directories(uvd_lcm_types SYSTEM INTERFACE $<BUILD_INTERFACE:${LCM_CPP_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uvd> ${LCM_INCLUDE_DIR})
+target_link_libraries(uvd_lcm_types INTERFACE $<BUILD_INTERFACE:${LCM_LIBRARY}> $<INSTALL_INTERFACE:lcm>)
 
 if(JAVAC AND JAR AND EXISTS ${LCM_JAVA_JAR})
   set(UVD_LCM_JAR ${CMAKE_BINARY_DIR}/share/java/uvd_lcm_types.jar
@@ -83,7 +87,7 @@ endif()
 find_package(fmt REQUIRED)
 add_library(uvd_proto channels.h error_code.cpp ids.cpp lcm_url.cpp modes.cpp paging.cpp task_file.cpp
                       wire_check.cpp)
-target_include_directories(uvd_proto PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(uvd_proto PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uvd>)
 target_link_libraries(uvd_proto PUBLIC uvd_lcm_types PRIVATE fmt::fmt)
 
 # uvd_image_codec: the wire-image codec, uvd.image_data_t / bot_core.image_t <-> OpenCV RGB
@@ -93,6 +97,6 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 # libjpeg directly for JPEG, so that its corrupt-data warnings can be errors (imdecode hides them).
 find_package(JPEG REQUIRED)
 add_library(uvd_image_codec image_decode.cpp image_codec.cpp jpeg_strict.cpp)
-target_include_directories(uvd_image_codec PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(uvd_image_codec PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uvd>)
 target_link_libraries(uvd_image_codec
   PUBLIC uvd_lcm_types opencv_core opencv_imgproc opencv_imgcodecs PRIVATE fmt::fmt JPEG::JPEG)

@@ -38,3 +38,4 @@ add_executable(uvd-sim
   app/expert_command.cpp
 )
 target_link_libraries(uvd-sim PRIVATE uvd_sim uvd_client uvd_term uvd_options uvd_proto CLI11::CLI11)
+install(TARGETS uvd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,3 +17,4 @@ target_link_libraries(uvd_cli_commands PUBLIC uvd_client PRIVATE uvd_term)
 
 add_executable(uvd main.cpp)
 target_link_libraries(uvd PRIVATE uvd_cli_commands)
+install(TARGETS uvd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -34,3 +34,4 @@ add_executable(uvd-policy
   app/table_command.cpp
 )
 target_link_libraries(uvd-policy PRIVATE uvd_policy uvd_policy_process uvd_report uvd_term uvd_options uvd_proto CLI11::CLI11 fmt::fmt)
+install(TARGETS uvd-policy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

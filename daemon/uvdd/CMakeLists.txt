@@ -21,3 +21,4 @@ target_link_libraries(uvdd_lib
 
 add_executable(uvdd main.cpp)
 target_link_libraries(uvdd PRIVATE uvdd_lib)
+install(TARGETS uvdd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

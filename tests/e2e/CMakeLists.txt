@@ -53,6 +53,23 @@ set_tests_properties(policy_bus_same_actions_as_in_process PROPERTIES
   TIMEOUT 600 RUN_SERIAL TRUE LABELS policy
   FAIL_REGULAR_EXPRESSION "error:")
 
+# The replay recipe: a logged session's inputs, replayed into a fresh uvdd, give its outputs.
+add_executable(replay_check replay_check.cpp)
+target_link_libraries(replay_check PRIVATE uvd_proto uvd_lcm_types)
+add_dependencies(replay_check uvdd uvd make_test_media)
+add_test(NAME replayed_inputs_reproduce_subgoals_and_rewards
+         COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(replayed_inputs_reproduce_subgoals_and_rewards PROPERTIES
+  TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The installed library: a project outside the tree builds against `cmake --install`'s prefix
+# (find_package(uvd) and pkg-config) and runs against the installed uvdd.
+add_test(NAME install_consumer_builds_and_runs_against_the_prefix
+         COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh
+                 ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_consumer_builds_and_runs_against_the_prefix PROPERTIES
+  TIMEOUT 600 RUN_SERIAL TRUE)
+
 # Load benchmark (not part of ctest): see the header of bench_streams.cpp.
 add_executable(bench_streams bench_streams.cpp)
 target_link_libraries(bench_streams PRIVATE uvd_client uvd_bus uvd_test_media benchmark::benchmark)
