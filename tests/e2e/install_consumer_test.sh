@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# An installed uvd, used by a project outside the tree: `cmake --install` into a fresh prefix;
+# the consumer project (tests/e2e/consumer, copied out of the tree) built against the prefix
+# with find_package(uvd) (the client in a shared library) and a second build of it with
+# pkg-config; neither may see an include path into uvd's source or build tree. Both then
+# record a demo and follow it through the installed uvdd.
+# Run through netns_run.sh (ttl=0, loopback only).
+# Usage: install_consumer_test.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$(realpath "$1")
+source=$(realpath "$2")
+if [[ "${UVD_IN_NETNS:-}" != 1 ]]; then
+  echo "install_consumer_test.sh: run me through tests/e2e/netns_run.sh" >&2
+  exit 2
+fi
+dir=$(mktemp -d /tmp/uvd_consumer.XXXXXX)
+prefix=$dir/prefix
+url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+uvdd_pid=""
+cleanup() {
+  [[ -n "$uvdd_pid" ]] && { kill -TERM "$uvdd_pid" 2>/dev/null || true; wait "$uvdd_pid" || true; }
+  rm -rf "$dir"
+}
+trap cleanup EXIT
+
+cmake --install "$build" --prefix "$prefix" >"$dir/install.log"
+for f in bin/uvdd bin/uvd bin/uvd-sim bin/uvd-policy include/uvd/clients/lib/uvd_client.h \
+         include/uvd/uvd/frame_t.hpp lib/cmake/uvd/uvdConfig.cmake lib/pkgconfig/uvd-client.pc; do
+  [[ -e "$prefix/$f" ]] || { echo "install: $prefix/$f missing"; exit 1; }
+done
+# Every header the client's header reaches must be under the prefix: compile it on its own.
+echo '#include <clients/lib/uvd_client.h>' | g++ -std=c++17 -fsyntax-only -x c++ - \
+  -I"$prefix/include/uvd" $(pkg-config --cflags opencv4 lcm)
+
+cp -r "$source/tests/e2e/consumer" "$dir/consumer"
+cmake -S "$dir/consumer" -B "$dir/consumer/build" -DCMAKE_PREFIX_PATH="$prefix" \
+      -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >"$dir/configure.log"
+cmake --build "$dir/consumer/build" -j2 >"$dir/build.log" ||
+  { cat "$dir/build.log"; exit 1; }
+if grep -E -- "-I(system )?($source|$build)" "$dir/consumer/build/compile_commands.json"; then
+  echo "the consumer was compiled with an include path into uvd's tree"; exit 1
+fi
+readelf -d "$dir/consumer/build/librobot_plugin.so" | grep -q "NEEDED.*liblcm" ||
+  { echo "librobot_plugin.so does not link LCM: the client did not go into it"; exit 1; }
+
+# The same consumer with pkg-config only.
+export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
+g++ -std=c++17 -fPIC -shared -o "$dir/libplugin_pc.so" "$dir/consumer/robot_plugin.cpp" \
+  $(pkg-config --cflags uvd-client) $(pkg-config --libs uvd-client)
+g++ -std=c++17 -o "$dir/consumer_pc" "$dir/consumer/main.cpp" -L"$dir" -lplugin_pc \
+  -Wl,-rpath,"$dir"
+
+"$prefix/bin/uvdd" --lcm-url "$url" --data-dir "$dir/data" >"$dir/uvdd.log" 2>&1 &
+uvdd_pid=$!
+"$dir/consumer/build/consumer" "$url" task-cmake | tee "$dir/cmake_run.log"
+"$dir/consumer_pc" "$url" task-pkgconfig | tee "$dir/pc_run.log"
+[[ -f "$dir/data/tasks/task-cmake.task" && -f "$dir/data/tasks/task-pkgconfig.task" ]] ||
+  { echo "uvdd did not store both tasks"; ls -R "$dir/data"; cat "$dir/uvdd.log"; exit 1; }
+echo "install_consumer_test: ok"
