@@ -327,6 +327,13 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
   spdlog::info("stream {}: recording demo '{}'", stream_, episode);
 }
 
+void StreamProcessor::publish_final_list(const uvd::subgoals_t& list) {
+  // Stamped before publishing: on loopback a sender gets the list and repeats END_DEMO within
+  // microseconds, and that repeat must count as sent after it saw the list.
+  last_list_published_ns_ = steady_ns();
+  services_.outputs.subgoals(list);
+}
+
 bool StreamProcessor::repeat_stored_demo(const ControlJob& job) {
   if (demo_ || job.control.episode != last_stored_demo_) return false;
   const std::shared_ptr<const StoredTask> task = services_.tasks.get(job.control.episode);
@@ -335,8 +342,7 @@ bool StreamProcessor::repeat_stored_demo(const ControlJob& job) {
   // see it (a long demo takes a while): that publication answers it. Without this, repeats
   // queued behind a long demo would each send all its pages again.
   if (job.recv_ns != 0 && job.recv_ns < last_list_published_ns_) return true;
-  services_.outputs.subgoals(stored_task_subgoals(task->record, stream_));
-  last_list_published_ns_ = steady_ns();
+  publish_final_list(stored_task_subgoals(task->record, stream_));
   spdlog::info("stream {}: END_DEMO '{}' repeated: the stored task's subgoals sent again", stream_,
                job.control.episode);
   return true;
@@ -406,8 +412,7 @@ void StreamProcessor::end_demo(const ControlJob& job) {
                       "{} frames received",
                       list.num_missing, list.num_dropped, list.num_frames));
   }
-  services_.outputs.subgoals(list);
-  last_list_published_ns_ = steady_ns();
+  publish_final_list(list);
   if (list.stored) {
     uvd::task_list_t tasks{};
     tasks.utime = bus::now_utime();

@@ -132,6 +132,8 @@ class StreamProcessor {
   void take_dropped_demo_frames();
   // Sets (or clears) the demo the bus thread sees as open.
   void set_open_demo(std::optional<std::string> episode);
+  // Publishes a demo's final list and notes when (repeats received before that are answered).
+  void publish_final_list(const uvd::subgoals_t& list);
   // Publishes the stored task's list again for a repeated END_DEMO of the demo this stream
   // stored last; false if it is not that.
   bool repeat_stored_demo(const ControlJob& job);
