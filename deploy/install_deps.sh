@@ -16,8 +16,11 @@ packages=(
   libtorch-dev libopenblas0-pthread
   # tests and tools: network namespaces, lcm-spy, headless X
   iproute2 util-linux default-jdk-headless libjchart2d-java xvfb
-  # encoder export and parity tests (Python only here, never in the serving path)
-  python3 python3-numpy python3-torch python3-torchvision python3-onnx
+  # the Slurm recipe's test: a one-node Slurm on localhost (deploy/slurm, tests/deploy)
+  slurm-wlm munge
+  # encoder export and parity tests, the k8s manifest test (Python only here, never in the
+  # serving path)
+  python3 python3-numpy python3-torch python3-torchvision python3-onnx python3-yaml
 )
 
 missing=()

@@ -1,4 +1,6 @@
 add_library(uvd_cli_commands
+  batch_command.cpp
+  batch_manifest.cpp
   decompose_command.cpp
   embed_command.cpp
   frame_input.cpp

@@ -25,6 +25,8 @@ void add_stream_command(CLI::App& app);
 void add_monitor_command(CLI::App& app);
 /// `uvd tasks list|show|delete|export`: the task library of uvdd.
 void add_tasks_command(CLI::App& app);
+/// `uvd batch manifest|run|summary`: a whole dataset, in shards.
+void add_batch_command(CLI::App& app);
 /// `uvd follow`, `uvd reset`, `uvd demo begin|end`: commands for one stream.
 void add_control_commands(CLI::App& app);
 

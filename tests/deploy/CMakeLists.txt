@@ -1,0 +1,17 @@
+# Tests of deploy/: the Slurm recipe on a real one-node Slurm started by the test (root, Debian
+# slurm-wlm and munge), inside a private network namespace.
+add_test(NAME slurm_array_equals_unsharded_run
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/e2e/netns_run.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_array_equals_unsharded_run PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# deploy/k8s without a cluster: the Jobs parse as Indexed Jobs, and their commands run here as
+# the pods would (one per index), giving a complete summary.
+add_test(NAME k8s_jobs_parse_and_their_commands_cover_the_dataset
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/k8s_job_test.py ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(k8s_jobs_parse_and_their_commands_cover_the_dataset PROPERTIES TIMEOUT 300
+                                                                                LABELS python)
+
+# The 1 -> 2 shard scaling of `uvd batch` (not a ctest): bench_batch.sh BIN_DIR [EPISODES]
