@@ -4,9 +4,6 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)
 find_package(OpenSSL REQUIRED)
 find_package(fmt REQUIRED)
-# libtorch for TorchScript encoders (ViTs, which OpenCV 4.6 dnn cannot import); only
-# torchscript_encoder.cpp includes it.
-find_package(Torch REQUIRED)
 
 add_library(uvd_encode
   encoder.cpp
@@ -20,10 +17,28 @@ add_library(uvd_encode
   preset.cpp
   resize.cpp
   sidecar.cpp
-  torchscript_encoder.cpp
 )
 target_include_directories(uvd_encode PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(uvd_encode SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_encode
   PUBLIC uvd_image_codec ${OpenCV_LIBS} Eigen3::Eigen
-  PRIVATE OpenSSL::Crypto fmt::fmt nlohmann_json::nlohmann_json Threads::Threads ${TORCH_LIBRARIES})
+  PRIVATE OpenSSL::Crypto fmt::fmt nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+# Position-independent: the TorchScript plugin below links a copy of it.
+set_target_properties(uvd_encode PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# uvd_torchscript: the TorchScript encoder (libtorch; ViTs, which OpenCV 4.6 dnn cannot import),
+# a shared library that make_encoder() loads with dlopen the first time a torchscript: encoder
+# is asked for. Linked into every program, libtorch's static initialisers would cost each of
+# them about a second at start-up, `uvd --help` included. Its copy of uvd_encode stays inside
+# it (--exclude-libs). Searched for next to the program: ../lib in the build tree, the install's
+# library folder, or $UVD_PLUGIN_DIR.
+find_package(Torch REQUIRED)
+add_library(uvd_torchscript SHARED torchscript_encoder.cpp)
+target_link_libraries(uvd_torchscript PRIVATE uvd_encode fmt::fmt ${TORCH_LIBRARIES})
+target_link_options(uvd_torchscript PRIVATE -Wl,--exclude-libs,ALL)
+file(RELATIVE_PATH UVD_INSTALLED_PLUGIN_DIR /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR}/uvd)
+file(RELATIVE_PATH UVD_BUILD_PLUGIN_DIR ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+     ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+target_compile_definitions(uvd_encode PRIVATE
+  UVD_PLUGIN_DIRS_FROM_PROGRAM="${UVD_BUILD_PLUGIN_DIR}:${UVD_INSTALLED_PLUGIN_DIR}")
+install(TARGETS uvd_torchscript LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/uvd)

@@ -103,3 +103,11 @@ Embeddings TorchScriptEncoder::embed_locked(const std::vector<cv::Mat>& inputs) 
 }
 
 }  // namespace uvd::encode
+
+/// The plugin's entry point, found by make_encoder() with dlsym: a new TorchScriptEncoder (the
+/// caller owns it). Throws std::invalid_argument as the constructor does.
+extern "C" __attribute__((visibility("default"))) uvd::encode::Encoder*
+uvd_make_torchscript_encoder(const std::string& model_path,
+                             const uvd::encode::EncoderOptions& options) {
+  return new uvd::encode::TorchScriptEncoder(model_path, options);
+}

@@ -25,7 +25,8 @@ trap cleanup EXIT
 
 cmake --install "$build" --prefix "$prefix" >"$dir/install.log"
 for f in bin/uvdd bin/uvd bin/uvd-sim bin/uvd-policy include/uvd/clients/lib/uvd_client.h \
-         include/uvd/uvd/frame_t.hpp lib/cmake/uvd/uvdConfig.cmake lib/pkgconfig/uvd-client.pc; do
+         include/uvd/uvd/frame_t.hpp lib/cmake/uvd/uvdConfig.cmake lib/pkgconfig/uvd-client.pc \
+         lib/uvd/libuvd_torchscript.so; do
   [[ -e "$prefix/$f" ]] || { echo "install: $prefix/$f missing"; exit 1; }
 done
 # Every header the client's header reaches must be under the prefix: compile it on its own.

@@ -68,7 +68,11 @@ gtest_discover_tests(onnx_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES
   ENVIRONMENT UVD_TEST_ONNX_MODEL=${UVD_ENCODE_TEST_DIR}/vip.onnx)
 
 add_executable(torchscript_encoder_test torchscript_encoder_test.cpp)
-target_link_libraries(torchscript_encoder_test PRIVATE uvd_test_media GTest::gtest_main)
+target_link_libraries(torchscript_encoder_test PRIVATE uvd_torchscript uvd_test_media
+                                                       GTest::gtest_main)
+target_compile_definitions(torchscript_encoder_test PRIVATE UVD_CLI="$<TARGET_FILE:uvd>"
+  UVD_PLUGIN_BUILD_DIR="$<TARGET_FILE_DIR:uvd_torchscript>")
+add_dependencies(torchscript_encoder_test uvd)
 gtest_discover_tests(torchscript_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES
   FIXTURES_REQUIRED encode_torchscript_model LABELS python
   ENVIRONMENT UVD_TEST_TORCHSCRIPT_MODEL=${UVD_ENCODE_TEST_DIR}/dinov2-vitb14.pt)

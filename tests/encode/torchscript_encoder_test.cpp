@@ -5,10 +5,14 @@
 #include "daemon/encode/torchscript_encoder.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
@@ -106,6 +110,38 @@ TEST(TorchScriptEncoder, ProblemsAreNamed) {
               std::string::npos)
         << e.what();
   }
+}
+
+// The plugin is found next to the program (here the build tree's lib/), or in $UVD_PLUGIN_DIR;
+// a program without it names every place it tried.
+TEST(TorchScriptEncoder, ProgramsLoadThePluginOnlyWhereTheyFindIt) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "uvd_torchscript_lonely" / "bin";
+  fs::create_directories(dir);
+  fs::copy_file(UVD_CLI, dir / "uvd", fs::copy_options::overwrite_existing);
+  const std::string frames = (dir / "frames").string();
+  fs::create_directories(frames);
+  cv::imwrite(frames + "/0.png", testing::textured_image(64, 48, 1));
+  const std::string embed = " embed --quiet --encoder torchscript:" + model_path() + " --frames " +
+                            frames + " --out " + (dir / "e.npy").string();
+  const auto run = [](const std::string& command) {
+    const int status =
+        std::system((command + " 2>" + ::testing::TempDir() + "/ts_err.txt").c_str());
+    std::ifstream err(::testing::TempDir() + "/ts_err.txt");
+    return std::make_pair(WEXITSTATUS(status),
+                          std::string(std::istreambuf_iterator<char>(err), {}));
+  };
+  const auto [lonely_rc, lonely_err] = run((dir / "uvd").string() + embed);
+  EXPECT_EQ(lonely_rc, 2);
+  EXPECT_NE(lonely_err.find("cannot load the TorchScript runtime libuvd_torchscript.so; tried:"),
+            std::string::npos)
+      << lonely_err;
+  EXPECT_NE(lonely_err.find((dir.parent_path() / "lib" / "libuvd_torchscript.so").string()),
+            std::string::npos)
+      << lonely_err;
+  const auto [env_rc, env_err] = run("UVD_PLUGIN_DIR=" + std::string(UVD_PLUGIN_BUILD_DIR) + " " +
+                                     (dir / "uvd").string() + embed);
+  EXPECT_EQ(env_rc, 0) << env_err;
+  EXPECT_TRUE(fs::exists(dir / "e.npy"));
 }
 
 }  // namespace
