@@ -29,6 +29,13 @@ Embeddings Encoder::encode(const std::vector<cv::Mat>& rgb_images) {
   return out;
 }
 
+void Encoder::check_forward_pass(int side) {
+  const cv::Mat grey(cv::Size(side, side), CV_8UC3, cv::Scalar(127, 127, 127));
+  const cv::Mat dark(grey.size(), CV_8UC3, cv::Scalar(20, 60, 100));
+  if (!embed_locked({preprocess(grey), preprocess(dark)}).allFinite())
+    throw std::invalid_argument("encoder " + name() + ": forward pass gave non-finite values");
+}
+
 Embedding Encoder::encode_one(const cv::Mat& rgb) {
   return embed({preprocess(rgb)}).row(0).transpose();
 }

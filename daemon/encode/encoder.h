@@ -56,6 +56,11 @@ class Encoder {
   explicit Encoder(int batch_size);
   /// The forward pass behind embed(); called with the lock held and a non-empty batch.
   virtual Embeddings embed_locked(const std::vector<cv::Mat>& inputs) = 0;
+  /// The load check of a model file: one forward pass on a batch of two different flat
+  /// `side` x `side` images (so the output must exist with the declared dimension and the graph
+  /// must take batches), whose values must be finite. Call it at the end of the constructor.
+  /// Throws std::invalid_argument naming the encoder.
+  void check_forward_pass(int side);
 
  private:
   int batch_size_;

@@ -28,15 +28,8 @@ OnnxEncoder::OnnxEncoder(const std::string& model_path, const EncoderOptions& op
     throw std::invalid_argument(fmt::format("encoder {}: OpenCV dnn loaded an empty net", name_));
   net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
-  // Dry run with two different images: the output must exist, have the declared dimension,
-  // and the graph must accept batches (some exports only work for a batch of one in 4.6).
-  const cv::Mat grey(cv::Size(sidecar_.input_size, sidecar_.input_size), CV_8UC3,
-                     cv::Scalar(127, 127, 127));
-  const cv::Mat dark(grey.size(), CV_8UC3, cv::Scalar(20, 60, 100));
-  const Embeddings out = embed_locked({preprocess(grey), preprocess(dark)});
-  if (!out.allFinite())
-    throw std::invalid_argument(
-        fmt::format("encoder {}: forward pass gave non-finite values", name_));
+  // Some exports only work for a batch of one in OpenCV 4.6: the check runs a batch of two.
+  check_forward_pass(sidecar_.input_size);
 }
 
 cv::Mat OnnxEncoder::preprocess(const cv::Mat& rgb) const {

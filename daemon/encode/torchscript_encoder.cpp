@@ -50,15 +50,7 @@ TorchScriptEncoder::TorchScriptEncoder(const std::string& model_path, const Enco
         fmt::format("encoder {}: libtorch cannot load the model: {}", name_, torch_reason(e)));
   }
   module_->module.eval();
-  // Dry run with two different images, as for ONNX: the output must exist, have the declared
-  // dimension and be finite.
-  const cv::Mat grey(cv::Size(sidecar_.input_size, sidecar_.input_size), CV_8UC3,
-                     cv::Scalar(127, 127, 127));
-  const cv::Mat dark(grey.size(), CV_8UC3, cv::Scalar(20, 60, 100));
-  const Embeddings out = embed_locked({preprocess(grey), preprocess(dark)});
-  if (!out.allFinite())
-    throw std::invalid_argument(
-        fmt::format("encoder {}: forward pass gave non-finite values", name_));
+  check_forward_pass(sidecar_.input_size);
 }
 
 TorchScriptEncoder::~TorchScriptEncoder() = default;

@@ -3,7 +3,6 @@
 /// resuming, failures recorded, summary and its refusals.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include <set>
 #include <string>
 
+#include "tests/cli/run_uvd.h"
 #include "tests/encode/test_media.h"
 
 namespace uvd {
@@ -22,11 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using uvd::testing::Result;
 
 std::string slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -69,17 +65,7 @@ class BatchCommandTest : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   Result uvd(const std::string& args) const {
-    const std::string err_file = path("stderr.txt");
-    const std::string command = std::string(UVD_CLI) + " " + args + " 2>" + err_file;
-    Result result;
-    FILE* pipe = popen(command.c_str(), "r");
-    char buffer[4096];
-    std::size_t n;
-    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, n);
-    const int status = pclose(pipe);
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.err = slurp(err_file);
-    return result;
+    return uvd::testing::run_uvd(args, path("stderr.txt"));
   }
 
   // Writes the manifest of the dataset and returns its path.

@@ -1,7 +1,6 @@
 /// @file End-to-end tests of `uvd decompose` and `uvd synth`: the real binary on real files.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -11,17 +10,14 @@
 
 #include "daemon/core/decompose.h"
 #include "daemon/io/npy.h"
+#include "tests/cli/run_uvd.h"
 
 namespace uvd {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using testing::Result;
 
 class DecomposeCommandTest : public ::testing::Test {
  protected:
@@ -35,21 +31,9 @@ class DecomposeCommandTest : public ::testing::Test {
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  // Runs `uvd ARGS` (with `env` assignments before it), capturing stdout, stderr and the exit
-  // code.
+  // Runs `uvd ARGS` (with `env` assignments before it).
   Result uvd(const std::string& args, const std::string& env = "") const {
-    const std::string err_file = path("stderr.txt");
-    const std::string command = env + " " + std::string(UVD_CLI) + " " + args + " 2>" + err_file;
-    Result result;
-    FILE* pipe = popen(command.c_str(), "r");
-    char buffer[4096];
-    std::size_t n;
-    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, n);
-    const int status = pclose(pipe);
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream err(err_file);
-    result.err.assign(std::istreambuf_iterator<char>(err), {});
-    return result;
+    return testing::run_uvd(args, path("stderr.txt"), env);
   }
 
   fs::path dir_;

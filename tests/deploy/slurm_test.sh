@@ -27,10 +27,10 @@ trap cleanup EXIT
 # other interface, so nothing leaves it).
 ip addr add 192.0.2.1/32 dev lo
 
-# munge, with its own socket, key copy and files.
+# munge, with its own key, socket and files.
 mkdir -p "$dir/munge"
-cp /etc/munge/munge.key "$dir/munge/munge.key"
 chmod 700 "$dir/munge"
+head -c 1024 /dev/urandom >"$dir/munge/munge.key"
 chmod 600 "$dir/munge/munge.key"
 munged --force --foreground --socket="$dir/munge/munge.sock" --key-file="$dir/munge/munge.key" \
   --pid-file="$dir/munge/munged.pid" --log-file="$dir/munge/munged.log" \
