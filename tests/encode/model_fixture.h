@@ -29,14 +29,17 @@ inline nlohmann::json sidecar_of(const std::string& model) {
 }
 
 /// `model` in a folder of its own under `name`, with `sidecar_text` as its sidecar (a symlink
-/// to the model: no copy of hundreds of MB).
+/// to the model: no copy of hundreds of MB). The link is made anew each time: one left in the
+/// temporary directory by another checkout points at another export of the model, whose bytes
+/// differ (TorchScript archives record the exporting script's path).
 inline std::string model_with_sidecar(const std::string& model, const std::string& name,
                                       const std::string& sidecar_text) {
   const std::filesystem::path source(model);
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("uvd_" + name);
   std::filesystem::create_directories(dir);
   const std::filesystem::path copy = dir / ("model" + source.extension().string());
-  if (!std::filesystem::exists(copy)) std::filesystem::create_symlink(source, copy);
+  std::filesystem::remove(copy);
+  std::filesystem::create_symlink(source, copy);
   std::ofstream(dir / "model.json") << sidecar_text;
   return copy.string();
 }

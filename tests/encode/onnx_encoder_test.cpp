@@ -147,7 +147,8 @@ TEST(OnnxEncoderErrors, SidecarProblemsAreNamed) {
 
   const fs::path lonely = fs::path(::testing::TempDir()) / "uvd_onnx_lonely";
   fs::create_directories(lonely);
-  if (!fs::exists(lonely / "m.onnx")) fs::create_symlink(model_path(), lonely / "m.onnx");
+  fs::remove(lonely / "m.onnx");  // a link left by another checkout may dangle
+  fs::create_symlink(model_path(), lonely / "m.onnx");
   EXPECT_NE(load_error((lonely / "m.onnx").string()).find("cannot open file"), std::string::npos);
 }
 
