@@ -41,7 +41,8 @@ options::OptionTable<Config> build_table() {
           text("data-dir", &C::data_dir, proto::default_data_dir(), "path",
                "task library root; tasks live in DATA_DIR/tasks and survive restarts (default: "
                "$XDG_DATA_HOME/uvd, else ~/.local/share/uvd)"),
-          text("encoder", &C::encoder, "pixel", "pixel|onnx:PATH|torchscript:PATH", "frozen visual encoder"),
+          text("encoder", &C::encoder, "pixel", "pixel|onnx:PATH|torchscript:PATH",
+               "frozen visual encoder"),
           number("encoder-threads", &C::encoder_threads, 0, 0, 256,
                  "inference threads of the encoder (0 = one per core)"),
           number("workers", &C::workers, 2, 1, 64, "decode+encode worker threads"),
@@ -49,14 +50,32 @@ options::OptionTable<Config> build_table() {
                  "live frames waiting per stream; beyond it the oldest is dropped and counted"),
           number("demo-queue", &C::demo_queue, 4096, 1, 1000000,
                  "demo frames waiting per stream; beyond it frames are dropped and reported"),
+          // Several daemons on one bus split the streams between them: by pattern, by shard,
+          // or both. Streams outside a daemon's share are ignored without an error (another
+          // daemon answers them), unlike allow-streams, which refuses them.
+          list(
+              "streams", &C::streams,
+              [](const std::string& v) {
+                if (v.empty()) throw std::invalid_argument("streams: a pattern is empty");
+              },
+              "GLOB",
+              "serve only the stream ids matching one of these shell patterns and ignore the "
+              "others silently, leaving them to other daemons on the bus (repeatable; none: "
+              "every id)"),
+          text("shard", &C::shard, "0/1", "I/N",
+               "serve only the stream ids of shard I of N (FNV-1a hash of the id modulo N) and "
+               "ignore the others silently; run one daemon per shard on one bus"),
+          choice("answer-library", &C::answer_library, "auto", {"auto", "yes", "no"},
+                 "answer the task library's commands (list, get, delete) and announce its "
+                 "changes; auto: only shard 0, so that a fleet answers once"),
           list(
               "allow-streams", &C::allow_streams,
               [](const std::string& v) {
                 if (v.empty()) throw std::invalid_argument("allow-streams: a pattern is empty");
               },
               "GLOB",
-              "serve only stream ids matching one of these shell patterns, e.g. 'arm?-*' "
-              "(repeatable; none: every id)"),
+              "accept only stream ids matching one of these shell patterns, e.g. 'arm?-*', "
+              "and refuse the others with stream_not_allowed (repeatable; none: every id)"),
           number("max-stream-rate", &C::max_stream_rate, 240.0, 1.0, 1e6,
                  "messages per second one stream may send (1 s burst); the rest are dropped "
                  "with rate_limited"),
@@ -179,8 +198,20 @@ StreamPixelCap parse_stream_pixel_cap(const std::string& text) {
   return cap;
 }
 
+proto::Shard shard(const Config& config) { return proto::parse_shard(config.shard); }
+
+bool answers_library(const Config& config) {
+  return config.answer_library == "yes" ||
+         (config.answer_library == "auto" && shard(config).index == 0);
+}
+
 void validate(const Config& config) {
   if (config.lcm_url.empty()) throw std::invalid_argument("lcm-url: is empty");
+  try {
+    shard(config);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("shard: ") + e.what());
+  }
   if (config.data_dir.empty()) throw std::invalid_argument("data-dir: is empty");
   if (config.encoder.empty()) throw std::invalid_argument("encoder: is empty");
   if (config.stream_idle_timeout <= config.demo_idle_timeout)

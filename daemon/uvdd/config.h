@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "daemon/core/decompose.h"
+#include "proto_lcm/shard.h"
 
 namespace uvd::options {
 template <typename Config>
@@ -19,15 +20,18 @@ namespace uvd::uvdd {
 
 /// The effective configuration of the daemon. Defaults, bounds and docs live in option_table().
 struct Config {
-  std::string lcm_url;      ///< LCM provider URL.
-  std::string prefix;       ///< Prefix of every channel name.
-  std::string data_dir;     ///< Task library root.
-  std::string encoder;      ///< Encoder spec: pixel | onnx:PATH | torchscript:PATH.
-  int encoder_threads = 0;  ///< Inference threads of the encoder (0 = one per core).
-  int workers = 0;          ///< Decode+encode worker threads.
-  int live_queue = 0;       ///< Live frames waiting per stream (newest wins beyond).
-  int demo_queue = 0;       ///< Demo frames waiting per stream (overflow is reported).
-  std::vector<std::string> allow_streams;  ///< Stream id patterns served (empty: every id).
+  std::string lcm_url;               ///< LCM provider URL.
+  std::string prefix;                ///< Prefix of every channel name.
+  std::string data_dir;              ///< Task library root.
+  std::string encoder;               ///< Encoder spec: pixel | onnx:PATH | torchscript:PATH.
+  int encoder_threads = 0;           ///< Inference threads of the encoder (0 = one per core).
+  int workers = 0;                   ///< Decode+encode worker threads.
+  int live_queue = 0;                ///< Live frames waiting per stream (newest wins beyond).
+  int demo_queue = 0;                ///< Demo frames waiting per stream (overflow is reported).
+  std::vector<std::string> streams;  ///< This daemon's stream id patterns (empty: all).
+  std::string shard;                 ///< This daemon's shard of the stream ids, "I/N".
+  std::string answer_library;        ///< Answer task library commands: auto | yes | no.
+  std::vector<std::string> allow_streams;  ///< Stream id patterns accepted (empty: every id).
   double max_stream_rate = 0;              ///< Messages per second one stream may send.
   std::int64_t max_frame_bytes = 0;        ///< Largest accepted image data of one frame.
   std::int64_t max_output_bytes = 0;       ///< Largest subgoal or task list page published.
@@ -66,6 +70,13 @@ Config default_config();
 
 /// The core's decomposition parameters of `config` (window 0 = none).
 DecomposeParams decompose_params(const Config& config);
+
+/// The shard of a validated config.
+proto::Shard shard(const Config& config);
+
+/// True if the daemon of a validated config answers the task library's commands: answer-library
+/// yes, or auto and shard index 0 (one daemon of a sharded fleet answers them).
+bool answers_library(const Config& config);
 
 /// Checks what per-option bounds cannot: throws std::invalid_argument naming the option.
 void validate(const Config& config);

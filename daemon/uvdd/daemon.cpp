@@ -3,11 +3,14 @@
 #include "daemon/uvdd/daemon.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fnmatch.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <utility>
 
@@ -72,6 +75,19 @@ Problem embedding_problem(const uvd::frame_embedding_t& in) {
   return std::nullopt;
 }
 
+// Any of the shell patterns matches `stream` (no patterns: none does).
+bool matches_any(const std::vector<std::string>& globs, const std::string& stream) {
+  return std::any_of(globs.begin(), globs.end(), [&](const std::string& glob) {
+    return ::fnmatch(glob.c_str(), stream.c_str(), 0) == 0;
+  });
+}
+
+std::string host_and_pid() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "host");
+  return fmt::format("{}:{}", host, ::getpid());
+}
+
 Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tasks,
                        Outputs& outputs, ActiveDemos& demos) {
   proto::DecodeLimits limits;
@@ -106,13 +122,17 @@ Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tas
                   c.thumbnail_size,
                   c.max_demo_frames,
                   c.max_missing_fraction,
-                  c.demo_idle_timeout};
+                  c.demo_idle_timeout,
+                  answers_library(c)};
 }
 
 }  // namespace
 
 Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, TaskStore& tasks)
     : config_(config),
+      shard_(shard(config)),
+      answers_library_(answers_library(config)),
+      daemon_id_(host_and_pid()),
       bus_(bus),
       encoder_(encoder),
       tasks_(tasks),
@@ -131,6 +151,11 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
                                           kControlChannelQueue, proto::control_wire_problem));
   for (const auto& entry : config_.bot_core) {
     const BotCoreMapping mapping = parse_bot_core_mapping(entry);
+    if (!serves(mapping.stream)) {  // one fleet config for every daemon: another serves it
+      spdlog::info("not serving bot_core.image_t on {}: stream '{}' is another daemon's",
+                   mapping.channel, mapping.stream);
+      continue;
+    }
     subscriptions_.push_back(bus_.subscribe<bot_core::image_t>(
         mapping.channel,
         [this, stream = mapping.stream](const bot_core::image_t& image, const bus::Received& w) {
@@ -146,7 +171,14 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
   spdlog::info("uvdd: encoder {} (fingerprint {}, dim {}), {} workers, {} tasks, channels {}*",
                encoder_.name(), encoder_.fingerprint(), encoder_.dim(), config_.workers,
                tasks_.size(), config_.prefix);
-  publish_tasks();
+  if (shard_.count > 1 || !config_.streams.empty())
+    spdlog::info("uvdd {}: serving shard {} of the stream ids{}{}", daemon_id_,
+                 proto::format_shard(shard_), config_.streams.empty() ? "" : " matching ",
+                 fmt::join(config_.streams, " "));
+  if (answers_library_)
+    publish_tasks();
+  else
+    spdlog::info("uvdd: leaving the task library's commands to another daemon (answer-library)");
 }
 
 Daemon::~Daemon() {
@@ -164,17 +196,22 @@ void Daemon::worker_loop() {
 }
 
 void Daemon::on_fault(const bus::Received& where, const std::string& what) {
-  outputs_.error({"", "", -1, where.channel}, ErrorCode::kMalformedMessage, what);
+  // Whose stream it was cannot be read from bytes that do not decode: one daemon reports it.
+  if (answers_library_)
+    outputs_.error({"", "", -1, where.channel}, ErrorCode::kMalformedMessage, what);
+}
+
+bool Daemon::serves(const std::string& stream) const {
+  return proto::serves(shard_, stream) &&
+         (config_.streams.empty() || matches_any(config_.streams, stream));
 }
 
 bool Daemon::allowed(const std::string& stream) const {
-  if (config_.allow_streams.empty()) return true;
-  return std::any_of(
-      config_.allow_streams.begin(), config_.allow_streams.end(),
-      [&](const std::string& glob) { return ::fnmatch(glob.c_str(), stream.c_str(), 0) == 0; });
+  return config_.allow_streams.empty() || matches_any(config_.allow_streams, stream);
 }
 
 StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorContext& where) {
+  if (!serves(stream)) return nullptr;  // another daemon's: it answers, this one stays silent
   if (auto problem = proto::stream_id_problem(stream)) {
     outputs_.error(where, ErrorCode::kBadStream, "stream: " + *problem);
     return nullptr;
@@ -317,6 +354,10 @@ void Daemon::enqueue_frame(StreamProcessor& processor, uvd::frame_t frame,
 
 void Daemon::on_control(const uvd::control_t& control, const bus::Received& where) {
   const ErrorContext context{control.stream, control.episode, -1, where.channel};
+  const bool library_command = control.command == uvd::control_t::COMMAND_LIST_TASKS ||
+                               control.command == uvd::control_t::COMMAND_GET_TASK ||
+                               control.command == uvd::control_t::COMMAND_DELETE_TASK;
+  if (library_command && !answers_library_) return;  // another daemon of the fleet answers
   switch (control.command) {
     case uvd::control_t::COMMAND_LIST_TASKS:
       publish_tasks();
@@ -349,8 +390,9 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
     case uvd::control_t::COMMAND_RESET:
       break;
     default:
-      outputs_.error(context, ErrorCode::kBadCommand,
-                     fmt::format("command: unknown value {}", int{control.command}));
+      if (answers_library_ || (!control.stream.empty() && serves(control.stream)))
+        outputs_.error(context, ErrorCode::kBadCommand,
+                       fmt::format("command: unknown value {}", int{control.command}));
       return;
   }
   StreamProcessor* processor = processor_for(control.stream, context);
@@ -375,7 +417,8 @@ void Daemon::publish_task_subgoals(const uvd::control_t& control, const bus::Rec
       return;
     }
   }
-  // The store keeps every task in memory: no disk I/O on the bus thread.
+  // The store keeps every task in memory: no disk I/O on the bus thread unless another daemon
+  // sharing the data directory stored it within the last second.
   const std::shared_ptr<const StoredTask> task = tasks_.get(control.task_id);
   if (!task) {
     outputs_.error(context, ErrorCode::kUnknownTask,
@@ -435,6 +478,11 @@ void Daemon::publish_status() {
   uvd::status_t status{};
   status.utime = bus::now_utime();
   status.uptime_s = std::chrono::duration<double>(now - started_).count();
+  status.daemon_id = daemon_id_;
+  status.shard_index = shard_.index;
+  status.shard_count = shard_.count;
+  status.stream_patterns = fmt::format("{}", fmt::join(config_.streams, " "));
+  status.answers_library = answers_library_;
   status.encoder = encoder_.fingerprint();
   status.dim = encoder_.dim();
   status.workers = config_.workers;
@@ -451,6 +499,8 @@ void Daemon::publish_status() {
 void Daemon::poll(int timeout_ms) {
   bus_.handle(timeout_ms);
   if (std::chrono::steady_clock::now() - last_status_ >= std::chrono::seconds(1)) {
+    // Tasks other daemons sharing the data directory stored or deleted.
+    if (tasks_.refresh() && answers_library_) publish_tasks();
     close_idle_demos();
     evict_idle_streams();
     publish_status();

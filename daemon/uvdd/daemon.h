@@ -54,9 +54,12 @@ class Daemon {
   void on_fault(const bus::Received& where, const std::string& what);
   void enqueue_frame(StreamProcessor& processor, uvd::frame_t frame, const bus::Received& where,
                      std::optional<GivenEmbedding> given = std::nullopt);
-  // The processor of `stream` (created if new), or null after publishing why not: a bad or
-  // not allowed id, too many streams, or over its message rate.
+  // The processor of `stream` (created if new), or null: silently for a stream of another
+  // daemon's share, after publishing why not for a bad or not allowed id, too many streams, or
+  // over its message rate.
   StreamProcessor* processor_for(const std::string& stream, const ErrorContext& where);
+  // True if `stream` is in this daemon's share (--shard and --streams).
+  bool serves(const std::string& stream) const;
   bool allowed(const std::string& stream) const;
   void publish_tasks();
   // Queues an END_DEMO for every demo idle for demo-idle-timeout.
@@ -68,6 +71,9 @@ class Daemon {
   void worker_loop();
 
   Config config_;
+  proto::Shard shard_;
+  bool answers_library_;   // the one daemon of a fleet answering library commands and faults
+  std::string daemon_id_;  // HOST:PID, in the heartbeat
   bus::Bus& bus_;
   encode::Encoder& encoder_;
   TaskStore& tasks_;

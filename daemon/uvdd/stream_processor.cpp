@@ -413,7 +413,7 @@ void StreamProcessor::end_demo(const ControlJob& job) {
                       list.num_missing, list.num_dropped, list.num_frames));
   }
   publish_final_list(list);
-  if (list.stored) {
+  if (list.stored && services_.announce_tasks) {
     uvd::task_list_t tasks{};
     tasks.utime = bus::now_utime();
     tasks.tasks = services_.tasks.list();

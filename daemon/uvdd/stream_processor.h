@@ -58,6 +58,7 @@ struct Services {
   int max_demo_frames;              ///< Longest demo, frames.
   double max_missing_fraction;      ///< Above it a finished demo is refused.
   double demo_idle_timeout_s;       ///< An open demo idle this long is closed.
+  bool announce_tasks;              ///< Publish the task list when a demo is stored.
 };
 
 /// One stream: its queue lane, counters and state. run() is called by one worker at a time;

@@ -5,12 +5,15 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <optional>
 
+#include "proto_lcm/ids.h"
 #include "proto_lcm/task_file.h"
 
 namespace uvd::uvdd {
@@ -18,6 +21,22 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kTemporaryExtension = ".tmp";
+// A temporary younger than this may be a write in progress of another daemon sharing the
+// directory (a write takes milliseconds); an older one was left by a crash.
+constexpr auto kTemporaryMinAge = std::chrono::minutes(1);
+// File systems stamp modification times with a coarse clock: a directory changed this
+// recently may change again within the same stamp, so it is listed once more.
+constexpr std::int64_t kRecentChangeNs = 2'000'000'000;
+
+std::int64_t ns_of(const struct timespec& t) {
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "host";
+  return name;
+}
 
 std::string errno_text() { return std::strerror(errno); }
 
@@ -106,11 +125,16 @@ uvd::task_info_t task_info(const uvd::task_t& r) {
   return info;
 }
 
-TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / proto::kTasksSubdir) {
+TaskStore::TaskStore(const fs::path& data_dir)
+    : directory_(data_dir / proto::kTasksSubdir),
+      temporary_tag_(fmt::format("{}-{}", host_name(), ::getpid())) {
   const std::optional<std::string> read_only = write_problem(directory_);
   // A read-only data directory may have no tasks directory: then it has no tasks.
   std::error_code ec;
-  if (fs::exists(directory_, ec)) load_tasks(!read_only);
+  if (fs::exists(directory_, ec)) {
+    handle_temporaries(!read_only);
+    refresh();
+  }
   if (ec) throw StorageError(fmt::format("{}: cannot open: {}", directory_.string(), ec.message()));
   spdlog::info("tasks: {} loaded from {}", tasks_.size(), fs::absolute(directory_).string());
   if (read_only)
@@ -120,32 +144,90 @@ TaskStore::TaskStore(const fs::path& data_dir) : directory_(data_dir / proto::kT
         directory_.string(), *read_only, tasks_.size());
 }
 
-void TaskStore::load_tasks(bool remove_temporaries) {
+void TaskStore::handle_temporaries(bool remove_temporaries) {
   std::error_code ec;
+  const auto now = fs::file_time_type::clock::now();
   for (const auto& entry : fs::directory_iterator(directory_, ec)) {
     const fs::path& path = entry.path();
-    if (path.extension() == kTemporaryExtension) {
-      // A write that never reached its rename: the task was never announced.
-      if (remove_temporaries) {
-        spdlog::warn("tasks: removing unfinished write {}", path.string());
-        remove_quietly(path);
-      } else {
-        spdlog::warn("tasks: leaving unfinished write {} (read-only; never loaded)", path.string());
-      }
-      continue;
-    }
-    if (path.extension() != proto::kTaskFileExtension) continue;
-    try {
-      uvd::task_t record = read_file(path);
-      if (record.id != path.stem().string())
-        throw StorageError(fmt::format("{}: holds task '{}'", path.string(), record.id));
-      const std::string id = record.id;
-      tasks_[id] = make_stored_task(std::move(record));
-    } catch (const std::exception& e) {
-      spdlog::error("tasks: skipping {}: {}", path.string(), e.what());
+    if (path.extension() != kTemporaryExtension) continue;
+    // A write that never reached its rename: the task was never announced, never loaded.
+    std::error_code time_error;
+    const auto written = fs::last_write_time(path, time_error);
+    if (!remove_temporaries) {
+      spdlog::warn("tasks: leaving unfinished write {} (read-only; never loaded)", path.string());
+    } else if (!time_error && now - written < kTemporaryMinAge) {
+      spdlog::info("tasks: leaving {} (under a minute old: another daemon may be writing it)",
+                   path.string());
+    } else {
+      spdlog::warn("tasks: removing unfinished write {}", path.string());
+      remove_quietly(path);
     }
   }
   if (ec) throw StorageError(fmt::format("{}: cannot list: {}", directory_.string(), ec.message()));
+}
+
+std::optional<TaskStore::Loaded> TaskStore::load(const std::string& id) const {
+  const fs::path path = path_of(id);
+  const std::optional<FileStamp> stamp = stamp_of(path);
+  if (!stamp) return std::nullopt;  // not there (or removed meanwhile)
+  try {
+    uvd::task_t record = read_file(path);
+    if (record.id != id)
+      throw StorageError(fmt::format("{}: holds task '{}'", path.string(), record.id));
+    return Loaded{make_stored_task(std::move(record)), *stamp};
+  } catch (const std::exception& e) {
+    spdlog::error("tasks: skipping {}: {}", path.string(), e.what());
+    return std::nullopt;
+  }
+}
+
+bool TaskStore::refresh() {
+  struct stat dir {};
+  if (::stat(directory_.c_str(), &dir) != 0) return false;
+  const std::int64_t mtime = ns_of(dir.st_mtim);
+  std::map<std::string, FileStamp> known;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (mtime == scanned_mtime_ns_ && !scanned_recent_change_) return false;
+    for (const auto& [id, loaded] : tasks_) known[id] = loaded.stamp;
+  }
+  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::system_clock::now().time_since_epoch())
+                               .count();
+  // Read outside the lock: get() and list() go on meanwhile.
+  std::map<std::string, FileStamp> on_disk;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(directory_, ec)) {
+    const fs::path& path = entry.path();
+    const std::string id = path.stem().string();
+    if (path.extension() != proto::kTaskFileExtension || proto::task_id_problem(id)) continue;
+    if (const std::optional<FileStamp> stamp = stamp_of(path)) on_disk[id] = *stamp;
+  }
+  if (ec) {
+    spdlog::warn("tasks: cannot list {}: {}", directory_.string(), ec.message());
+    return false;
+  }
+  std::map<std::string, Loaded> fresh;
+  for (const auto& [id, stamp] : on_disk) {
+    const auto it = known.find(id);
+    if (it != known.end() && it->second == stamp) continue;
+    if (auto loaded = load(id)) fresh[id] = std::move(*loaded);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  bool changed = !fresh.empty();
+  for (auto& [id, loaded] : fresh) tasks_[id] = std::move(loaded);
+  for (auto it = tasks_.begin(); it != tasks_.end();) {
+    // A task put() after the listing is kept: only one whose file is gone is forgotten.
+    if (on_disk.count(it->first) != 0 || fs::exists(path_of(it->first))) {
+      ++it;
+      continue;
+    }
+    it = tasks_.erase(it);
+    changed = true;
+  }
+  scanned_mtime_ns_ = mtime;
+  scanned_recent_change_ = now - mtime < kRecentChangeNs;
+  return changed;
 }
 
 uvd::task_t TaskStore::read_file(const fs::path& path) {
@@ -154,6 +236,13 @@ uvd::task_t TaskStore::read_file(const fs::path& path) {
   } catch (const proto::TaskFileError& e) {
     throw StorageError(e.what());
   }
+}
+
+std::optional<TaskStore::FileStamp> TaskStore::stamp_of(const fs::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return std::nullopt;
+  return FileStamp{static_cast<std::uint64_t>(st.st_ino), ns_of(st.st_mtim),
+                   static_cast<std::int64_t>(st.st_size)};
 }
 
 fs::path TaskStore::path_of(const std::string& id) const {
@@ -167,8 +256,8 @@ std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
   const fs::path final_path = path_of(record.id);
   require_writable(directory_, "new tasks cannot be stored");
   // Task ids never start with '.', so temporary names cannot collide with a task file.
-  const fs::path temporary =
-      directory_ / fmt::format(".{}.{}{}", record.id, ++write_counter_, kTemporaryExtension);
+  const fs::path temporary = directory_ / fmt::format(".{}.{}-{}{}", record.id, temporary_tag_,
+                                                      ++write_counter_, kTemporaryExtension);
   try {
     write_all(temporary, bytes);
   } catch (const StorageError&) {
@@ -181,19 +270,30 @@ std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
     throw StorageError(fmt::format("{}: rename failed: {}", final_path.string(), reason));
   }
   fsync_path(directory_, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const FileStamp stamp = stamp_of(final_path).value_or(FileStamp{});
   auto task = make_stored_task(std::move(record));
   std::lock_guard<std::mutex> lock(mutex_);
-  tasks_[task->record.id] = task;
+  tasks_[task->record.id] = {task, stamp};
   return task;
 }
 
-std::shared_ptr<const StoredTask> TaskStore::get(const std::string& id) const {
+std::shared_ptr<const StoredTask> TaskStore::get(const std::string& id) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = tasks_.find(id);
+    if (it != tasks_.end()) return it->second.task;
+  }
+  // Stored by another daemon sharing the directory since the last refresh()?
+  if (proto::task_id_problem(id)) return nullptr;
+  std::optional<Loaded> loaded = load(id);
+  if (!loaded) return nullptr;
   std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = tasks_.find(id);
-  return it == tasks_.end() ? nullptr : it->second;
+  Loaded& slot = tasks_[id];
+  if (!slot.task) slot = std::move(*loaded);
+  return slot.task;
 }
 
-bool TaskStore::contains(const std::string& id) const { return get(id) != nullptr; }
+bool TaskStore::contains(const std::string& id) { return get(id) != nullptr; }
 
 bool TaskStore::remove(const std::string& id) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -211,7 +311,7 @@ bool TaskStore::remove(const std::string& id) {
 std::vector<uvd::task_info_t> TaskStore::list() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<uvd::task_info_t> out;
-  for (const auto& [id, task] : tasks_) out.push_back(task_info(task->record));
+  for (const auto& [id, loaded] : tasks_) out.push_back(task_info(loaded.task->record));
   return out;
 }
 

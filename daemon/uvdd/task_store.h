@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,9 +40,12 @@ std::shared_ptr<const StoredTask> make_stored_task(uvd::task_t record);
 uvd::task_info_t task_info(const uvd::task_t& record);
 
 /// Tasks on disk, one `<id>.task` file each (the LCM encoding of uvd::task_t). Thread-safe.
+/// Several daemons may share one data directory (on one host, or on several through a shared
+/// file system): each sees the others' tasks through get() and refresh().
 class TaskStore {
  public:
-  /// Opens (creating if needed) `data_dir`/tasks, removes leftover temporary files and loads
+  /// Opens (creating if needed) `data_dir`/tasks, removes leftover temporary files (those
+  /// older than a minute: a younger one may be another daemon's write in progress) and loads
   /// every task; unreadable ones are logged and skipped. A directory that cannot be written
   /// (read-only file system, no permission) is served read-only: its tasks (none if a
   /// read-only data directory has no tasks directory) are loaded, its leftover temporaries
@@ -54,13 +58,19 @@ class TaskStore {
   /// temporary file is removed at once, so a full disk gets its space back) or if the
   /// directory is read-only (the message names the directory and says "read-only").
   std::shared_ptr<const StoredTask> put(uvd::task_t record);
-  /// The task with this id, or null.
-  std::shared_ptr<const StoredTask> get(const std::string& id) const;
+  /// The task with this id, or null. One stored by another process since the last refresh()
+  /// is read from its file.
+  std::shared_ptr<const StoredTask> get(const std::string& id);
   /// True if a task with this id exists.
-  bool contains(const std::string& id) const;
+  bool contains(const std::string& id);
   /// Deletes a task (file and memory); false if there was none. Throws StorageError on I/O or
   /// if the directory is read-only (the task stays).
   bool remove(const std::string& id);
+  /// Takes in what other processes changed in the directory since the last call (new and
+  /// rewritten task files are read, removed ones forgotten); true if the library changed. One
+  /// stat of the directory when nothing changed (its modification time), so it can run every
+  /// second.
+  bool refresh();
   /// Summaries of every task, sorted by id.
   std::vector<uvd::task_info_t> list() const;
   /// Number of tasks.
@@ -72,14 +82,35 @@ class TaskStore {
   static uvd::task_t read_file(const std::filesystem::path& path);
 
  private:
+  /// What tells one version of a task file from another: inode, modification time, size.
+  struct FileStamp {
+    std::uint64_t inode = 0;
+    std::int64_t mtime_ns = 0;
+    std::int64_t size = 0;
+    bool operator==(const FileStamp& o) const {
+      return inode == o.inode && mtime_ns == o.mtime_ns && size == o.size;
+    }
+  };
+  struct Loaded {
+    std::shared_ptr<const StoredTask> task;
+    FileStamp stamp;
+  };
+
+  /// The stamp of the file at `path`, or nullopt if there is none.
+  static std::optional<FileStamp> stamp_of(const std::filesystem::path& path);
   std::filesystem::path path_of(const std::string& id) const;
-  /// Loads every task file of the directory (constructor only); leftover temporaries are
-  /// removed if `remove_temporaries`, else left alone.
-  void load_tasks(bool remove_temporaries);
+  /// Removes (if `remove_temporaries`) or leaves the leftover temporaries of the directory
+  /// (constructor only).
+  void handle_temporaries(bool remove_temporaries);
+  /// Reads the task file of `id`; nullopt if there is none, or if it is unreadable (logged).
+  std::optional<Loaded> load(const std::string& id) const;
 
   std::filesystem::path directory_;
+  std::string temporary_tag_;  // HOST-PID: temporaries of daemons sharing it never collide
   mutable std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const StoredTask>> tasks_;
+  std::map<std::string, Loaded> tasks_;
+  std::int64_t scanned_mtime_ns_ = -1;  // the directory's at the last refresh()
+  bool scanned_recent_change_ = true;   // that change was under 2 s old (may hide another)
   std::atomic<std::uint64_t> write_counter_{0};
 };
 

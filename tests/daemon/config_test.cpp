@@ -107,6 +107,30 @@ TEST(Config, FlagsAreParsedAndOutOfBoundsValuesNameTheOption) {
   EXPECT_EQ(parse({"--no-such-option"}, nullptr, &err).exit_code, 2);
 }
 
+TEST(Config, ShardsNameTheirProblemAndShardZeroAnswersTheLibrary) {
+  std::string err;
+  EXPECT_EQ(parse({"--shard", "2/2"}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("shard: '2/2': I = 2 is not in 0 .. 1"), std::string::npos) << err;
+  EXPECT_EQ(parse({"--shard", "half"}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("shard: 'half' is not I/N"), std::string::npos) << err;
+  EXPECT_EQ(parse({"--answer-library", "maybe"}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("--answer-library"), std::string::npos) << err;
+
+  const auto library = [](std::vector<std::string> args) {
+    const ParseOutcome outcome = parse(std::move(args));
+    return outcome.config && answers_library(*outcome.config);
+  };
+  EXPECT_TRUE(library({}));
+  EXPECT_TRUE(library({"--shard", "0/3"}));
+  EXPECT_FALSE(library({"--shard", "2/3"}));
+  EXPECT_TRUE(library({"--shard", "2/3", "--answer-library", "yes"}));
+  EXPECT_FALSE(library({"--answer-library", "no"}));
+  const ParseOutcome sharded = parse({"--shard", "2/3"});
+  ASSERT_TRUE(sharded.config);
+  EXPECT_EQ(shard(*sharded.config).index, 2);
+  EXPECT_EQ(shard(*sharded.config).count, 3);
+}
+
 TEST(Config, PrintedConfigReadsBackAndFlagsWin) {
   std::string printed;
   ASSERT_EQ(parse({"--print-config", "--workers", "3", "--prefix", "LAB_", "--bot-core", "CAM=cam0",

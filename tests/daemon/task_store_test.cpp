@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -113,12 +114,49 @@ TEST(TaskStore, CorruptFilesAreSkippedAndLeftoverTemporariesRemoved) {
   }
   // A file whose content is another task.
   fs::copy_file(tasks / "good.task", tasks / "other.task");
+  // A temporary left by a crash two minutes ago, and one of a write in progress of another
+  // daemon sharing the directory.
   std::ofstream(tasks / ".good.7.tmp") << "half written";
+  fs::last_write_time(tasks / ".good.7.tmp",
+                      fs::file_time_type::clock::now() - std::chrono::minutes(2));
+  std::ofstream(tasks / ".new.otherhost-12-1.tmp") << "being written";
   TaskStore store(dir.path);
   EXPECT_EQ(store.size(), 1);
   EXPECT_TRUE(store.contains("good"));
   EXPECT_FALSE(fs::exists(tasks / ".good.7.tmp"));
+  EXPECT_TRUE(fs::exists(tasks / ".new.otherhost-12-1.tmp"));
   EXPECT_THROW(TaskStore::read_file(tasks / "cut.task"), StorageError);
+}
+
+// Two stores on one directory, as two daemons sharing a data directory: each sees the tasks the
+// other stores (at once through get(), in list() after refresh()), rewrites and deletions too.
+TEST(TaskStore, StoresSharingADirectorySeeEachOthersTasks) {
+  TempDir dir;
+  TaskStore a(dir.path);
+  TaskStore b(dir.path);
+  EXPECT_FALSE(b.refresh());  // nothing changed since it opened
+  a.put(make_task("first", 40));
+  ASSERT_NE(b.get("first"), nullptr);  // read from its file on a miss
+  EXPECT_EQ(b.get("first")->record.num_frames, 40);
+  a.put(make_task("second", 30));
+  EXPECT_EQ(b.size(), 1);
+  EXPECT_TRUE(b.refresh());
+  EXPECT_EQ(b.size(), 2);
+  EXPECT_FALSE(b.refresh());  // the same listing again: no change
+
+  a.put(make_task("second", 50));  // recorded again under the same id
+  EXPECT_TRUE(b.refresh());
+  EXPECT_EQ(b.get("second")->record.num_frames, 50);
+  EXPECT_TRUE(a.remove("first"));
+  EXPECT_TRUE(b.refresh());
+  EXPECT_EQ(b.get("first"), nullptr);
+  ASSERT_EQ(b.list().size(), 1u);
+  EXPECT_EQ(b.list()[0].id, "second");
+  // What b stores, a sees; a's own tasks are not read again.
+  b.put(make_task("third", 25));
+  EXPECT_TRUE(a.refresh());
+  EXPECT_EQ(a.size(), 2);
+  EXPECT_FALSE(a.refresh());
 }
 
 std::vector<std::string> files_in(const fs::path& directory) {

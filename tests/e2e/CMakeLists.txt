@@ -16,7 +16,7 @@ gtest_discover_tests(e2e_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SE
 # issue. storage_edges_test: task storage at its edges (full disk, read-only data directory):
 # each uvdd runs under `unshare -m` with its own tmpfs or read-only bind mount over the data
 # directory (needs root). loss_test: datagram loss, lossy_relay between the clients and uvdd.
-foreach(name hardening storage_edges loss)
+foreach(name hardening storage_edges loss fleet)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE uvd_client uvd_test_media GTest::gtest_main)
   target_compile_definitions(${name}_test PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>"

@@ -8,7 +8,7 @@ gtest_discover_tests(lcm_types_test DISCOVERY_TIMEOUT 30)
 
 # uvd_proto: error codes, default URL, mode names, channels, ids, paging, wire checks.
 add_executable(proto_test error_code_test.cpp lcm_url_test.cpp modes_test.cpp channels_test.cpp
-                          data_dir_test.cpp ids_test.cpp paging_test.cpp
+                          data_dir_test.cpp ids_test.cpp paging_test.cpp shard_test.cpp
                           wire_check_test.cpp)
 target_link_libraries(proto_test PRIVATE uvd_proto GTest::gtest_main)
 gtest_discover_tests(proto_test DISCOVERY_TIMEOUT 30)
