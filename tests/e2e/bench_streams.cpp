@@ -2,11 +2,14 @@
 /// (pixel encoder, real LCM over UDP) for UVD_BENCH_SECONDS (default 60) each; reports frames
 /// dropped anywhere (daemon queue or never answered), how evenly the answers were spread over
 /// the streams, frame-to-reward latency p50/p99 (frame utime to goal_t receipt in this
-/// process) and the daemon's resident memory at the start and the end. Run inside
-/// tests/e2e/netns_run.sh; arguments are streams/rate:
-///   tests/e2e/netns_run.sh build/bin/bench_streams --benchmark_filter='/16/30/'
+/// process) and the daemon's resident memory at the start and the end. With 2 daemons they
+/// are --shard 0/2 and 1/2 on one data directory (counters summed over both). Run inside
+/// tests/e2e/netns_run.sh; arguments are streams/rate/daemons:
+///   tests/e2e/netns_run.sh build/bin/bench_streams --benchmark_filter='/16/30/1'
 ///   UVD_BENCH_SECONDS=600 tests/e2e/netns_run.sh build/bin/bench_streams
-///       --benchmark_filter='/8/(30|120)/'          (the soak, and 4x its rate)
+///       --benchmark_filter='/8/(30|120)/1'          (the soak, and 4x its rate)
+///   tests/e2e/netns_run.sh build/bin/bench_streams --benchmark_filter='/8/120/'
+///       (one daemon against two, side by side)
 
 #include <benchmark/benchmark.h>
 
@@ -16,8 +19,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
@@ -65,26 +70,31 @@ void BM_LiveStreams(benchmark::State& state) {
   }
   const int streams = static_cast<int>(state.range(0));
   const double rate = static_cast<double>(state.range(1));
+  const int num_daemons = static_cast<int>(state.range(2));
   const auto dir =
       std::filesystem::temp_directory_path() / ("uvd_bench_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  const std::string prefix =
-      "BENCH" + std::to_string(streams) + "_" + std::to_string(state.range(1)) + "_";
-  uvd::e2e::Process daemon({UVDD_BIN, "--lcm-url", kUrl, "--prefix", prefix, "--data-dir",
-                            (dir / "data").string(), "--log-level", "warn"},
-                           (dir.string() + ".log"));
+  const std::string prefix = "BENCH" + std::to_string(streams) + "_" +
+                             std::to_string(state.range(1)) + "_" + std::to_string(num_daemons) +
+                             "_";
+  std::vector<std::unique_ptr<uvd::e2e::Process>> daemons;
+  for (int i = 0; i < num_daemons; ++i)
+    daemons.push_back(std::make_unique<uvd::e2e::Process>(
+        std::vector<std::string>{UVDD_BIN, "--lcm-url", kUrl, "--prefix", prefix, "--data-dir",
+                                 (dir / "data").string(), "--shard",
+                                 std::to_string(i) + "/" + std::to_string(num_daemons),
+                                 "--log-level", "warn"},
+        dir.string() + "." + std::to_string(i) + ".log"));
   const auto frames = jpeg_frames();
   uvd::client::Client client({kUrl, prefix});
-  for (int i = 0;; ++i) {  // wait for the daemon
-    client.request_tasks();
-    try {
-      client.wait_tasks(std::chrono::milliseconds(200));
-      break;
-    } catch (const uvd::client::ClientError&) {
-      if (i > 50) {
-        state.SkipWithError("uvdd did not start");
-        return;
-      }
+  // Every daemon up: a heartbeat of each shard heard.
+  std::map<std::string, uvd::status_t> latest;  // by daemon id
+  client.on_status([&](const uvd::status_t& s) { latest[s.daemon_id] = s; });
+  for (int i = 0; static_cast<int>(latest.size()) < num_daemons; ++i) {
+    client.handle(100);
+    if (i > 100) {
+      state.SkipWithError("uvdd did not start");
+      return;
     }
   }
   auto send = [&](const std::string& stream, const std::string& episode, int index,
@@ -115,7 +125,12 @@ void BM_LiveStreams(benchmark::State& state) {
     ++answered;
     ++answered_by_stream[g.stream];
   });
-  const double rss_start_mib = rss_mib(daemon.pid());
+  const auto total_rss_mib = [&] {
+    double sum = 0;
+    for (const auto& d : daemons) sum += rss_mib(d->pid());
+    return sum;
+  };
+  const double rss_start_mib = total_rss_mib();
   std::int64_t errors = 0;
   client.on_error([&](const uvd::error_t&) { ++errors; });
 
@@ -142,15 +157,19 @@ void BM_LiveStreams(benchmark::State& state) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
     while (answered < sent && std::chrono::steady_clock::now() < deadline) client.handle(20);
   }
-  const double rss_end_mib = rss_mib(daemon.pid());
-  const uvd::status_t status = client.wait_status();
+  const double rss_end_mib = total_rss_mib();
+  latest.clear();  // heartbeats after the last frame, one per daemon
+  for (int i = 0; static_cast<int>(latest.size()) < num_daemons && i < 50; ++i) client.handle(100);
   std::int64_t dropped = 0, received = 0;
-  for (const auto& st : status.streams) {
-    if (st.stream == "demo") continue;
-    dropped += st.dropped;
-    received += st.received;
-  }
+  for (const auto& [id, status] : latest)
+    for (const auto& st : status.streams) {
+      if (st.stream == "demo") continue;
+      dropped += st.dropped;
+      received += st.received;
+    }
   state.counters["streams"] = streams;
+  state.counters["daemons"] = num_daemons;
+  state.counters["answered_per_s"] = static_cast<double>(answered) / seconds;
   state.counters["frames_sent"] = static_cast<double>(sent);
   state.counters["daemon_received"] = static_cast<double>(received);
   state.counters["daemon_dropped"] = static_cast<double>(dropped);
@@ -172,15 +191,15 @@ void BM_LiveStreams(benchmark::State& state) {
   state.counters["rss_start_mib"] = rss_start_mib;
   state.counters["rss_end_mib"] = rss_end_mib;
   state.counters["zero_drops"] = (dropped == 0 && answered == sent && errors == 0) ? 1 : 0;
-  daemon.signal(SIGTERM);
-  daemon.wait();
+  for (auto& d : daemons) d->signal(SIGTERM);
+  for (auto& d : daemons) d->wait();
   std::filesystem::remove_all(dir);
 }
 
 BENCHMARK(BM_LiveStreams)
-    ->Args({1, 30})
-    ->ArgsProduct({benchmark::CreateDenseRange(4, 32, 2), {30}})
-    ->Args({8, 120})
+    ->Args({1, 30, 1})
+    ->ArgsProduct({benchmark::CreateDenseRange(4, 32, 2), {30}, {1, 2}})
+    ->ArgsProduct({{8, 16, 24, 32}, {120}, {1, 2}})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
