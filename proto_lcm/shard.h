@@ -9,7 +9,8 @@
 
 namespace uvd::proto {
 
-/// One daemon's share of the stream ids: shard `index` of `count` (0 <= index < count).
+/// One share of a set split N ways, shard `index` of `count` (0 <= index < count): a daemon's
+/// share of the stream ids, or (`uvd batch`) a run's share of a manifest.
 struct Shard {
   int index = 0;
   int count = 1;  ///< 1: every stream id

@@ -28,7 +28,6 @@
 #include "clients/cli/subgoal_method.h"
 #include "clients/term/progress_bar.h"
 #include "daemon/core/decompose.h"
-#include "daemon/io/npy.h"
 #include "daemon/options/decompose_options.h"
 #include "daemon/options/option_table.h"
 #include "daemon/report/decomposition_report.h"
@@ -93,7 +92,7 @@ nlohmann::json batch_config(const encode::Encoder& encoder, const DecomposeParam
                             const SubgoalMethod& method) {
   return {{"encoder_fingerprint", encoder.fingerprint()},
           {"dim", encoder.dim()},
-          {"params", decomposition_json({}, 0, encoder.dim(), params, method)["params"]}};
+          {"params", params_json(params, method)}};
 }
 
 struct EpisodeResult {
@@ -120,9 +119,7 @@ EpisodeResult process_episode(const ManifestEntry& entry, const fs::path& dir,
                   *source);
   const int num_frames = static_cast<int>(encoded.embeddings.rows());
   const std::vector<int> subgoals = select_subgoals(method, encoded.embeddings, params);
-  const std::vector<int> labels = relabel(subgoals, num_frames);
-  const std::vector<std::int32_t> label_data(labels.begin(), labels.end());
-  io::write_npy((dir / "labels.npy").string(), label_data.data(), {label_data.size()});
+  write_labels_npy((dir / "labels.npy").string(), subgoals, num_frames);
   nlohmann::json decomposition =
       decomposition_json(subgoals, num_frames, encoder.dim(), params, method);
   decomposition["id"] = entry.id;
@@ -154,7 +151,7 @@ EpisodeResult process_episode(const ManifestEntry& entry, const fs::path& dir,
 }
 
 void run_batch(const BatchOptions& options) {
-  const Shard shard = parse_shard(options.shard);
+  const proto::Shard shard = parse_batch_shard(options.shard);
   const DecomposeParams params = uvd::options::decompose_params(options, kDecomposeFields);
   const SubgoalMethod method = parse_subgoal_method(options.method);
   const std::vector<ManifestEntry> manifest = read_manifest(options.manifest);
@@ -166,7 +163,7 @@ void run_batch(const BatchOptions& options) {
 
   std::vector<const ManifestEntry*> mine;
   for (std::size_t i = 0; i < manifest.size(); ++i)
-    if (shard.owns(i)) mine.push_back(&manifest[i]);
+    if (owns(shard, i)) mine.push_back(&manifest[i]);
   term::ProgressBar bar(fmt::format("batch {}/{}", shard.index, shard.count),
                         !options.quiet && term::stderr_is_terminal(), "episodes", "episodes/s");
   const auto start = std::chrono::steady_clock::now();
@@ -357,8 +354,7 @@ void add_batch_command(CLI::App& app) {
   run->add_option("--shard", options->shard, "This run's shard I/N")->capture_default_str();
   add_encoder_options(run, options->encoder);
   uvd::options::add_options(*run, *options, decompose_table);
-  run->add_option("--method", options->method, "uvd | final | equal:N | near:K | random:N[:SEED]")
-      ->capture_default_str();
+  add_method_option(*run, options->method);
   run->add_option("--max-pixels", options->max_pixels, "Refuse frames larger than this")
       ->capture_default_str();
   run->add_flag("--report", options->report, "Also write each episode's report PNGs");

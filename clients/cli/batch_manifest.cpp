@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "clients/cli/commands.h"
 
@@ -57,15 +58,12 @@ std::string episode_id(fs::path relative, bool video) {
 
 }  // namespace
 
-Shard parse_shard(const std::string& text) {
-  Shard shard;
-  char slash = 0;
-  std::istringstream in(text);
-  if (!(in >> shard.index >> slash >> shard.count) || slash != '/' || !in.eof())
-    throw InputError(fmt::format("--shard: '{}' is not I/N (e.g. 0/4)", text));
-  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count)
-    throw InputError(fmt::format("--shard: '{}' needs 0 <= I < N and N >= 1", text));
-  return shard;
+proto::Shard parse_batch_shard(const std::string& text) {
+  try {
+    return proto::parse_shard(text);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--shard: ") + e.what());
+  }
 }
 
 bool valid_episode_id(const std::string& id) {

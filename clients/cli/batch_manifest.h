@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "proto_lcm/shard.h"
+
 namespace uvd::cli {
 
 /// One episode of a manifest.
@@ -22,18 +24,14 @@ struct ManifestEntry {
   std::optional<double> fps;  ///< Frame rate of a frames folder, if given.
 };
 
-/// Which part of a manifest one run processes: episode i belongs to shard i mod count.
-struct Shard {
-  int index = 0;
-  int count = 1;
-  /// True if the episode at `position` (0-based, in manifest order) is this shard's.
-  bool owns(std::size_t position) const {
-    return position % static_cast<std::size_t>(count) == static_cast<std::size_t>(index);
-  }
-};
+/// True if the episode at `position` (0-based, in manifest order) is in `shard`: episode i
+/// belongs to shard i mod N.
+inline bool owns(const proto::Shard& shard, std::size_t position) {
+  return position % static_cast<std::size_t>(shard.count) == static_cast<std::size_t>(shard.index);
+}
 
-/// Parses "I/N" with 0 <= I < N; throws InputError naming --shard and the reason.
-Shard parse_shard(const std::string& text);
+/// Parses --shard "I/N" with 0 <= I < N; throws InputError naming --shard and the reason.
+proto::Shard parse_batch_shard(const std::string& text);
 
 /// True if `id` is a valid episode id.
 bool valid_episode_id(const std::string& id);

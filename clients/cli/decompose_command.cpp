@@ -114,10 +114,8 @@ void write_json(const std::string& path, const nlohmann::json& json) {
 }
 
 void write_labels(const std::string& path, const std::vector<int>& subgoals, int num_frames) {
-  const std::vector<int> labels = relabel(subgoals, num_frames);
-  const std::vector<std::int32_t> data(labels.begin(), labels.end());
   try {
-    io::write_npy(path, data.data(), {data.size()});
+    write_labels_npy(path, subgoals, num_frames);
   } catch (const io::NpyError& e) {
     throw InputError(std::string("--labels: ") + e.what());
   }
@@ -228,9 +226,7 @@ void add_decompose_command(CLI::App& app) {
                       "Write curves.png, subgoals.png (frames only) and report.json here");
   command->add_flag("--quiet", options->quiet, "No progress bar on stderr");
   uvd::options::add_options(*command, *options, decompose_table);
-  command
-      ->add_option("--method", options->method, "uvd | final | equal:N | near:K | random:N[:SEED]")
-      ->capture_default_str();
+  add_method_option(*command, options->method);
   command->add_option("--json", options->json_path, "Write the result as JSON here ('-': stdout)");
   command->add_option("--labels", options->labels_path,
                       "Write the subgoal index of every frame here (int32 .npy)");

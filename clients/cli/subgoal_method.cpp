@@ -2,9 +2,12 @@
 
 #include "clients/cli/subgoal_method.h"
 
+#include <CLI/CLI.hpp>
+#include <cstdint>
 #include <stdexcept>
 
 #include "clients/cli/commands.h"
+#include "daemon/io/npy.h"
 
 namespace uvd::cli {
 namespace {
@@ -52,6 +55,22 @@ SubgoalMethod parse_subgoal_method(const std::string& text) {
   return method;
 }
 
+void add_method_option(CLI::App& command, std::string& method) {
+  command.add_option("--method", method, "uvd | final | equal:N | near:K | random:N[:SEED]")
+      ->capture_default_str();
+}
+
+nlohmann::json params_json(const DecomposeParams& params, const SubgoalMethod& method) {
+  nlohmann::json json = {
+      {"method", method.text},
+      {"min_interval", params.min_interval},
+      {"gamma", params.gamma},
+      {"window", params.window ? nlohmann::json(*params.window) : nlohmann::json()},
+      {"normalize", params.normalize}};
+  if (method.kind == SubgoalMethod::Kind::kRandom) json["seed"] = method.seed;
+  return json;
+}
+
 nlohmann::json decomposition_json(const std::vector<int>& subgoals, int num_frames, int dim,
                                   const DecomposeParams& params, const SubgoalMethod& method) {
   nlohmann::json json;
@@ -59,13 +78,14 @@ nlohmann::json decomposition_json(const std::vector<int>& subgoals, int num_fram
   json["budgets"] = budgets(subgoals);
   json["num_frames"] = num_frames;
   json["dim"] = dim;
-  json["params"] = {{"method", method.text},
-                    {"min_interval", params.min_interval},
-                    {"gamma", params.gamma},
-                    {"window", params.window ? nlohmann::json(*params.window) : nlohmann::json()},
-                    {"normalize", params.normalize}};
-  if (method.kind == SubgoalMethod::Kind::kRandom) json["params"]["seed"] = method.seed;
+  json["params"] = params_json(params, method);
   return json;
+}
+
+void write_labels_npy(const std::string& path, const std::vector<int>& subgoals, int num_frames) {
+  const std::vector<int> labels = relabel(subgoals, num_frames);
+  const std::vector<std::int32_t> data(labels.begin(), labels.end());
+  io::write_npy(path, data.data(), {data.size()});
 }
 
 }  // namespace uvd::cli

@@ -9,6 +9,10 @@
 #include "daemon/core/baselines.h"
 #include "daemon/core/decompose.h"
 
+namespace CLI {
+class App;
+}
+
 namespace uvd::cli {
 
 /// A parsed `--method` value.
@@ -43,8 +47,19 @@ std::vector<int> select_subgoals(const SubgoalMethod& method, const Matrix& embe
   return decompose(embeddings, params);
 }
 
+/// Adds the `--method` option (stored as text in `method`; parse it with
+/// parse_subgoal_method()).
+void add_method_option(CLI::App& command, std::string& method);
+
+/// The "params" object of a decomposition result: the method and every decomposition setting.
+nlohmann::json params_json(const DecomposeParams& params, const SubgoalMethod& method);
+
 /// The JSON keys every decomposition result carries: subgoals, budgets, num_frames, dim, params.
 nlohmann::json decomposition_json(const std::vector<int>& subgoals, int num_frames, int dim,
                                   const DecomposeParams& params, const SubgoalMethod& method);
+
+/// Writes the subgoal index of every frame (int32 .npy of num_frames values); throws
+/// io::NpyError naming the file.
+void write_labels_npy(const std::string& path, const std::vector<int>& subgoals, int num_frames);
 
 }  // namespace uvd::cli

@@ -211,7 +211,7 @@ TEST_F(BatchCommandTest, BadManifestsAndShardsAreNamed) {
   EXPECT_NE(r.err.find("line 1: ID '../escape'"), std::string::npos) << r.err;
   r = uvd("batch run --manifest " + manifest() + " --out " + path("o") + " --shard 2/2");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--shard: '2/2' needs 0 <= I < N"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--shard: '2/2': I = 2 is not in 0 .. 1"), std::string::npos) << r.err;
 }
 
 }  // namespace
