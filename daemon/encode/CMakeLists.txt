@@ -17,6 +17,7 @@ add_library(uvd_encode
   preset.cpp
   resize.cpp
   sidecar.cpp
+  sidecar_encoder.cpp
 )
 target_include_directories(uvd_encode PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(uvd_encode SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

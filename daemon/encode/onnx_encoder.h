@@ -3,13 +3,12 @@
 
 #include <opencv2/dnn.hpp>
 
-#include "daemon/encode/encoder.h"
-#include "daemon/encode/sidecar.h"
+#include "daemon/encode/sidecar_encoder.h"
 
 namespace uvd::encode {
 
 /// ONNX encoder: preprocessing from the sidecar's preset, inference with OpenCV dnn (CPU).
-class OnnxEncoder : public Encoder {
+class OnnxEncoder : public SidecarEncoder {
  public:
   /// Loads `model_path` and its sidecar, then runs one forward pass on a batch of two to check
   /// that the graph takes batches and the output exists with the declared dimension. A failing
@@ -18,20 +17,9 @@ class OnnxEncoder : public Encoder {
   /// and the reason.
   OnnxEncoder(const std::string& model_path, const EncoderOptions& options);
 
-  const std::string& name() const override { return name_; }
-  int dim() const override { return sidecar_.dim; }
-  const std::string& fingerprint() const override { return fingerprint_; }
-  cv::Mat preprocess(const cv::Mat& rgb) const override;
-
-  /// The sidecar the encoder was configured with.
-  const Sidecar& sidecar() const { return sidecar_; }
-
  private:
   Embeddings embed_locked(const std::vector<cv::Mat>& inputs) override;
 
-  std::string name_;
-  Sidecar sidecar_;
-  std::string fingerprint_;
   cv::dnn::Net net_;
 };
 

@@ -8,10 +8,8 @@
 #include <torch/script.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <stdexcept>
 
-#include "daemon/encode/hash.h"
 
 namespace uvd::encode {
 
@@ -34,62 +32,44 @@ struct TorchScriptEncoder::Module {
 };
 
 TorchScriptEncoder::TorchScriptEncoder(const std::string& model_path, const EncoderOptions& options)
-    : Encoder(options.batch_size),
-      name_("torchscript:" + model_path),
-      module_(std::make_unique<Module>()) {
-  if (!std::filesystem::is_regular_file(model_path))
-    throw std::invalid_argument(fmt::format("encoder {}: model file not found", name_));
-  sidecar_ = read_sidecar(sidecar_path(model_path));
-  fingerprint_ = fingerprint_of({"torchscript", sha256_file_hex(model_path),
-                                 preset_identity(sidecar_.preset), sidecar_.output});
+    : SidecarEncoder("torchscript", model_path, options), module_(std::make_unique<Module>()) {
   if (options.threads > 0) at::set_num_threads(options.threads);
   try {
     module_->module = torch::jit::load(model_path, torch::kCPU);
   } catch (const std::exception& e) {
     throw std::invalid_argument(
-        fmt::format("encoder {}: libtorch cannot load the model: {}", name_, torch_reason(e)));
+        fmt::format("encoder {}: libtorch cannot load the model: {}", name(), torch_reason(e)));
   }
   module_->module.eval();
-  check_forward_pass(sidecar_.input_size);
+  check_forward_pass(sidecar().input_size);
 }
 
 TorchScriptEncoder::~TorchScriptEncoder() = default;
 
-cv::Mat TorchScriptEncoder::preprocess(const cv::Mat& rgb) const {
-  return encode::preprocess(rgb, sidecar_.preset);
-}
-
 Embeddings TorchScriptEncoder::embed_locked(const std::vector<cv::Mat>& inputs) {
-  const int s = sidecar_.input_size;
+  const int s = sidecar().input_size;
+  const int dim = sidecar().dim;
   const auto n = static_cast<std::int64_t>(inputs.size());
-  const std::size_t per_image = 3u * s * s;
   torch::Tensor batch = torch::empty({n, 3, s, s}, torch::kFloat32);
-  for (std::int64_t i = 0; i < n; ++i) {
-    const cv::Mat& in = inputs[static_cast<std::size_t>(i)];
-    if (in.type() != CV_32F || in.total() != per_image || !in.isContinuous())
-      throw std::invalid_argument(
-          fmt::format("encoder {}: input {} was not made by preprocess()", name_, i));
-    std::copy(in.ptr<float>(), in.ptr<float>() + per_image,
-              batch.data_ptr<float>() + i * static_cast<std::int64_t>(per_image));
-  }
+  pack(inputs, batch.data_ptr<float>());
   c10::IValue output;
   try {
     c10::InferenceMode inference;
     output = module_->module.forward({batch});
   } catch (const std::exception& e) {
     throw std::invalid_argument(fmt::format("encoder {}: forward pass failed for a batch of {}: {}",
-                                            name_, n, torch_reason(e)));
+                                            name(), n, torch_reason(e)));
   }
   if (!output.isTensor())
     throw std::invalid_argument(
-        fmt::format("encoder {}: forward returned a {}, expected the embedding tensor", name_,
+        fmt::format("encoder {}: forward returned a {}, expected the embedding tensor", name(),
                     output.tagKind()));
   const torch::Tensor out = output.toTensor().to(torch::kFloat32).contiguous();
-  if (out.numel() != n * sidecar_.dim || out.size(0) != n)
+  if (out.numel() != n * dim || out.size(0) != n)
     throw std::invalid_argument(
-        fmt::format("encoder {}: output has shape {}, the sidecar says {} x dim {}", name_,
-                    fmt::join(out.sizes().vec(), " x "), n, sidecar_.dim));
-  Embeddings result(n, sidecar_.dim);
+        fmt::format("encoder {}: output has shape {}, the sidecar says {} x dim {}", name(),
+                    fmt::join(out.sizes().vec(), " x "), n, dim));
+  Embeddings result(n, dim);
   std::copy(out.data_ptr<float>(), out.data_ptr<float>() + result.size(), result.data());
   return result;
 }

@@ -4,15 +4,14 @@
 
 #include <memory>
 
-#include "daemon/encode/encoder.h"
-#include "daemon/encode/sidecar.h"
+#include "daemon/encode/sidecar_encoder.h"
 
 namespace uvd::encode {
 
 /// TorchScript encoder: preprocessing from the sidecar's preset, inference with libtorch.
 /// The module's forward takes an N x 3 x S x S float tensor and returns the N x dim embedding
 /// tensor (the sidecar's "output" names it; it is part of the fingerprint, as for ONNX).
-class TorchScriptEncoder : public Encoder {
+class TorchScriptEncoder : public SidecarEncoder {
  public:
   /// Loads `model_path` (a torch.jit.save archive) and its sidecar (`model_path` with the
   /// extension replaced by ".json"), then runs one forward pass on a batch of two to check that
@@ -22,21 +21,10 @@ class TorchScriptEncoder : public Encoder {
   TorchScriptEncoder(const std::string& model_path, const EncoderOptions& options);
   ~TorchScriptEncoder() override;
 
-  const std::string& name() const override { return name_; }
-  int dim() const override { return sidecar_.dim; }
-  const std::string& fingerprint() const override { return fingerprint_; }
-  cv::Mat preprocess(const cv::Mat& rgb) const override;
-
-  /// The sidecar the encoder was configured with.
-  const Sidecar& sidecar() const { return sidecar_; }
-
  private:
   struct Module;
   Embeddings embed_locked(const std::vector<cv::Mat>& inputs) override;
 
-  std::string name_;
-  Sidecar sidecar_;
-  std::string fingerprint_;
   std::unique_ptr<Module> module_;
 };
 
