@@ -8,19 +8,8 @@
 set -euo pipefail
 bin=$(realpath "$1")
 source=$(realpath "$2")
-if [[ "${UVD_IN_NETNS:-}" != 1 ]]; then
-  echo "slurm_test.sh: run me through tests/e2e/netns_run.sh" >&2
-  exit 2
-fi
-dir=$(mktemp -d /tmp/uvd_slurm.XXXXXX)
+source "$source/tests/e2e/bus_test_lib.sh" slurm_test.sh /tmp/uvd_slurm.XXXXXX
 chmod 755 "$dir"
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
-  rm -rf "$dir"
-}
-trap cleanup EXIT
 
 # Slurm resolves host names with AI_ADDRCONFIG, which drops 127.0.0.1 when the namespace has
 # no other IPv4 address: give loopback one more (a documentation address; the namespace has no

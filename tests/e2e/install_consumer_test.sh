@@ -9,19 +9,9 @@
 set -euo pipefail
 build=$(realpath "$1")
 source=$(realpath "$2")
-if [[ "${UVD_IN_NETNS:-}" != 1 ]]; then
-  echo "install_consumer_test.sh: run me through tests/e2e/netns_run.sh" >&2
-  exit 2
-fi
-dir=$(mktemp -d /tmp/uvd_consumer.XXXXXX)
+source "$(dirname "$0")/bus_test_lib.sh" install_consumer_test.sh /tmp/uvd_consumer.XXXXXX
 prefix=$dir/prefix
 url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
-uvdd_pid=""
-cleanup() {
-  [[ -n "$uvdd_pid" ]] && { kill -TERM "$uvdd_pid" 2>/dev/null || true; wait "$uvdd_pid" || true; }
-  rm -rf "$dir"
-}
-trap cleanup EXIT
 
 cmake --install "$build" --prefix "$prefix" >"$dir/install.log"
 for f in bin/uvdd bin/uvd bin/uvd-sim bin/uvd-policy include/uvd/clients/lib/uvd_client.h \
@@ -52,7 +42,7 @@ g++ -std=c++17 -o "$dir/consumer_pc" "$dir/consumer/main.cpp" -L"$dir" -lplugin_
   -Wl,-rpath,"$dir"
 
 "$prefix/bin/uvdd" --lcm-url "$url" --data-dir "$dir/data" >"$dir/uvdd.log" 2>&1 &
-uvdd_pid=$!
+pids+=($!)
 "$dir/consumer/build/consumer" "$url" task-cmake | tee "$dir/cmake_run.log"
 "$dir/consumer_pc" "$url" task-pkgconfig | tee "$dir/pc_run.log"
 [[ -f "$dir/data/tasks/task-cmake.task" && -f "$dir/data/tasks/task-pkgconfig.task" ]] ||

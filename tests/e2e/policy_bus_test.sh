@@ -9,19 +9,8 @@
 set -euo pipefail
 bin=$1
 check=$2
-if [[ "${UVD_IN_NETNS:-}" != 1 ]]; then
-  echo "policy_bus_test.sh: run me through tests/e2e/netns_run.sh" >&2
-  exit 2
-fi
-dir=$(mktemp -d)
+source "$(dirname "$0")/bus_test_lib.sh" policy_bus_test.sh /tmp/uvd_policy_bus.XXXXXX
 url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
-  rm -rf "$dir"
-}
-trap cleanup EXIT
 
 "$bin/uvd-sim" generate --tasks light_switch --seeds 3 --timing regular --out "$dir/data" --quiet
 "$bin/uvd-policy" train --data "$dir/data" --out "$dir/model" --steps 30 --batch-size 64 --quiet

@@ -8,21 +8,10 @@
 # Run through netns_run.sh (ttl=0, loopback only). Usage: replay_test.sh BIN_DIR
 set -euo pipefail
 bin=$1
-if [[ "${UVD_IN_NETNS:-}" != 1 ]]; then
-  echo "replay_test.sh: run me through tests/e2e/netns_run.sh" >&2
-  exit 2
-fi
-dir=$(mktemp -d /tmp/uvd_replay.XXXXXX)
+source "$(dirname "$0")/bus_test_lib.sh" replay_test.sh /tmp/uvd_replay.XXXXXX
 url() { echo "udpm://239.255.76.67:$1?ttl=0&recv_buf_size=4194304"; }
 session_url=$(url 7667)
 inputs='^UVD_(FRAME|FRAME_EMBEDDING|CONTROL)$'
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
-  rm -rf "$dir"
-}
-trap cleanup EXIT
 
 # start_logged NAME URL: a fresh uvdd and an lcm-logger of everything on URL.
 start_logged() {
@@ -35,9 +24,7 @@ start_logged() {
 # stop_logged: lets the last outputs arrive, then stops the daemon and the logger.
 stop_logged() {
   sleep 1.5
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
-  pids=()
+  stop_all
 }
 
 "$bin/make_test_media" "$dir/media" "$dir/scene.mp4" >/dev/null
