@@ -10,10 +10,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 #include <utility>
 
+#include "daemon/uvdd/host_name.h"
 #include "daemon/uvdd/subgoal_list.h"
 #include "proto_lcm/ids.h"
 #include "proto_lcm/image_codec.h"
@@ -82,12 +82,6 @@ bool matches_any(const std::vector<std::string>& globs, const std::string& strea
   });
 }
 
-std::string host_and_pid() {
-  char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "host");
-  return fmt::format("{}:{}", host, ::getpid());
-}
-
 Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tasks,
                        Outputs& outputs, ActiveDemos& demos) {
   proto::DecodeLimits limits;
@@ -132,7 +126,7 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
     : config_(config),
       shard_(shard(config)),
       answers_library_(answers_library(config)),
-      daemon_id_(host_and_pid()),
+      daemon_id_(fmt::format("{}:{}", host_name(), ::getpid())),
       bus_(bus),
       encoder_(encoder),
       tasks_(tasks),
@@ -390,7 +384,8 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
     case uvd::control_t::COMMAND_RESET:
       break;
     default:
-      if (answers_library_ || (!control.stream.empty() && serves(control.stream)))
+      // Reported once in a fleet: by the stream's daemon, or the library's if none is named.
+      if (control.stream.empty() ? answers_library_ : serves(control.stream))
         outputs_.error(context, ErrorCode::kBadCommand,
                        fmt::format("command: unknown value {}", int{control.command}));
       return;
@@ -417,8 +412,8 @@ void Daemon::publish_task_subgoals(const uvd::control_t& control, const bus::Rec
       return;
     }
   }
-  // The store keeps every task in memory: no disk I/O on the bus thread unless another daemon
-  // sharing the data directory stored it within the last second.
+  // The store keeps every task in memory: no disk I/O on the bus thread beyond a stat for an
+  // id it does not know (another daemon sharing the data directory may just have stored it).
   const std::shared_ptr<const StoredTask> task = tasks_.get(control.task_id);
   if (!task) {
     outputs_.error(context, ErrorCode::kUnknownTask,

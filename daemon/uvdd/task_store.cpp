@@ -13,6 +13,7 @@
 #include <cstring>
 #include <optional>
 
+#include "daemon/uvdd/host_name.h"
 #include "proto_lcm/ids.h"
 #include "proto_lcm/task_file.h"
 
@@ -30,12 +31,6 @@ constexpr std::int64_t kRecentChangeNs = 2'000'000'000;
 
 std::int64_t ns_of(const struct timespec& t) {
   return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
-
-std::string host_name() {
-  char name[256] = {};
-  if (::gethostname(name, sizeof name - 1) != 0) return "host";
-  return name;
 }
 
 std::string errno_text() { return std::strerror(errno); }

@@ -150,7 +150,17 @@ TEST_F(Fleet, TwoShardsAnswerEveryFrameOnceAndAKilledShardsStreamsAreReportedUns
   const fs::path monitor_out = dir_ / "monitor.txt";
   Process monitor({UVD_BIN, "monitor", "--count", "14", "--lcm-url", kUrl, "--prefix", prefix_},
                   monitor_out.string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  // Killed once the monitor has shown it (a slow start, e.g. under a sanitizer, must not let
+  // the monitor miss it altogether).
+  const auto shown = [&] {
+    std::ifstream in(monitor_out);
+    const std::string text{std::istreambuf_iterator<char>(in), {}};
+    return text.find("uvdd " + status[1].daemon_id) != std::string::npos;
+  };
+  for (const auto until = Clock::now() + std::chrono::seconds(15);
+       !shown() && Clock::now() < until;)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(shown()) << "uvd monitor never showed shard 1; output in " << monitor_out;
   daemons[1]->signal(SIGKILL);
   daemons[1]->wait();
 
