@@ -44,7 +44,7 @@ constexpr double kSilentAfterSeconds = 3.0;
 // What a daemon serves: "every stream", or its shard and patterns.
 std::string share(const uvd::status_t& s) {
   std::string out = s.shard_count > 1 ? fmt::format("shard {}/{}", s.shard_index, s.shard_count)
-                                      : std::string("every shard");
+                                      : std::string("every stream");
   if (!s.stream_patterns.empty()) out += " matching " + s.stream_patterns;
   return out;
 }

@@ -162,6 +162,7 @@ TEST_F(E2e, TasksAndMonitorCommandsTalkToTheDaemon) {
   ASSERT_EQ(rc_monitor, 0);
   EXPECT_NE(screen.find("cam0"), std::string::npos) << screen;
   EXPECT_NE(screen.find("tasks 1"), std::string::npos) << screen;
+  EXPECT_NE(screen.find("every stream, library"), std::string::npos) << screen;  // one daemon
 
   EXPECT_EQ(
       run(cli("stream --frames " + demo + " --stream cam1 --demo shown --fps 200 --wait 2>&1"))
