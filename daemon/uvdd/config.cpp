@@ -26,6 +26,17 @@ namespace {
 const options::DecomposeFields<Config> kDecomposeFields{&Config::min_interval, &Config::gamma,
                                                         &Config::window, &Config::normalize};
 
+// A repeatable option of shell patterns over stream ids (none may be empty).
+options::Option<Config> glob_list(const std::string& name, std::vector<std::string> Config::*field,
+                                  std::string doc) {
+  return options::list(
+      name, field,
+      [name](const std::string& v) {
+        if (v.empty()) throw std::invalid_argument(name + ": a pattern is empty");
+      },
+      "GLOB", std::move(doc));
+}
+
 options::OptionTable<Config> build_table() {
   using C = Config;
   using options::choice;
@@ -53,29 +64,19 @@ options::OptionTable<Config> build_table() {
           // Several daemons on one bus split the streams between them: by pattern, by shard,
           // or both. Streams outside a daemon's share are ignored without an error (another
           // daemon answers them), unlike allow-streams, which refuses them.
-          list(
-              "streams", &C::streams,
-              [](const std::string& v) {
-                if (v.empty()) throw std::invalid_argument("streams: a pattern is empty");
-              },
-              "GLOB",
-              "serve only the stream ids matching one of these shell patterns and ignore the "
-              "others silently, leaving them to other daemons on the bus (repeatable; none: "
-              "every id)"),
+          glob_list("streams", &C::streams,
+                    "serve only the stream ids matching one of these shell patterns and ignore the "
+                    "others silently, leaving them to other daemons on the bus (repeatable; none: "
+                    "every id)"),
           text("shard", &C::shard, "0/1", "I/N",
                "serve only the stream ids of shard I of N (FNV-1a hash of the id modulo N) and "
                "ignore the others silently; run one daemon per shard on one bus"),
           choice("answer-library", &C::answer_library, "auto", {"auto", "yes", "no"},
                  "answer the task library's commands (list, get, delete) and announce its "
                  "changes; auto: only shard 0, so that a fleet answers once"),
-          list(
-              "allow-streams", &C::allow_streams,
-              [](const std::string& v) {
-                if (v.empty()) throw std::invalid_argument("allow-streams: a pattern is empty");
-              },
-              "GLOB",
-              "accept only stream ids matching one of these shell patterns, e.g. 'arm?-*', "
-              "and refuse the others with stream_not_allowed (repeatable; none: every id)"),
+          glob_list("allow-streams", &C::allow_streams,
+                    "accept only stream ids matching one of these shell patterns, e.g. 'arm?-*', "
+                    "and refuse the others with stream_not_allowed (repeatable; none: every id)"),
           number("max-stream-rate", &C::max_stream_rate, 240.0, 1.0, 1e6,
                  "messages per second one stream may send (1 s burst); the rest are dropped "
                  "with rate_limited"),
