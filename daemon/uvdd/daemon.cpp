@@ -423,13 +423,7 @@ void Daemon::publish_task_subgoals(const uvd::control_t& control, const bus::Rec
   outputs_.subgoals(stored_task_subgoals(task->record, control.stream));
 }
 
-void Daemon::publish_tasks() {
-  uvd::task_list_t list{};
-  list.utime = bus::now_utime();
-  list.tasks = tasks_.list();
-  list.num_tasks = static_cast<int>(list.tasks.size());
-  outputs_.tasks(list);
-}
+void Daemon::publish_tasks() { outputs_.tasks(task_list(tasks_)); }
 
 void Daemon::close_idle_demos() {
   const std::int64_t now = steady_ns();

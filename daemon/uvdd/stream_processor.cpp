@@ -413,13 +413,7 @@ void StreamProcessor::end_demo(const ControlJob& job) {
                       list.num_missing, list.num_dropped, list.num_frames));
   }
   publish_final_list(list);
-  if (list.stored && services_.announce_tasks) {
-    uvd::task_list_t tasks{};
-    tasks.utime = bus::now_utime();
-    tasks.tasks = services_.tasks.list();
-    tasks.num_tasks = static_cast<int>(tasks.tasks.size());
-    services_.outputs.tasks(tasks);
-  }
+  if (list.stored && services_.announce_tasks) services_.outputs.tasks(task_list(services_.tasks));
   spdlog::info("stream {}: demo '{}' ended: {} frames, {} subgoals{}", stream_, episode,
                list.num_frames, list.num_subgoals, list.stored ? ", stored" : "");
 }

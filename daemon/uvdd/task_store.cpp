@@ -13,6 +13,7 @@
 #include <cstring>
 #include <optional>
 
+#include "daemon/bus/bus.h"
 #include "daemon/uvdd/host_name.h"
 #include "proto_lcm/ids.h"
 #include "proto_lcm/task_file.h"
@@ -118,6 +119,14 @@ uvd::task_info_t task_info(const uvd::task_t& r) {
   info.subgoals = r.subgoals;
   info.budgets = r.budgets;
   return info;
+}
+
+uvd::task_list_t task_list(const TaskStore& store) {
+  uvd::task_list_t list{};
+  list.utime = bus::now_utime();
+  list.tasks = store.list();
+  list.num_tasks = static_cast<int>(list.tasks.size());
+  return list;
 }
 
 TaskStore::TaskStore(const fs::path& data_dir)

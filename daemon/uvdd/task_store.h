@@ -15,6 +15,7 @@
 
 #include "daemon/core/embeddings.h"
 #include "uvd/task_info_t.hpp"
+#include "uvd/task_list_t.hpp"
 #include "uvd/task_t.hpp"
 
 namespace uvd::uvdd {
@@ -38,6 +39,10 @@ std::shared_ptr<const StoredTask> make_stored_task(uvd::task_t record);
 
 /// The summary of a task published on the TASKS channel.
 uvd::task_info_t task_info(const uvd::task_t& record);
+
+class TaskStore;
+/// The TASKS message: the summary of every task in `store`, stamped now.
+uvd::task_list_t task_list(const TaskStore& store);
 
 /// Tasks on disk, one `<id>.task` file each (the LCM encoding of uvd::task_t). Thread-safe.
 /// Several daemons may share one data directory (on one host, or on several through a shared
