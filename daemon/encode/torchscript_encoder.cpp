@@ -1,4 +1,5 @@
-/// @file The libtorch encoder. The only file of uvd_encode that includes libtorch.
+/// @file The libtorch encoder, built alone as the plugin libuvd_torchscript.so: the only file
+/// that includes libtorch.
 
 #include "daemon/encode/torchscript_encoder.h"
 
@@ -9,7 +10,6 @@
 
 #include <algorithm>
 #include <stdexcept>
-
 
 namespace uvd::encode {
 
