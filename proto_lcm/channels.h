@@ -19,6 +19,7 @@ struct Channels {
   std::string status;           ///< out: uvd.status_t, 1 Hz
   std::string error;            ///< out: uvd.error_t, one per rejected input
   std::string tasks;            ///< out: uvd.task_list_t, on start, change and LIST_TASKS
+  std::string following;        ///< out: uvd.following_t, one per accepted SET_TASK
   std::string observation;      ///< sim out: uvd.sim_observation_t, one per rollout control step
   std::string action;           ///< sim in: uvd.sim_action_t, one per observation, from the policy
 
@@ -33,6 +34,7 @@ struct Channels {
         status(prefix + "STATUS"),
         error(prefix + "ERROR"),
         tasks(prefix + "TASKS"),
+        following(prefix + "FOLLOWING"),
         observation(prefix + "SIM_OBS"),
         action(prefix + "SIM_ACTION") {}
 };

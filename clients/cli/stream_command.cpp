@@ -182,9 +182,11 @@ void run(const StreamOptions& o) {
   // A demo: why uvdd could not store its task (storage failed, or too many frames missing).
   std::optional<uvd::error_t> storage_failed;
   std::optional<uvd::error_t> incomplete;
-  // uvdd confirms neither BEGIN_DEMO nor SET_TASK. When a frame sent after the latest one is
-  // refused for the lack of it (no_demo, no_task), it was lost: send it again before the next
-  // frame. Frames sent before it are refused as expected, so each loss costs one repeat.
+  // uvdd does not confirm BEGIN_DEMO: when a frame sent after the latest one is refused with
+  // no_demo, it was lost: send it again before the next frame (frames sent before it are refused
+  // as expected, so each loss costs one repeat). SET_TASK is confirmed, but a live frame refused
+  // with no_task after it (uvdd restarted, or another sender's SET_TASK was refused) gets it
+  // sent again the same way.
   const std::string_view lost_start_code =
       proto::wire_name(demo ? proto::ErrorCode::kNoDemo : proto::ErrorCode::kNoTask);
   int started_at = 0;  // frames sent before the latest BEGIN_DEMO / SET_TASK
@@ -216,9 +218,21 @@ void run(const StreamOptions& o) {
     if (demo) {
       client->begin_demo(o.stream, episode);
     } else {
-      client->follow_task(
-          o.stream, o.live, static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
-          static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)));
+      // Confirmed before any frame goes out: no goal of another task is ever printed.
+      try {
+        client->follow_task(
+            o.stream, o.live,
+            static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
+            static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)),
+            timeout_of(o.bus));
+      } catch (const client::ClientError& e) {
+        if (e.error)
+          throw InputError("uvdd refused the stream: " + e.error->code + ": " + e.error->text);
+        throw InputError(fmt::format(
+            "no answer from uvdd within {} ms to SET_TASK (is it running with --prefix {} on "
+            "this LCM URL?)",
+            timeout_of(o.bus).count(), o.bus.client.prefix));
+      }
     }
     started_at = sent;
     start_lost = false;

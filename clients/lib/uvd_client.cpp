@@ -2,6 +2,7 @@
 
 #include "clients/lib/uvd_client.h"
 
+#include <algorithm>
 #include <deque>
 #include <map>
 #include <set>
@@ -49,6 +50,12 @@ std::string describe(const uvd::error_t& e) {
 
 }  // namespace
 
+// A goal of a stream this client follows, but of another task than the followed one.
+struct ForeignGoal {
+  uvd::goal_t goal;
+  std::optional<std::string> followed;  // the task this client follows (none after a refusal)
+};
+
 struct Client::Inbox {
   std::function<void(const uvd::goal_t&)> goal_cb;
   std::function<void(const uvd::subgoals_t&)> subgoals_cb;
@@ -60,15 +67,25 @@ struct Client::Inbox {
   proto::SubgoalPages subgoal_pages;
   proto::TaskListPages task_pages;
   std::deque<uvd::goal_t> goals;
+  std::deque<ForeignGoal> foreign_goals;
+  std::deque<uvd::following_t> acks;
+  // Streams this client made follow a task: the task confirmed (nullopt: refused, none).
+  std::map<std::string, std::optional<std::string>> followed;
   std::deque<uvd::error_t> errors;
   std::map<std::pair<std::string, std::string>, uvd::subgoals_t> finals;
   std::optional<uvd::task_list_t> tasks;
   std::optional<uvd::status_t> status;
 
   void goal(const uvd::goal_t& m, const bus::Received&) {
+    const auto it = followed.find(m.stream);
+    if (it != followed.end() && it->second != m.task_id) {
+      push_bounded(foreign_goals, ForeignGoal{m, it->second});
+      return;
+    }
     push_bounded(goals, m);
     if (goal_cb) goal_cb(m);
   }
+  void following(const uvd::following_t& m, const bus::Received&) { push_bounded(acks, m); }
   void subgoals(const uvd::subgoals_t& page, const bus::Received&) {
     const std::optional<uvd::subgoals_t> m = subgoal_pages.add(page);
     if (!m) return;
@@ -130,12 +147,14 @@ void Client::subscribe_outputs() {
   subscriptions_.push_back(bus_.subscribe(channels_.error, &Inbox::error, in, 1000));
   subscriptions_.push_back(bus_.subscribe(channels_.status, &Inbox::status_msg, in, 10));
   subscriptions_.push_back(bus_.subscribe(channels_.tasks, &Inbox::task_list, in, 200));
+  subscriptions_.push_back(bus_.subscribe(channels_.following, &Inbox::following, in, 100));
 }
 
-void Client::send_control(uvd::control_t control) {
+std::int64_t Client::send_control(uvd::control_t control) {
   control.utime = bus::now_utime();
   control.num_subgoal_images = static_cast<int>(control.subgoal_images.size());
   bus_.publish(channels_.control, control);
+  return control.utime;
 }
 
 void Client::begin_demo(const std::string& stream, const std::string& episode) {
@@ -200,8 +219,10 @@ std::int64_t Client::send_embedding(const std::string& stream, const std::string
   return m.utime;
 }
 
-void Client::follow_task(const std::string& stream, const std::string& task_id, GoalMode goal_mode,
-                         RewardMode reward_mode) {
+uvd::following_t Client::follow_task(const std::string& stream, const std::string& task_id,
+                                     GoalMode goal_mode, RewardMode reward_mode,
+                                     std::chrono::milliseconds timeout,
+                                     std::chrono::milliseconds resend_every) {
   uvd::control_t c{};
   c.stream = stream;
   c.command = uvd::control_t::COMMAND_SET_TASK;
@@ -209,11 +230,13 @@ void Client::follow_task(const std::string& stream, const std::string& task_id, 
   c.task_id = task_id;
   c.goal_mode = static_cast<std::int8_t>(goal_mode);
   c.reward_mode = static_cast<std::int8_t>(reward_mode);
-  send_control(std::move(c));
+  return set_task(c, timeout, resend_every);
 }
 
-void Client::follow_images(const std::string& stream, const std::vector<cv::Mat>& rgb_subgoals,
-                           RewardMode reward_mode) {
+uvd::following_t Client::follow_images(const std::string& stream,
+                                       const std::vector<cv::Mat>& rgb_subgoals,
+                                       RewardMode reward_mode, std::chrono::milliseconds timeout,
+                                       std::chrono::milliseconds resend_every) {
   uvd::control_t c{};
   c.stream = stream;
   c.command = uvd::control_t::COMMAND_SET_TASK;
@@ -222,7 +245,60 @@ void Client::follow_images(const std::string& stream, const std::vector<cv::Mat>
   c.reward_mode = static_cast<std::int8_t>(reward_mode);
   for (const cv::Mat& rgb : rgb_subgoals)
     c.subgoal_images.push_back(proto::encode(rgb, uvd::image_data_t::ENCODING_PNG));
-  send_control(std::move(c));
+  return set_task(c, timeout, resend_every);
+}
+
+uvd::following_t Client::set_task(const uvd::control_t& command, std::chrono::milliseconds timeout,
+                                  std::chrono::milliseconds resend_every) {
+  const std::string& stream = command.stream;
+  // uvdd refuses a SET_TASK with an error_t on the control channel for the stream, with no
+  // frame and the command's (empty) episode.
+  const auto refusal = [&](const uvd::error_t& e) {
+    return e.stream == stream && e.frame_index < 0 && e.episode == command.episode &&
+           e.channel == channels_.control;
+  };
+  // What the inbox holds for this stream answers earlier commands.
+  while (inbox_->take_error(refusal)) {
+  }
+  auto& acks = inbox_->acks;
+  acks.erase(std::remove_if(acks.begin(), acks.end(),
+                            [&](const uvd::following_t& a) { return a.stream == stream; }),
+             acks.end());
+  std::set<std::int64_t> sent{send_control(command)};
+  auto next_send = std::chrono::steady_clock::now() + resend_every;
+  std::optional<uvd::following_t> ack;
+  std::optional<uvd::error_t> failure;
+  pump_until(
+      [&] {
+        for (auto it = acks.begin(); it != acks.end(); ++it) {
+          if (it->stream == stream && sent.count(it->request_utime) != 0) {
+            ack = *it;
+            acks.erase(it);
+            return true;
+          }
+        }
+        failure = inbox_->take_error(refusal);
+        if (failure) return true;
+        if (std::chrono::steady_clock::now() >= next_send) {
+          sent.insert(send_control(command));
+          next_send += resend_every;
+        }
+        return false;
+      },
+      timeout, "uvdd to confirm SET_TASK of stream " + stream);
+  if (failure) {
+    inbox_->followed[stream] = std::nullopt;
+    throw ClientError(describe(*failure), failure);
+  }
+  inbox_->followed[stream] = ack->task_id;
+  // Goals still queued for this stream belong to what it followed before.
+  auto& goals = inbox_->goals;
+  goals.erase(std::remove_if(goals.begin(), goals.end(),
+                             [&](const uvd::goal_t& g) {
+                               return g.stream == stream && g.task_id != ack->task_id;
+                             }),
+              goals.end());
+  return *ack;
 }
 
 void Client::reset(const std::string& stream) {
@@ -300,14 +376,26 @@ void Client::pump_until(Predicate done, std::chrono::milliseconds timeout,
 uvd::goal_t Client::wait_goal(const std::string& stream, const std::string& episode,
                               int frame_index, std::chrono::milliseconds timeout) {
   std::optional<uvd::goal_t> found;
+  std::optional<ForeignGoal> foreign;
   std::optional<uvd::error_t> failure;
+  const auto is_frame = [&](const uvd::goal_t& g) {
+    return g.stream == stream && g.episode == episode && g.frame_index == frame_index;
+  };
   pump_until(
       [&] {
         auto& goals = inbox_->goals;
         for (auto it = goals.begin(); it != goals.end(); ++it) {
-          if (it->stream == stream && it->episode == episode && it->frame_index == frame_index) {
+          if (is_frame(*it)) {
             found = *it;
             goals.erase(it);
+            return true;
+          }
+        }
+        auto& others = inbox_->foreign_goals;
+        for (auto it = others.begin(); it != others.end(); ++it) {
+          if (is_frame(it->goal)) {
+            foreign = *it;
+            others.erase(it);
             return true;
           }
         }
@@ -318,6 +406,15 @@ uvd::goal_t Client::wait_goal(const std::string& stream, const std::string& epis
       },
       timeout, "the goal of frame " + std::to_string(frame_index) + " of stream " + stream);
   if (failure) throw ClientError(describe(*failure), failure);
+  if (foreign) {
+    throw ClientError("frame " + std::to_string(frame_index) + " of stream " + stream +
+                          " was answered for task '" + foreign->goal.task_id + "', but " +
+                          (foreign->followed ? "this client follows task '" + *foreign->followed +
+                                                   "' on it (did another process send SET_TASK?)"
+                                             : std::string("its SET_TASK was refused: it "
+                                                           "follows no task")),
+                      std::nullopt);
+  }
   return *found;
 }
 

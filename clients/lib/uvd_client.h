@@ -26,6 +26,7 @@
 #include "uvd/control_t.hpp"
 #include "uvd/embedding_t.hpp"
 #include "uvd/error_t.hpp"
+#include "uvd/following_t.hpp"
 #include "uvd/frame_embedding_t.hpp"
 #include "uvd/frame_t.hpp"
 #include "uvd/goal_t.hpp"
@@ -122,13 +123,26 @@ class Client {
                               int frame_index, Role role, const std::string& encoder,
                               const std::vector<float>& values,
                               const std::string& encoder_name = "", std::int64_t utime = 0);
-  /// Makes `stream` follow stored task `task_id`.
-  void follow_task(const std::string& stream, const std::string& task_id,
-                   GoalMode goal_mode = GoalMode::kDefault,
-                   RewardMode reward_mode = RewardMode::kDefault);
-  /// Makes `stream` follow the given subgoal images (distance relay; no budgets).
-  void follow_images(const std::string& stream, const std::vector<cv::Mat>& rgb_subgoals,
-                     RewardMode reward_mode = RewardMode::kDefault);
+  /// Makes `stream` follow stored task `task_id` and waits for uvdd to confirm it, sending
+  /// SET_TASK again every `resend_every` while neither the confirmation (following_t) nor a
+  /// refusal arrived. Returns the confirmation. Throws ClientError with uvdd's error if it
+  /// refused (unknown_task, bad_task_id, bad_field, bad_stream, too_many_streams): the stream
+  /// then follows no task, its live frames get no_task, and this client accepts no goal of it
+  /// until a later SET_TASK is confirmed. Throws ClientError if nothing arrived within
+  /// `timeout`. From the confirmation on, wait_goal() and on_goal() see only goals of `task_id`
+  /// for this stream (see wait_goal()).
+  uvd::following_t follow_task(const std::string& stream, const std::string& task_id,
+                               GoalMode goal_mode = GoalMode::kDefault,
+                               RewardMode reward_mode = RewardMode::kDefault,
+                               std::chrono::milliseconds timeout = std::chrono::seconds(5),
+                               std::chrono::milliseconds resend_every = std::chrono::seconds(1));
+  /// Makes `stream` follow the given subgoal images (distance relay; no budgets), confirmed as
+  /// follow_task() is (a refusal: an image that does not decode, bad_field).
+  uvd::following_t follow_images(const std::string& stream,
+                                 const std::vector<cv::Mat>& rgb_subgoals,
+                                 RewardMode reward_mode = RewardMode::kDefault,
+                                 std::chrono::milliseconds timeout = std::chrono::seconds(5),
+                                 std::chrono::milliseconds resend_every = std::chrono::seconds(1));
   /// Restarts the relay and rewards of `stream` and discards a demo being recorded on it.
   void reset(const std::string& stream);
   /// Deletes a stored task.
@@ -141,7 +155,8 @@ class Client {
 
   // Receiving: callbacks (replace any earlier one of the same kind).
 
-  /// Every goal_t (one per live frame of any stream).
+  /// Every goal_t (one per live frame of any stream), except, for a stream this client made
+  /// follow a task (follow_task(), follow_images()), goals of any other task.
   void on_goal(std::function<void(const uvd::goal_t&)> callback);
   /// Every subgoals_t (provisional and final), once all its pages arrived: the list whole, as
   /// one message (page 0 of num_pages 1).
@@ -160,8 +175,10 @@ class Client {
 
   // Blocking helpers: they pump handle() until the answer arrives.
 
-  /// The goal of one live frame. Throws ClientError if the daemon rejected that frame or
-  /// nothing arrived within `timeout`.
+  /// The goal of one live frame. Throws ClientError if the daemon rejected that frame, if
+  /// the stream is one this client made follow a task and the goal is of another task (another
+  /// process sent SET_TASK for it, or it follows none after a refusal), or if nothing arrived
+  /// within `timeout`.
   uvd::goal_t wait_goal(const std::string& stream, const std::string& episode, int frame_index,
                         std::chrono::milliseconds timeout = std::chrono::seconds(5));
   /// The final subgoal list of a demo (after end_demo); check `stored` before following it.
@@ -200,7 +217,9 @@ class Client {
  private:
   struct Inbox;
   void subscribe_outputs();
-  void send_control(uvd::control_t control);
+  std::int64_t send_control(uvd::control_t control);
+  uvd::following_t set_task(const uvd::control_t& command, std::chrono::milliseconds timeout,
+                            std::chrono::milliseconds resend_every);
   template <typename Predicate>
   void pump_until(Predicate done, std::chrono::milliseconds timeout, const std::string& what);
   uvd::subgoals_t await_final_subgoals(const std::string& stream, const std::string& episode,

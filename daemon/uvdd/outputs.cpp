@@ -56,6 +56,8 @@ void Outputs::subgoals(const uvd::subgoals_t& message) {
     send(channels_.subgoals, page);
 }
 void Outputs::goal(const uvd::goal_t& message) { send(channels_.goal, message); }
+
+void Outputs::following(const uvd::following_t& message) { send(channels_.following, message); }
 void Outputs::status(const uvd::status_t& message) { send(channels_.status, message); }
 void Outputs::tasks(const uvd::task_list_t& message) {
   for (const uvd::task_list_t& page : proto::split_pages(message, max_page_bytes_))

@@ -13,6 +13,7 @@
 #include "proto_lcm/error_code.h"
 #include "proto_lcm/lcm_url.h"
 #include "uvd/embedding_t.hpp"
+#include "uvd/following_t.hpp"
 #include "uvd/goal_t.hpp"
 #include "uvd/status_t.hpp"
 #include "uvd/subgoals_t.hpp"
@@ -60,6 +61,8 @@ class Outputs {
   void status(const uvd::status_t& message);
   /// The task library, in pages.
   void tasks(const uvd::task_list_t& message);
+  /// The acknowledgement of an accepted SET_TASK.
+  void following(const uvd::following_t& message);
 
   /// Error messages published so far.
   std::int64_t errors() const { return errors_.load(); }

@@ -422,17 +422,38 @@ void StreamProcessor::set_task(const ControlJob& job) {
   const uvd::control_t& c = job.control;
   const ErrorContext where{stream_, c.episode, -1, job.channel};
   FollowSpec spec;
-  if (!resolve_modes(c, where, spec)) return;
-  const bool resolved = c.task_id.empty() ? encode_inline_subgoals(c, where, spec)
-                                          : resolve_stored_task(c, where, spec);
-  if (!resolved) return;
+  const bool resolved =
+      resolve_modes(c, where, spec) && (c.task_id.empty() ? encode_inline_subgoals(c, where, spec)
+                                                          : resolve_stored_task(c, where, spec));
+  if (!resolved) {
+    // The sender got the refusal (error_t); the stream follows no task rather than the one
+    // before, so nobody goes on receiving goals and rewards of a task that was not asked for.
+    if (follower_)
+      spdlog::warn("stream {}: SET_TASK refused; it no longer follows task '{}'", stream_,
+                   follower_->spec().task_id);
+    follower_.reset();
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    task_id_.clear();
+    goal_index_ = -1;
+    num_goals_ = 0;
+    return;
+  }
   follower_.emplace(std::move(spec), services_.relay, services_.reward);
+  uvd::following_t ack{};
+  ack.utime = bus::now_utime();
+  ack.request_utime = c.utime;
+  ack.stream = stream_;
+  ack.task_id = follower_->spec().task_id;
+  ack.goal_mode = follower_->spec().goal_mode;
+  ack.reward_mode = follower_->spec().reward_mode;
+  ack.num_goals = static_cast<int>(follower_->spec().subgoals.rows());
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    task_id_ = follower_->spec().task_id;
+    task_id_ = ack.task_id;
     goal_index_ = 0;
     num_goals_ = 0;
   }
+  services_.outputs.following(ack);
   spdlog::info("stream {}: following {}", stream_,
                c.task_id.empty() ? fmt::format("{} inline subgoals", c.num_subgoal_images)
                                  : "task '" + c.task_id + "'");

@@ -110,6 +110,81 @@ TEST(Client, RefusalsCarryTheDaemonsError) {
   }
 }
 
+// Issue 22: a stream told to follow an unknown task kept getting the old task's goals, and
+// follow_task() raised nothing.
+TEST(Client, FollowTaskIsConfirmedOrThrowsAndARefusedOneLeavesNoTask) {
+  Harness h("client_follow_refused");
+  record(h, "pick-1");
+  const uvd::following_t ack = h.client->follow_task("cam0", "pick-1");
+  EXPECT_EQ(ack.stream, "cam0");
+  EXPECT_EQ(ack.task_id, "pick-1");
+  EXPECT_GE(ack.num_goals, 1);
+  h.client->send_frame("cam0", "r", 0, Role::kLive, scene(0));
+  EXPECT_EQ(h.client->wait_goal("cam0", "r", 0).task_id, "pick-1");
+
+  try {
+    h.client->follow_task("cam0", "nope");
+    FAIL() << "no ClientError";
+  } catch (const ClientError& e) {
+    ASSERT_TRUE(e.error);
+    EXPECT_EQ(e.error->code, "unknown_task");
+    EXPECT_NE(std::string(e.what()).find("no task 'nope'"), std::string::npos) << e.what();
+  }
+  // uvdd dropped the old task: the next live frame is refused, not answered for pick-1.
+  h.client->send_frame("cam0", "r", 1, Role::kLive, scene(1));
+  try {
+    const uvd::goal_t g = h.client->wait_goal("cam0", "r", 1);
+    FAIL() << "a goal of task '" << g.task_id << "'";
+  } catch (const ClientError& e) {
+    ASSERT_TRUE(e.error) << e.what();
+    EXPECT_EQ(e.error->code, "no_task");
+  }
+  // Following a known task again works.
+  EXPECT_EQ(h.client->follow_task("cam0", "pick-1").task_id, "pick-1");
+  h.client->send_frame("cam0", "r", 2, Role::kLive, scene(2));
+  EXPECT_EQ(h.client->wait_goal("cam0", "r", 2).task_id, "pick-1");
+}
+
+TEST(Client, AGoalOfAnotherTaskThanTheFollowedOneIsNeverReturned) {
+  Harness h("client_foreign_goal");
+  record(h, "pick-1");
+  record(h, "pick-2");
+  h.client->follow_task("cam0", "pick-1");
+  int delivered = 0;
+  h.client->on_goal([&](const uvd::goal_t& g) {
+    EXPECT_EQ(g.task_id, "pick-1");
+    ++delivered;
+  });
+  // Another process switches the stream to another task.
+  Client other(*h.bus, h.config.prefix);
+  EXPECT_EQ(other.follow_task("cam0", "pick-2").task_id, "pick-2");
+  h.client->send_frame("cam0", "r", 0, Role::kLive, scene(0));
+  try {
+    const uvd::goal_t g = h.client->wait_goal("cam0", "r", 0);
+    FAIL() << "a goal of task '" << g.task_id << "'";
+  } catch (const ClientError& e) {
+    EXPECT_FALSE(e.error);
+    EXPECT_NE(std::string(e.what()).find("answered for task 'pick-2'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(delivered, 0);
+  // The client that follows pick-2 gets its goal.
+  EXPECT_EQ(other.wait_goal("cam0", "r", 0).task_id, "pick-2");
+}
+
+TEST(Client, FollowTaskWithNoDaemonTimesOut) {
+  auto bus = bus::make_lcm_bus("memq://");
+  Client client(*bus);
+  try {
+    client.follow_task("cam0", "t1", GoalMode::kDefault, RewardMode::kDefault,
+                       std::chrono::milliseconds(300), std::chrono::milliseconds(100));
+    FAIL() << "no ClientError";
+  } catch (const ClientError& e) {
+    EXPECT_FALSE(e.error);
+    EXPECT_NE(std::string(e.what()).find("confirm SET_TASK"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Client, APolicyStartedAfterTheDemoFetchesTheTasksSubgoals) {
   Harness h("client_fetch");
   const uvd::subgoals_t demo = record_demo(h, "t1");

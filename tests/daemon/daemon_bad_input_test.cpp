@@ -96,7 +96,10 @@ TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
        [&](Harness& x) { x.client->send_frame(live_frame("bad7", -4, jpeg)); }},
       {"bad_stream", "stream",
        [&](Harness& x) { x.client->send_frame(live_frame("has space", 0, jpeg)); }},
-      {"unknown_task", "nope", [&](Harness& x) { x.client->follow_task("bad8", "nope"); }},
+      {"unknown_task", "nope",
+       [&](Harness& x) {
+         EXPECT_THROW(x.client->follow_task("bad8", "nope"), client::ClientError);
+       }},
       {"no_task", "SET_TASK",
        [&](Harness& x) { x.client->send_frame(live_frame("bad9", 0, jpeg)); }},
       {"bad_task_id", "episode", [&](Harness& x) { x.client->begin_demo("bad10", "../evil"); }},

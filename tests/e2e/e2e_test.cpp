@@ -186,8 +186,7 @@ TEST_F(E2e, StreamStopsWhenNoDaemonAnswersOrTheDemoIsRefused) {
       run(cli("stream --frames " + video + " --stream arm --live t --fps 30 --timeout 1 2>&1"));
   double took_s = std::chrono::duration<double>(Clock::now() - started).count();
   EXPECT_EQ(rc, 2) << out;
-  EXPECT_NE(out.find("no answer from uvdd within 1000 ms of the first frame"), std::string::npos)
-      << out;
+  EXPECT_NE(out.find("no answer from uvdd within 1000 ms to SET_TASK"), std::string::npos) << out;
   EXPECT_LT(took_s, 3.0);
 
   start_daemon();
@@ -200,6 +199,24 @@ TEST_F(E2e, StreamStopsWhenNoDaemonAnswersOrTheDemoIsRefused) {
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find("task_exists"), std::string::npos) << out;
   EXPECT_LT(took_s, 3.0);
+}
+
+// Issue 22: `uvd stream --live nope` on a stream that followed pick-1 printed a pick-1 goal line
+// before the error. Now the refusal comes first, and uvdd drops the old task.
+TEST_F(E2e, StreamLiveOfAnUnknownTaskPrintsNoGoalOfTheOldOne) {
+  start_daemon();
+  const std::string demo = write_frames("demo", range(3 * kStage));
+  ASSERT_EQ(
+      run(cli("stream --frames " + demo + " --stream cam0 --demo pick-1 --fps 200 --wait")).first,
+      0);
+  auto [rc, out] = run(cli("stream --frames " + demo + " --stream cam0 --live pick-1 --fps 200"));
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("\"task_id\":\"pick-1\""), std::string::npos) << out;
+  std::tie(rc, out) =
+      run(cli("stream --frames " + demo + " --stream cam0 --live nope --fps 200 2>&1"));
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("unknown_task"), std::string::npos) << out;
+  EXPECT_EQ(out.find("\"task_id\":"), std::string::npos) << out;  // no goal line at all
 }
 
 // Bring your own embeddings: `uvd embed` computes them in one process, `uvd stream
@@ -399,7 +416,7 @@ TEST_F(E2e, BadInputsGetErrorsWhileAnotherStreamIsServedAtFullRate) {
       {"malformed_message", "", "cannot decode a frame_t",
        [&](int) { raw->publish(client.channels().frame, uvd::error_t{}); }},
       {"unknown_task", "bad2", "no task 'missing'",
-       [&](int) { client.follow_task("bad2", "missing"); }},
+       [&](int) { EXPECT_THROW(client.follow_task("bad2", "missing"), client::ClientError); }},
       {"bad_stream", "", "stream: is empty",
        [&](int i) { client.send_frame("", "x", i, client::Role::kLive, scene(1)); }},
       {"bad_task_id", "bad3",

@@ -283,7 +283,7 @@ TEST_F(Hardening, ANewCameraIsServedOnceAFloodOfJunkStreamIdsHasGoneIdle) {
     client.send_frame("junk" + std::to_string(k), "x", 0, client::Role::kEmbedOnly, scene(0));
   ASSERT_TRUE(wait_error(client, "too_many_streams", "junk39", "max-streams = 30"))
       << errors_with("too_many_streams");
-  client.follow_task("newcam", "t");
+  EXPECT_THROW(client.follow_task("newcam", "t"), client::ClientError);
   ASSERT_TRUE(wait_error(client, "too_many_streams", "newcam", "max-streams"));
 
   // Once idle for stream-idle-timeout, they are forgotten, and the heartbeat says so.
