@@ -13,6 +13,9 @@ void check_dims(const PolicyDims& d) {
   if (d.embedding_dim <= 0) throw std::invalid_argument("policy.embedding_dim: must be > 0");
   if (d.proprio_dim <= 0) throw std::invalid_argument("policy.proprio_dim: must be > 0");
   if (d.action_dim <= 0) throw std::invalid_argument("policy.action_dim: must be > 0");
+  if (d.input_dim < 0 || d.input_dim > d.embedding_dim)
+    throw std::invalid_argument("policy.input_dim: must be in [0, embedding_dim = " +
+                                std::to_string(d.embedding_dim) + "]");
 }
 
 torch::Tensor row(const Eigen::Ref<const Eigen::VectorXf>& v, int expected, const char* name) {
@@ -35,12 +38,14 @@ int set_torch_threads(int threads) {
 
 PolicyNetImpl::PolicyNetImpl(const PolicyDims& dims) {
   check_dims(dims);
-  visual_norm = register_module("visual_norm", torch::nn::BatchNorm1d(2 * dims.embedding_dim));
+  projects = dims.input_dim > 0;
+  const int width = projects ? dims.input_dim : dims.embedding_dim;
+  visual_norm = register_module("visual_norm", torch::nn::BatchNorm1d(2 * width));
   proprio_in = register_module("proprio_in", torch::nn::Linear(dims.proprio_dim, kProprioHidden));
   proprio_norm = register_module(
       "proprio_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({kProprioHidden})));
   torch::nn::Sequential mlp;
-  int in = 2 * dims.embedding_dim + kProprioHidden;
+  int in = 2 * width + kProprioHidden;
   for (int width : kHidden) {
     mlp->push_back(torch::nn::Linear(in, width));
     mlp->push_back(torch::nn::ReLU());
@@ -52,11 +57,18 @@ PolicyNetImpl::PolicyNetImpl(const PolicyDims& dims) {
   proprio_mean = register_buffer("proprio_mean", torch::zeros({dims.proprio_dim}));
   proprio_std = register_buffer("proprio_std", torch::ones({dims.proprio_dim}));
   action_scale = register_buffer("action_scale", torch::ones({dims.action_dim}));
+  if (projects) {
+    input_mean = register_buffer("input_mean", torch::zeros({dims.embedding_dim}));
+    input_basis = register_buffer("input_basis", torch::zeros({dims.embedding_dim, width}));
+  }
 }
 
 torch::Tensor PolicyNetImpl::forward(const torch::Tensor& observation, const torch::Tensor& goal,
                                      const torch::Tensor& proprio) {
-  const torch::Tensor visual = visual_norm(torch::cat({observation, goal}, 1));
+  const auto project = [&](const torch::Tensor& e) {
+    return projects ? torch::matmul(e - input_mean, input_basis) : e;
+  };
+  const torch::Tensor visual = visual_norm(torch::cat({project(observation), project(goal)}, 1));
   const torch::Tensor body =
       torch::tanh(proprio_norm(proprio_in((proprio - proprio_mean) / proprio_std)));
   return trunk->forward(torch::cat({visual, body}, 1));

@@ -20,11 +20,14 @@ struct PolicyDims {
   int embedding_dim = 0;  ///< D of the frozen encoder (observation and goal alike).
   int proprio_dim = 0;    ///< Proprioception entries.
   int action_dim = 0;     ///< Action entries.
+  /// Width the embeddings are projected to before the network (a fixed PCA basis fitted on the
+  /// training frames by train_policy); 0: no projection, the network sees all D entries.
+  int input_dim = 0;
 };
 
-/// [phi(o), phi(g)] -> BatchNorm1d; proprioception (standardised) -> Linear(512) + LayerNorm +
-/// Tanh; both concatenated -> Linear 1024, 512, 256 with ReLU -> Linear -> Tanh, scaled per
-/// action entry. Movable, not copyable.
+/// [P phi(o), P phi(g)] -> BatchNorm1d (P: the optional fixed projection, see input_dim);
+/// proprioception (standardised) -> Linear(512) + LayerNorm + Tanh; both concatenated -> Linear
+/// 1024, 512, 256 with ReLU -> Linear -> Tanh, scaled per action entry. Movable, not copyable.
 class Policy {
  public:
   /// A freshly initialised (untrained) policy; the initial weights are drawn from `seed`.

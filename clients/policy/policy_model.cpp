@@ -23,9 +23,11 @@ nlohmann::json to_json(const ModelCard& c) {
           {"embedding_dim", c.dims.embedding_dim},
           {"proprio_dim", c.dims.proprio_dim},
           {"action_dim", c.dims.action_dim},
+          {"input_dim", c.dims.input_dim},
           {"parameters", c.parameters},
           {"architecture",
-           "[phi(o), phi(g)] -> BatchNorm1d; proprio -> Linear(512) + LayerNorm + Tanh; "
+           "[P phi(o), P phi(g)] (P: PCA to input_dim if > 0) -> BatchNorm1d; proprio -> "
+           "Linear(512) + LayerNorm + Tanh; "
            "MLP [1024, 512, 256] ReLU; Tanh action"},
           {"labels", c.labels},
           {"data", c.data},
@@ -38,6 +40,8 @@ nlohmann::json to_json(const ModelCard& c) {
           {"weight_decay", c.weight_decay},
           {"max_grad_norm", c.max_grad_norm},
           {"seed", c.seed},
+          {"drop_idle", c.drop_idle},
+          {"dropped_idle", c.dropped_idle},
           {"final_loss", c.final_loss},
           {"train_seconds", c.train_seconds},
           {"threads", c.threads}};
@@ -50,6 +54,7 @@ ModelCard from_json(const nlohmann::json& j) {
   c.dims.embedding_dim = j.at("embedding_dim").get<int>();
   c.dims.proprio_dim = j.at("proprio_dim").get<int>();
   c.dims.action_dim = j.at("action_dim").get<int>();
+  c.dims.input_dim = j.value("input_dim", 0);
   c.parameters = j.value("parameters", std::int64_t{0});
   c.labels = j.at("labels").get<std::string>();
   c.data = j.value("data", "");
@@ -62,6 +67,8 @@ ModelCard from_json(const nlohmann::json& j) {
   c.weight_decay = j.value("weight_decay", 0.0);
   c.max_grad_norm = j.value("max_grad_norm", 0.0);
   c.seed = j.value("seed", std::uint64_t{0});
+  c.drop_idle = j.value("drop_idle", 0.0);
+  c.dropped_idle = j.value("dropped_idle", 0);
   c.final_loss = j.value("final_loss", 0.0);
   c.train_seconds = j.value("train_seconds", 0.0);
   c.threads = j.value("threads", 0);

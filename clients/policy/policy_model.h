@@ -28,6 +28,8 @@ struct ModelCard {
   double weight_decay = 0;                   ///< AdamW weight decay.
   double max_grad_norm = 0;                  ///< Gradient clipping.
   std::uint64_t seed = 0;                    ///< Training seed.
+  double drop_idle = 0;                      ///< Idle-step threshold (m; 0: none dropped).
+  int dropped_idle = 0;                      ///< Frames left out as idle.
   double final_loss = 0;                     ///< Mean loss of the last 5% of the steps.
   double train_seconds = 0;                  ///< Wall time of the optimisation.
   int threads = 0;                           ///< Torch intra-op threads used.

@@ -21,6 +21,9 @@ struct PolicyNetImpl : torch::nn::Module {
   torch::Tensor proprio_mean;  ///< Buffer: standardisation of the proprioception (from data).
   torch::Tensor proprio_std;   ///< Buffer.
   torch::Tensor action_scale;  ///< Buffer: action = Tanh output * scale (per entry).
+  torch::Tensor input_mean;    ///< Buffer (input_dim > 0): mean embedding, D.
+  torch::Tensor input_basis;   ///< Buffer (input_dim > 0): D x input_dim PCA basis.
+  bool projects = false;       ///< Whether input_dim > 0.
 };
 TORCH_MODULE(PolicyNet);
 

@@ -199,6 +199,7 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
   dims.embedding_dim = static_cast<int>(any.embeddings.cols());
   dims.proprio_dim = static_cast<int>(any.proprio.cols());
   dims.action_dim = static_cast<int>(any.actions.cols());
+  dims.input_dim = spec.train.input_dim;
 
   // One cell per (method, partition). While cell i's rollouts run on a second thread, cell i+1
   // trains on this one (the two use different cores; every result is the same as in sequence).
@@ -238,7 +239,8 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
     }
     TrainOptions train = spec.train;
     train.seed = spec.train.seed + static_cast<std::uint64_t>(p);
-    const TrainingSet data = make_training_set(training, method, spec.decompose, train.seed);
+    TrainingSet data = make_training_set(training, method, spec.decompose, train.seed);
+    drop_idle_samples(data, training, train.drop_idle);
     auto policy = std::make_unique<Policy>(dims, train.seed);
     const TrainResult trained = train_policy(*policy, data, train, [&](int step, double) {
       if (progress) progress("train", c * spec.train.steps + step, total_steps);

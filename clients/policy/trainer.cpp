@@ -32,6 +32,32 @@ void check_matches(const TrainingSet& data, const PolicyDims& d) {
   if (static_cast<int>(data.goal.size()) != data.size()) {
     throw std::invalid_argument("training set: one goal per sample expected");
   }
+  for (const int row : data.samples)
+    if (row < 0 || row >= data.size())
+      throw std::invalid_argument("training set: sample row " + std::to_string(row) +
+                                  " is out of range");
+  if (data.sample_count() == 0) throw std::invalid_argument("training set: no samples left");
+}
+
+// The fixed input projection: the mean and the top `width` principal directions of the
+// training frames (from the covariance of at most kPcaRows of them, evenly spaced).
+void fit_projection(PolicyNetImpl& net, const torch::Tensor& embeddings, int width) {
+  constexpr std::int64_t kPcaRows = 8192;
+  const std::int64_t n = embeddings.size(0);
+  const torch::Tensor rows =
+      n <= kPcaRows
+          ? embeddings
+          : embeddings.index_select(0, torch::linspace(0, n - 1, kPcaRows).toType(torch::kInt64));
+  const torch::Tensor mean = rows.mean({0});
+  const torch::Tensor centred = (rows - mean).toType(torch::kFloat64);
+  const torch::Tensor covariance =
+      torch::matmul(centred.t(), centred) / std::max<std::int64_t>(1, rows.size(0) - 1);
+  // eigh: ascending eigenvalues; the last `width` columns are the top directions.
+  const auto [values, vectors] = torch::linalg::eigh(covariance, "L");
+  (void)values;
+  const torch::Tensor top = vectors.narrow(1, vectors.size(1) - width, width).flip({1});
+  net.input_mean.copy_(mean);
+  net.input_basis.copy_(top.toType(torch::kFloat32));
 }
 
 }  // namespace
@@ -42,6 +68,8 @@ void validate(const TrainOptions& o) {
   if (!(o.learning_rate > 0)) throw std::invalid_argument("train.learning_rate: must be > 0");
   if (!(o.weight_decay >= 0)) throw std::invalid_argument("train.weight_decay: must be >= 0");
   if (!(o.max_grad_norm > 0)) throw std::invalid_argument("train.max_grad_norm: must be > 0");
+  if (!(o.drop_idle >= 0)) throw std::invalid_argument("train.drop_idle: must be >= 0");
+  if (o.input_dim < 0) throw std::invalid_argument("train.input_dim: must be >= 0");
 }
 
 TrainResult train_policy(Policy& policy, const TrainingSet& data, const TrainOptions& options,
@@ -56,8 +84,14 @@ TrainResult train_policy(Policy& policy, const TrainingSet& data, const TrainOpt
   const torch::Tensor proprio = view(data.proprio);
   const torch::Tensor goal_rows =
       torch::tensor(std::vector<std::int64_t>(data.goal.begin(), data.goal.end()), torch::kInt64);
+  const torch::Tensor sample_rows =
+      data.samples.empty()
+          ? torch::Tensor()
+          : torch::tensor(std::vector<std::int64_t>(data.samples.begin(), data.samples.end()),
+                          torch::kInt64);
   {
     torch::NoGradGuard no_grad;
+    if (net->projects) fit_projection(*net, embeddings, policy.dims().input_dim);
     const torch::Tensor mean = proprio.mean({0});
     net->proprio_mean.copy_(mean);
     net->proprio_std.copy_((proprio - mean).pow(2).mean({0}).sqrt().clamp_min(kMinScale));
@@ -78,7 +112,8 @@ TrainResult train_policy(Policy& policy, const TrainingSet& data, const TrainOpt
     for (auto& group : optimizer.param_groups()) {
       static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
     }
-    const torch::Tensor rows = torch::randint(data.size(), {options.batch_size}, torch::kInt64);
+    torch::Tensor rows = torch::randint(data.sample_count(), {options.batch_size}, torch::kInt64);
+    if (sample_rows.defined()) rows = sample_rows.index_select(0, rows);
     const torch::Tensor predicted = net->forward(
         embeddings.index_select(0, rows),
         embeddings.index_select(0, goal_rows.index_select(0, rows)), proprio.index_select(0, rows));

@@ -11,7 +11,8 @@
 
 namespace uvd::policy {
 
-/// Optimisation settings (defaults: the paper's, except the number of steps).
+/// How a policy is trained: optimisation (defaults: the paper's, except the number of steps)
+/// and the two data/input levers that are off by default.
 struct TrainOptions {
   int steps = 3000;             ///< Optimiser steps; the cosine decay reaches 0 at the end.
   int batch_size = 512;         ///< Samples per step (drawn uniformly with replacement).
@@ -19,6 +20,8 @@ struct TrainOptions {
   double weight_decay = 0.01;   ///< AdamW weight decay.
   double max_grad_norm = 1.0;   ///< Gradient norm clipping.
   std::uint64_t seed = 0;       ///< Batch sampling.
+  double drop_idle = 0;         ///< drop_idle_samples() threshold (m); 0 keeps every step.
+  int input_dim = 0;            ///< The policy's PolicyDims::input_dim (0: no projection).
 };
 
 /// Throws std::invalid_argument naming the offending field.

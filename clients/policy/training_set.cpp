@@ -33,4 +33,27 @@ TrainingSet make_training_set(const std::vector<Demo>& demos, const LabelMethod&
   return set;
 }
 
+int drop_idle_samples(TrainingSet& set, const std::vector<Demo>& demos, double min_displacement) {
+  if (min_displacement <= 0) return 0;
+  if (set.actions.cols() < 4)
+    throw std::invalid_argument("training set: idle steps need [dx, dy, dz, gripper] actions");
+  std::vector<int> kept;
+  kept.reserve(set.size());
+  int offset = 0;
+  for (const Demo& d : demos) {
+    for (int t = 0; t < d.size(); ++t) {
+      const int row = offset + t;
+      const bool still = set.actions.row(row).head<3>().norm() < min_displacement;
+      const bool gripper_same = t > 0 && (set.actions(row, 3) > 0) == (set.actions(row - 1, 3) > 0);
+      if (!(still && gripper_same)) kept.push_back(row);
+    }
+    offset += d.size();
+  }
+  if (offset != set.size())
+    throw std::invalid_argument("training set: the demos do not match the set's rows");
+  const int dropped = set.size() - static_cast<int>(kept.size());
+  set.samples = std::move(kept);
+  return dropped;
+}
+
 }  // namespace uvd::policy

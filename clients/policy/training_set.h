@@ -16,10 +16,23 @@ struct TrainingSet {
   FrameMatrix actions;    ///< N x A.
   FrameMatrix proprio;    ///< N x P.
   std::vector<int> goal;  ///< Per row, the row of its goal frame in `embeddings`.
+  /// Rows trained on (batches are drawn from these); empty: every row. Rows left out still
+  /// serve as goal frames.
+  std::vector<int> samples;
 
-  /// Number of samples N.
+  /// Number of frames N.
   int size() const { return static_cast<int>(embeddings.rows()); }
+  /// Number of rows batches are drawn from.
+  int sample_count() const { return samples.empty() ? size() : static_cast<int>(samples.size()); }
 };
+
+/// Leaves out of the training samples the idle steps of the demonstrations: an action whose
+/// end-effector displacement (the first three entries) is shorter than `min_displacement`
+/// metres and whose gripper entry (the fourth) has the same sign as the step before. The pauses
+/// and hesitations of a demonstrator look like the moving states around them; trained on, they
+/// teach the policy to stand still there. Returns how many rows were left out (0 for
+/// min_displacement <= 0). Throws std::invalid_argument if actions have fewer than 4 entries.
+int drop_idle_samples(TrainingSet& set, const std::vector<Demo>& demos, double min_displacement);
 
 /// Stacks `demos` with each frame's goal from goal_frames(). Throws std::invalid_argument for
 /// no demos or demos of different sizes of embedding, action or proprioception.

@@ -32,3 +32,8 @@ set_tests_properties(policy_learns PROPERTIES TIMEOUT 1800)
 add_test(NAME policy_train_drops_failed_demos
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_drops_failed_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(policy_train_drops_failed_demos PROPERTIES TIMEOUT 300)
+
+# Idle steps left out of the training samples; the fixed PCA input projection.
+add_executable(training_set_test training_set_test.cpp)
+target_link_libraries(training_set_test PRIVATE uvd_policy GTest::gtest_main)
+gtest_discover_tests(training_set_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)

@@ -49,6 +49,12 @@ options::OptionTable<PolicyConfig> build_table() {
                  "Gradient norm clipping"),
           number("seed", &C::seed, train.seed, 0, kMaxSeed,
                  "Seed (weights, batches, random labels)"),
+          number("drop-idle", &C::drop_idle, train.drop_idle, 0.0, 1.0,
+                 "Leave out of training the idle steps: displacement under this (m), gripper "
+                 "unchanged (0 = keep all)"),
+          number("input-dim", &C::input_dim, train.input_dim, 0, 65536,
+                 "Project embeddings to this many principal components of the training frames "
+                 "before the network (0 = none)"),
       },
       options::decompose_options(kDecomposeFields),
       {
@@ -101,8 +107,8 @@ std::vector<CommandOptions> build_commands() {
   return {
       {"train",
        {"data", "out", "labels", "encoder", "steps", "batch-size", "lr", "weight-decay",
-        "max-grad-norm", "seed", "min-interval", "gamma", "window", "normalize", "threads",
-        "quiet"},
+        "max-grad-norm", "seed", "drop-idle", "input-dim", "min-interval", "gamma", "window",
+        "normalize", "threads", "quiet"},
        {}},
       {"evaluate",
        {"model", "data", "goals", "encoder", "rollouts", "seed", "max-steps", "min-interval",
@@ -111,11 +117,16 @@ std::vector<CommandOptions> build_commands() {
        {number("seed", &C::seed, std::uint64_t{1000000}, 0, kMaxSeed,
                "Initial state of the first rollout (then +1 each)")}},
       {"table",
-       {"out",        "tasks",   "methods",      "partitions",    "held-out", "demos-per-order",
-        "rollouts",   "encoder", "width",        "height",        "timing",   "steps",
-        "batch-size", "lr",      "weight-decay", "max-grad-norm", "seed",     "min-interval",
-        "gamma",      "window",  "normalize",    "max-steps",     "epsilon",  "delta",
-        "threads",    "quiet"},
+       {"out",           "tasks",        "methods",
+        "partitions",    "held-out",     "demos-per-order",
+        "rollouts",      "encoder",      "width",
+        "height",        "timing",       "steps",
+        "batch-size",    "lr",           "weight-decay",
+        "max-grad-norm", "seed",         "drop-idle",
+        "input-dim",     "min-interval", "gamma",
+        "window",        "normalize",    "max-steps",
+        "epsilon",       "delta",        "threads",
+        "quiet"},
        // The configuration of the README's table, measured at 61.7 min for all 15 models on 2
        // cores (a step costs ~0.15 s alone, ~0.3 s beside the rollouts). lr 1e-3 (above the
        // paper's 3e-4: our schedule is ~100x shorter) and regular timing were chosen on the
@@ -179,6 +190,8 @@ TrainOptions train_options(const PolicyConfig& config) {
   train.weight_decay = config.weight_decay;
   train.max_grad_norm = config.max_grad_norm;
   train.seed = config.seed;
+  train.drop_idle = config.drop_idle;
+  train.input_dim = config.input_dim;
   return train;
 }
 

@@ -27,6 +27,8 @@ struct PolicyConfig {
   double learning_rate = 0;  ///< Initial AdamW learning rate.
   double weight_decay = 0;   ///< AdamW weight decay.
   double max_grad_norm = 0;  ///< Gradient norm clipping.
+  double drop_idle = 0;      ///< Leave out idle steps shorter than this (m).
+  int input_dim = 0;         ///< PCA input width of the policy (0 = none).
   std::uint64_t seed = 0;    ///< train: weights, batches, labels; evaluate: first initial state.
   int min_interval = 0;      ///< Decomposition: minimal frames between subgoals.
   double gamma = 0;          ///< Decomposition: RBF bandwidth.

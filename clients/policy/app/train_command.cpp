@@ -49,7 +49,12 @@ void run(const PolicyConfig& config) {
     std::printf("train: dropped %zu of %zu demos that did not complete their task order\n",
                 loaded - demos.size(), loaded);
   }
-  const TrainingSet data = make_training_set(demos, labels, decompose, train.seed);
+  TrainingSet data = make_training_set(demos, labels, decompose, train.seed);
+  const int dropped_idle = drop_idle_samples(data, demos, train.drop_idle);
+  if (dropped_idle > 0)
+    std::printf(
+        "train: left out %d of %d frames as idle (displacement < %g m, gripper unchanged)\n",
+        dropped_idle, data.size(), train.drop_idle);
   std::set<std::string> orders;
   for (const Demo& d : demos) orders.insert(d.order_text());
 
@@ -57,6 +62,7 @@ void run(const PolicyConfig& config) {
   dims.embedding_dim = encoder->dim();
   dims.proprio_dim = static_cast<int>(data.proprio.cols());
   dims.action_dim = static_cast<int>(data.actions.cols());
+  dims.input_dim = train.input_dim;
   Policy policy(dims, train.seed);
   std::printf(
       "train: %zu demos (%zu orders), %d frames, encoder %s, labels %s, %lld parameters, "
@@ -88,6 +94,8 @@ void run(const PolicyConfig& config) {
   card.weight_decay = train.weight_decay;
   card.max_grad_norm = train.max_grad_norm;
   card.seed = train.seed;
+  card.drop_idle = train.drop_idle;
+  card.dropped_idle = dropped_idle;
   card.final_loss = final_loss(result.losses);
   card.train_seconds = result.seconds;
   card.threads = threads;

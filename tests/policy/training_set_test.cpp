@@ -1,0 +1,91 @@
+/// @file The training set's levers: idle steps left out of the samples (still goals), and the
+/// trainer's fixed PCA input projection (real libtorch).
+
+#include "clients/policy/training_set.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "clients/policy/trainer.h"
+
+namespace uvd::policy {
+namespace {
+
+// T frames whose actions move 1 cm per step, except frames 10..19 (still) and frame 30 (still,
+// but the gripper closes there).
+Demo demo_with_pause(int frames, int dim) {
+  Demo demo;
+  demo.folder = "paused";
+  demo.order = {"microwave"};
+  demo.embeddings = Embeddings::Zero(frames, dim);
+  demo.actions = FrameMatrix::Zero(frames, 4);
+  demo.proprio = FrameMatrix::Zero(frames, 3);
+  for (int t = 0; t < frames; ++t) {
+    const bool still = (t >= 10 && t < 20) || t == 30;
+    demo.actions(t, 0) = still ? 0.0005f : 0.01f;
+    demo.actions(t, 3) = t >= 30 ? 1.0f : -1.0f;
+    for (int d = 0; d < dim; ++d)
+      demo.embeddings(t, d) = static_cast<float>(std::sin(0.1 * t * (d + 1)));
+  }
+  demo.completions = {frames - 1};
+  return demo;
+}
+
+TEST(TrainingSet, IdleStepsAreLeftOutOfTheSamplesButStayGoals) {
+  const std::vector<Demo> demos = {demo_with_pause(40, 4), demo_with_pause(40, 4)};
+  TrainingSet set = make_training_set(demos, parse_label_method("final", "--labels"), {}, 0);
+  ASSERT_EQ(set.size(), 80);
+  EXPECT_EQ(drop_idle_samples(set, demos, 0.0), 0);
+  EXPECT_TRUE(set.samples.empty());
+  EXPECT_EQ(set.sample_count(), 80);
+
+  EXPECT_EQ(drop_idle_samples(set, demos, 0.001), 20);  // 10 still steps per demo
+  EXPECT_EQ(set.sample_count(), 60);
+  const std::set<int> kept(set.samples.begin(), set.samples.end());
+  for (int offset : {0, 40}) {
+    for (int t = 10; t < 20; ++t) EXPECT_EQ(kept.count(offset + t), 0u) << offset + t;
+    EXPECT_EQ(kept.count(offset + 30), 1u);  // still, but the gripper closed: kept
+    EXPECT_EQ(kept.count(offset + 9), 1u);
+  }
+  // The goals still point at the demos' last frames, left out or not.
+  EXPECT_EQ(set.goal[15], 39);
+  EXPECT_EQ(set.goal[55], 79);
+}
+
+TEST(Trainer, APolicyWithAnInputProjectionTrainsOnSamplesOnlyAndKeepsItsShape) {
+  const std::vector<Demo> demos = {demo_with_pause(40, 16), demo_with_pause(40, 16)};
+  TrainingSet set = make_training_set(demos, parse_label_method("final", "--labels"), {}, 0);
+  drop_idle_samples(set, demos, 0.001);
+  PolicyDims dims{16, 3, 4, 4};
+  Policy projected(dims, 0);
+  Policy full(PolicyDims{16, 3, 4, 0}, 0);
+  EXPECT_LT(projected.parameter_count(), full.parameter_count());
+  TrainOptions options;
+  options.steps = 200;
+  options.batch_size = 32;
+  options.learning_rate = 1e-3;
+  const TrainResult result = train_policy(projected, set, options);
+  EXPECT_LT(result.losses.back(), 0.5 * result.losses.front());
+  // Trained on moving steps only: the still frames' action is the moving one.
+  const Eigen::VectorXf a =
+      projected.act(demos[0].embeddings.row(15).transpose(),
+                    demos[0].embeddings.row(39).transpose(), demos[0].proprio.row(15).transpose());
+  EXPECT_GT(a(0), 0.005f);
+  // The projection is part of the weights on disk.
+  const std::string file = ::testing::TempDir() + "projected_policy.pt";
+  projected.save(file);
+  Policy loaded(dims, 1);
+  loaded.load(file);
+  const Eigen::VectorXf b =
+      loaded.act(demos[0].embeddings.row(15).transpose(), demos[0].embeddings.row(39).transpose(),
+                 demos[0].proprio.row(15).transpose());
+  EXPECT_TRUE(a.isApprox(b, 1e-6f)) << a.transpose() << " vs " << b.transpose();
+  EXPECT_THROW(Policy(PolicyDims{16, 3, 4, 17}, 0), std::invalid_argument);
+  set.samples = {0, 80};
+  EXPECT_THROW(train_policy(projected, set, options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace uvd::policy
