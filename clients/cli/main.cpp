@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "clients/cli/commands.h"
+#include "daemon/options/help_markdown.h"
 #include "daemon/options/last_resort.h"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
     uvd::cli::add_batch_command(app);
     uvd::cli::add_control_commands(app);
 
+    uvd::options::add_help_markdown(app, "uvd", std::cout);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

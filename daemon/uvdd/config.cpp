@@ -10,6 +10,7 @@
 
 #include "daemon/core/goal_relay.h"
 #include "daemon/options/decompose_options.h"
+#include "daemon/options/help_markdown.h"
 #include "daemon/options/option_table.h"
 #include "proto_lcm/channels.h"
 #include "proto_lcm/ids.h"
@@ -249,12 +250,15 @@ ParseOutcome parse_command_line(int argc, const char* const* argv, std::ostream&
   CLI::App app{"uvdd: the Universal Visual Decomposer daemon on the LCM bus", "uvdd"};
   options::add_options(app, config, option_table());
   options::add_config_file_options(app);
+  options::add_help_markdown(app, "uvdd", out);
   try {
     app.parse(argc, argv);
     options::apply_config_file(app);
     validate(config);
   } catch (const CLI::CallForHelp&) {
     out << app.help();
+    return {std::nullopt, 0};
+  } catch (const CLI::Success&) {  // --help-markdown printed the options
     return {std::nullopt, 0};
   } catch (const CLI::ParseError& e) {
     err << "uvdd: error: " << e.what() << "\n";

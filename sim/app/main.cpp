@@ -3,6 +3,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "daemon/options/help_markdown.h"
 #include "daemon/options/last_resort.h"
 #include "sim/app/commands.h"
 
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
     uvd::sim::add_record_command(app);
     uvd::sim::add_rollout_command(app);
     uvd::sim::add_expert_command(app);
+    uvd::options::add_help_markdown(app, "uvd-sim", std::cout);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

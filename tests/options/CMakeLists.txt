@@ -1,6 +1,7 @@
 # Tests of uvd_options: the TOML writer/reader, the option-table machinery on a toy Config,
-# the last-resort handler; and every program's --print-config read back with --config.
-foreach(name toml option_table last_resort)
+# --help-markdown, the last-resort handler; and every program's --print-config read back with
+# --config.
+foreach(name toml option_table help_markdown last_resort)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE uvd_options GTest::gtest_main)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 30)

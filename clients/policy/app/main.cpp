@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "clients/policy/app/commands.h"
+#include "daemon/options/help_markdown.h"
 #include "daemon/options/last_resort.h"
 
 int main(int argc, char** argv) {
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
     uvd::policy::add_evaluate_command(app);
     uvd::policy::add_run_command(app);
     uvd::policy::add_table_command(app);
+    uvd::options::add_help_markdown(app, "uvd-policy", std::cout);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
