@@ -10,6 +10,7 @@ include(GoogleTest)
 #   sim     MuJoCo and EGL (slow)
 #   e2e     real processes on real LCM in a network namespace
 #   policy  the learned policy (libtorch): tests/policy, and e2e tests of it carry it as well
+#   docs    docs/: the option reference against the programs
 # Tests that need Debian's torch add the label `python` (tests/encode).
 function(add_test_folder folder label)
   add_subdirectory(${folder})
@@ -31,3 +32,4 @@ add_test_folder(policy policy)
 add_test_folder(sim sim)
 add_test_folder(e2e e2e)
 add_test_folder(deploy e2e)
+add_test_folder(docs docs)
