@@ -10,7 +10,7 @@ include(GoogleTest)
 #   sim     MuJoCo and EGL (slow)
 #   e2e     real processes on real LCM in a network namespace
 #   policy  the learned policy (libtorch): tests/policy, and e2e tests of it carry it as well
-#   docs    docs/: the option reference against the programs
+#   docs    README.md and docs/: links, and the option reference against the programs
 # Tests that need Debian's torch add the label `python` (tests/encode).
 function(add_test_folder folder label)
   add_subdirectory(${folder})
