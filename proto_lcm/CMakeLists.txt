@@ -82,10 +82,10 @@ endif()
 
 # uvd_proto: the rest of the wire contract in C++: channel names, the default LCM URL, the
 # error codes, the goal/reward mode names, stream and task ids, the paging of long lists, the
-# task file and the checks of input bytes before decoding. Needs
+# task file, the action size of sim_action_t and the checks of input bytes before decoding. Needs
 # only the generated types.
 find_package(fmt REQUIRED)
-add_library(uvd_proto channels.h error_code.cpp ids.cpp lcm_url.cpp modes.cpp paging.cpp shard.cpp task_file.cpp
+add_library(uvd_proto channels.h sim_action.h error_code.cpp ids.cpp lcm_url.cpp modes.cpp paging.cpp shard.cpp task_file.cpp
                       wire_check.cpp)
 target_include_directories(uvd_proto PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uvd>)
 target_link_libraries(uvd_proto PUBLIC uvd_lcm_types PRIVATE fmt::fmt)

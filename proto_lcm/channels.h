@@ -20,6 +20,7 @@ struct Channels {
   std::string error;            ///< out: uvd.error_t, one per rejected input
   std::string tasks;            ///< out: uvd.task_list_t, on start, change and LIST_TASKS
   std::string observation;      ///< sim out: uvd.sim_observation_t, one per rollout control step
+  std::string state;            ///< sim out: uvd.sim_state_t, privileged, one per control step
   std::string action;           ///< sim in: uvd.sim_action_t, one per observation, from the policy
 
   /// The channels for `prefix`.
@@ -34,6 +35,7 @@ struct Channels {
         error(prefix + "ERROR"),
         tasks(prefix + "TASKS"),
         observation(prefix + "SIM_OBS"),
+        state(prefix + "SIM_STATE"),
         action(prefix + "SIM_ACTION") {}
 };
 

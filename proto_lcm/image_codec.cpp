@@ -88,6 +88,10 @@ uvd::image_data_t encode(const cv::Mat& rgb, std::int8_t encoding, int jpeg_qual
   return out;
 }
 
+uvd::image_data_t wire_image(const cv::Mat& rgb) {
+  return encode(rgb, uvd::image_data_t::ENCODING_JPEG);
+}
+
 uvd::image_data_t thumbnail(const cv::Mat& rgb, int size) {
   const double scale = std::min(1.0, static_cast<double>(size) / std::max(rgb.cols, rgb.rows));
   cv::Mat small;

@@ -24,6 +24,11 @@ cv::Mat decode(const uvd::image_data_t& image, const DecodeLimits& limits = {});
 /// Encodes an RGB uint8 image as `encoding` (JPEG at `jpeg_quality`, PNG, or raw).
 uvd::image_data_t encode(const cv::Mat& rgb, std::int8_t encoding, int jpeg_quality = 90);
 
+/// A camera frame as the simulator sends it, in sim_observation_t and to uvdd (frame_t, as
+/// Client::send_frame's default): JPEG at the default quality. The policy process and the
+/// in-process evaluator embed exactly these bytes, so both use this one function.
+uvd::image_data_t wire_image(const cv::Mat& rgb);
+
 /// A small JPEG of an RGB image whose longer side is `size` pixels (never upscaled).
 uvd::image_data_t thumbnail(const cv::Mat& rgb, int size);
 

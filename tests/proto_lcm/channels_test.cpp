@@ -13,15 +13,15 @@ namespace {
 
 std::vector<std::string> all(const Channels& c) {
   return {c.frame,  c.frame_embedding, c.control, c.embedding,   c.subgoals, c.goal,
-          c.status, c.error,           c.tasks,   c.observation, c.action};
+          c.status, c.error,           c.tasks,   c.observation, c.state,    c.action};
 }
 
 TEST(Channels, DefaultPrefixGivesTheDocumentedNames) {
   const Channels c;
-  EXPECT_EQ(all(c),
-            (std::vector<std::string>{"UVD_FRAME", "UVD_FRAME_EMBEDDING", "UVD_CONTROL",
-                                      "UVD_EMBEDDING", "UVD_SUBGOALS", "UVD_GOAL", "UVD_STATUS",
-                                      "UVD_ERROR", "UVD_TASKS", "UVD_SIM_OBS", "UVD_SIM_ACTION"}));
+  EXPECT_EQ(all(c), (std::vector<std::string>{"UVD_FRAME", "UVD_FRAME_EMBEDDING", "UVD_CONTROL",
+                                              "UVD_EMBEDDING", "UVD_SUBGOALS", "UVD_GOAL",
+                                              "UVD_STATUS", "UVD_ERROR", "UVD_TASKS", "UVD_SIM_OBS",
+                                              "UVD_SIM_STATE", "UVD_SIM_ACTION"}));
 }
 
 TEST(Channels, EveryChannelCarriesThePrefix) {

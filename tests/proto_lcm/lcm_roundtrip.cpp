@@ -23,6 +23,7 @@
 #include "uvd/reward_t.hpp"
 #include "uvd/sim_action_t.hpp"
 #include "uvd/sim_observation_t.hpp"
+#include "uvd/sim_state_t.hpp"
 #include "uvd/status_t.hpp"
 #include "uvd/stream_status_t.hpp"
 #include "uvd/subgoals_t.hpp"
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
       entry<uvd::reward_t>("uvd.reward_t"),
       entry<uvd::sim_action_t>("uvd.sim_action_t"),
       entry<uvd::sim_observation_t>("uvd.sim_observation_t"),
+      entry<uvd::sim_state_t>("uvd.sim_state_t"),
       entry<uvd::status_t>("uvd.status_t"),
       entry<uvd::stream_status_t>("uvd.stream_status_t"),
       entry<uvd::subgoals_t>("uvd.subgoals_t"),

@@ -20,6 +20,7 @@
 #include "uvd/reward_t.hpp"
 #include "uvd/sim_action_t.hpp"
 #include "uvd/sim_observation_t.hpp"
+#include "uvd/sim_state_t.hpp"
 #include "uvd/status_t.hpp"
 #include "uvd/stream_status_t.hpp"
 #include "uvd/subgoals_t.hpp"
@@ -267,14 +268,21 @@ TEST(LcmTypes, EveryUvdMessageRoundTrips) {
   o.image = jpeg;
   o.proprio = {0.5f, 0.25f};
   o.num_proprio = 2;
-  o.seed = 99;
-  o.task_order = "microwave,kettle";
-  o.qpos = {0.1, 0.2, 0.3};
-  o.nq = 3;
-  o.grasped = 1;
-  o.completed = {1, 0};
-  o.num_subtasks = 2;
   check(o);
+
+  uvd::sim_state_t ss{};
+  ss.utime = 16;
+  ss.stream = "sim0";
+  ss.episode = "rollout-2";
+  ss.step = 7;
+  ss.seed = 99;
+  ss.task_order = "microwave,kettle";
+  ss.qpos = {0.1, 0.2, 0.3};
+  ss.nq = 3;
+  ss.grasped = 1;
+  ss.completed = {1, 0};
+  ss.num_subtasks = 2;
+  check(ss);
 
   uvd::status_t st{};
   st.utime = 17;
