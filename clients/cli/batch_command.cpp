@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -27,6 +26,7 @@
 #include "clients/cli/frame_input.h"
 #include "clients/cli/subgoal_method.h"
 #include "clients/term/progress_bar.h"
+#include "daemon/bus/bus.h"
 #include "daemon/core/decompose.h"
 #include "daemon/options/decompose_options.h"
 #include "daemon/options/option_table.h"
@@ -59,10 +59,6 @@ struct BatchOptions {
 constexpr uvd::options::DecomposeFields<BatchOptions> kDecomposeFields{
     &BatchOptions::min_interval, &BatchOptions::gamma, &BatchOptions::window,
     &BatchOptions::normalize};
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 nlohmann::json read_json(const fs::path& path) {
   std::ifstream in(path);
@@ -105,7 +101,7 @@ EpisodeResult process_episode(const ManifestEntry& entry, const fs::path& dir,
                               const BatchOptions& options, encode::Encoder& encoder,
                               const DecomposeParams& params, const SubgoalMethod& method,
                               const std::function<void(int)>& on_frames) {
-  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t start = bus::steady_ns();
   FrameInputOptions input;
   (fs::is_directory(entry.source) ? input.frames : input.video) = entry.source;
   input.fps = entry.fps.value_or(0);
@@ -146,7 +142,7 @@ EpisodeResult process_episode(const ManifestEntry& entry, const fs::path& dir,
                    {"timing_s",
                     {{"decode_preprocess", encoded.load_ms / 1000.0},
                      {"inference", encoded.encode_ms / 1000.0},
-                     {"wall", seconds_since(start)}}}};
+                     {"wall", bus::seconds_since(start)}}}};
   return result;
 }
 
@@ -166,7 +162,7 @@ void run_batch(const BatchOptions& options) {
     if (owns(shard, i)) mine.push_back(&manifest[i]);
   term::ProgressBar bar(fmt::format("batch {}/{}", shard.index, shard.count),
                         !options.quiet && term::stderr_is_terminal(), "episodes", "episodes/s");
-  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t start = bus::steady_ns();
   int processed = 0, skipped = 0, failed = 0, done = 0;
   long long frames = 0;
   for (const ManifestEntry* entry : mine) {
@@ -212,7 +208,7 @@ void run_batch(const BatchOptions& options) {
     bar.update(++done, static_cast<int>(mine.size()));
   }
   bar.finish();
-  const double wall = seconds_since(start);
+  const double wall = bus::seconds_since(start);
   const nlohmann::json summary = {{"shard", shard.index},
                                   {"count", shard.count},
                                   {"episodes", mine.size()},

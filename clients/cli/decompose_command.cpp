@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cstdint>
 #include <fstream>
 #include <iostream>
@@ -16,6 +15,7 @@
 #include "clients/cli/commands.h"
 #include "clients/cli/frame_input.h"
 #include "clients/cli/subgoal_method.h"
+#include "daemon/bus/bus.h"
 #include "daemon/core/decompose.h"
 #include "daemon/io/npy.h"
 #include "daemon/options/decompose_options.h"
@@ -49,11 +49,6 @@ constexpr uvd::options::DecomposeFields<DecomposeOptions> kDecomposeFields{
 /// Longer side of the frames kept for subgoals.png.
 constexpr int kThumbnailSide = 480;
 
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
 /// The demonstration to decompose, from --embeddings or from frames through an encoder.
 struct Demonstration {
   io::NpyEmbeddings embeddings;
@@ -69,13 +64,13 @@ struct Demonstration {
 Demonstration load_embeddings(const std::string& path) {
   Demonstration demo;
   demo.source = path;
-  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t start = bus::steady_ns();
   try {
     demo.embeddings = io::read_embeddings_npy(path);
   } catch (const io::NpyError& e) {
     throw InputError(std::string("--embeddings: ") + e.what());
   }
-  demo.load_ms = ms_since(start);
+  demo.load_ms = bus::ms_since(start);
   // Written by --save-embeddings / uvd embed: which encoder made them, and when frames were.
   EmbeddingsMeta meta = read_embeddings_meta("--embeddings", path);
   demo.encoder = std::move(meta.encoder);
@@ -162,11 +157,10 @@ void run(const DecomposeOptions& options) {
   const auto [num_frames, dim] = std::visit(
       [](const auto& m) { return std::pair<int, int>(int(m.rows()), int(m.cols())); }, embeddings);
 
-  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t start = bus::steady_ns();
   const std::vector<int> subgoals =
       std::visit([&](const auto& m) { return select_subgoals(method, m, params); }, embeddings);
-  const double decompose_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double decompose_ms = bus::ms_since(start);
 
   nlohmann::json json = decomposition_json(subgoals, num_frames, dim, params, method);
   json["encoder"] = demo.encoder;

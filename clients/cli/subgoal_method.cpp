@@ -40,23 +40,27 @@ SubgoalMethod parse_subgoal_method(const std::string& text) {
   if (name == "uvd" || name == "final") {
     if (colon != std::string::npos) throw InputError("--method: '" + name + "' takes no argument");
     method.kind = name == "uvd" ? SubgoalMethod::Kind::kUvd : SubgoalMethod::Kind::kFinal;
-  } else if (name == "equal" || name == "near") {
-    method.kind = name == "equal" ? SubgoalMethod::Kind::kEqual : SubgoalMethod::Kind::kNear;
-    method.count = parse_count(rest, name == "equal" ? "N" : "K");
+  } else if (name == "equal" || name == "uniform" || name == "near") {
+    // uniform:W is uvd-policy's name (a subgoal every W frames); near:K its old alias here.
+    method.kind = name == "equal" ? SubgoalMethod::Kind::kEqual : SubgoalMethod::Kind::kUniform;
+    method.count = parse_count(rest, name == "equal" ? "N" : name == "near" ? "K" : "W");
   } else if (name == "random") {
     method.kind = SubgoalMethod::Kind::kRandom;
     const auto second = rest.find(':');
     method.count = parse_count(rest.substr(0, second), "N");
     if (second != std::string::npos) method.seed = parse_number(rest.substr(second + 1), "SEED");
   } else {
-    throw InputError("--method: unknown method '" + text +
-                     "'; expected uvd, final, equal:N, near:K or random:N[:SEED]");
+    throw InputError(
+        "--method: unknown method '" + text +
+        "'; expected uvd, final, equal:N, uniform:W (alias near:W) or random:N[:SEED]");
   }
   return method;
 }
 
 void add_method_option(CLI::App& command, std::string& method) {
-  command.add_option("--method", method, "uvd | final | equal:N | near:K | random:N[:SEED]")
+  command
+      .add_option("--method", method,
+                  "uvd | final | equal:N | uniform:W | random:N[:SEED] (near:W = uniform:W)")
       ->capture_default_str();
 }
 

@@ -18,13 +18,15 @@ namespace uvd::cli {
 /// A parsed `--method` value.
 struct SubgoalMethod {
   /// Which selection.
-  enum class Kind { kUvd, kFinal, kEqual, kNear, kRandom } kind = Kind::kUvd;
-  int count = 0;           ///< N for equal/random, K for near.
+  enum class Kind { kUvd, kFinal, kEqual, kUniform, kRandom } kind = Kind::kUvd;
+  int count = 0;           ///< N for equal/random, W for uniform.
   std::uint64_t seed = 0;  ///< Seed for random.
   std::string text;        ///< The original spelling, echoed in JSON.
 };
 
-/// Parses `uvd | final | equal:N | near:K | random:N[:SEED]`; throws InputError naming --method.
+/// Parses `uvd | final | equal:N | uniform:W | random:N[:SEED]` (uniform:W, a subgoal every W
+/// frames, is the name uvd-policy's --labels/--goals use; `near:W` is accepted as its alias);
+/// throws InputError naming --method.
 SubgoalMethod parse_subgoal_method(const std::string& text);
 
 /// Applies the method to L x D embeddings.
@@ -37,7 +39,7 @@ std::vector<int> select_subgoals(const SubgoalMethod& method, const Matrix& embe
       return final_goal_subgoals(frames);
     case SubgoalMethod::Kind::kEqual:
       return equally_spaced_subgoals(frames, method.count);
-    case SubgoalMethod::Kind::kNear:
+    case SubgoalMethod::Kind::kUniform:
       return near_future_subgoals(frames, method.count);
     case SubgoalMethod::Kind::kRandom:
       return random_subgoals(frames, method.count, method.seed);

@@ -57,6 +57,12 @@ std::int64_t steady_ns() {
       .count();
 }
 
+double ms_since(std::int64_t start_ns) { return static_cast<double>(steady_ns() - start_ns) / 1e6; }
+
+double seconds_since(std::int64_t start_ns) {
+  return static_cast<double>(steady_ns() - start_ns) / 1e9;
+}
+
 std::int64_t now_utime() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
              std::chrono::system_clock::now().time_since_epoch())

@@ -161,4 +161,10 @@ std::int64_t now_utime();
 /// Current steady-clock time in nanoseconds (Received::recv_ns; for latencies and timeouts).
 std::int64_t steady_ns();
 
+/// Milliseconds of steady clock since `start_ns` (a steady_ns() value).
+double ms_since(std::int64_t start_ns);
+
+/// Seconds of steady clock since `start_ns` (a steady_ns() value).
+double seconds_since(std::int64_t start_ns);
+
 }  // namespace uvd::bus

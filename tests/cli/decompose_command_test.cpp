@@ -157,7 +157,8 @@ TEST_F(DecomposeCommandTest, BaselineMethods) {
   };
   EXPECT_EQ(subgoals("final"), std::vector<int>{239});
   EXPECT_EQ(subgoals("equal:4"), (std::vector<int>{59, 119, 179, 239}));
-  EXPECT_EQ(subgoals("near:100"), (std::vector<int>{99, 199, 239}));
+  EXPECT_EQ(subgoals("uniform:100"), (std::vector<int>{99, 199, 239}));
+  EXPECT_EQ(subgoals("near:100"), subgoals("uniform:100"));  // the old spelling, an alias
   EXPECT_EQ(subgoals("random:5:1"), subgoals("random:5:1"));
   EXPECT_EQ(subgoals("random:5:1").size(), 5u);
 }
