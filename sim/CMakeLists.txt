@@ -1,4 +1,5 @@
-# uvd_sim: the MuJoCo kitchen, its EGL renderer, the scripted expert and dataset writing;
+# uvd_sim: the MuJoCo kitchen, its EGL renderer, the scripted expert and the episode folders
+# (written and read);
 # uvd-sim: the command-line simulator that also attaches to the bus.
 find_package(mujoco REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
@@ -16,7 +17,7 @@ add_library(uvd_sim
   renderer.cpp
   expert.cpp
   episode.cpp
-  dataset_writer.cpp
+  episode_folder.cpp
   quality.cpp
   demo_report.cpp
 )
@@ -25,7 +26,7 @@ target_include_directories(uvd_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_sim
   PUBLIC mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
   PRIVATE uvd_io EGL)
-target_link_libraries(uvd_sim PUBLIC uvd_core uvd_encode PRIVATE uvd_report)
+target_link_libraries(uvd_sim PUBLIC uvd_core uvd_encode uvd_proto PRIVATE uvd_report)
 
 add_executable(uvd-sim
   app/main.cpp

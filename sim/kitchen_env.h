@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "proto_lcm/sim_action.h"
 #include "sim/subtask.h"
 
 namespace uvd::sim {
@@ -24,8 +25,8 @@ struct Action {
   Eigen::Vector3d displacement = Eigen::Vector3d::Zero();  ///< Clipped to max_displacement.
   double gripper = -1.0;  ///< > 0 closes the gripper, <= 0 opens it; clipped to [-1, 1].
 
-  /// Number of floats in the flat form [dx, dy, dz, gripper].
-  static constexpr int kSize = 4;
+  /// Number of floats in the flat form [dx, dy, dz, gripper] (the wire's, sim_action_t).
+  static constexpr int kSize = proto::kActionSize;
   /// Flat form [dx, dy, dz, gripper].
   std::array<float, kSize> to_array() const;
   /// From the flat form; throws std::invalid_argument for a non-finite value.

@@ -1,37 +1,55 @@
-# uvd_policy: the learned goal-conditioned policy (libtorch C++ frontend), its training data
-# and goal labels, training, the model on disk and in-process rollouts in the kitchen.
-# uvd-policy: the command line (train, evaluate, run).
+# The learned goal-conditioned policy (libtorch C++ frontend), in two libraries:
+#   uvd_policy_runtime  what a robot runs (`uvd-policy-run`): the policy and its model on disk,
+#                       the step (wire image -> embedding -> action) and the process on the bus.
+#                       No simulator: it links neither MuJoCo nor EGL.
+#   uvd_policy          learning and in-process evaluation: demonstrations, goal labels, the
+#                       training set, training, rollouts in the kitchen and the table sweep.
+#                       Links uvd_sim.
+# Programs: uvd-policy (train, evaluate, run, table) and uvd-policy-run (the same `run` alone,
+# for the robot side: its direct dependencies are checked by the test policy_run_links_no_sim).
 # Only policy.cpp and trainer.cpp include torch; every other file sees the torch-free policy.h.
 find_package(Torch REQUIRED)
 find_package(fmt REQUIRED)
+
+add_library(uvd_policy_runtime
+  policy.cpp
+  policy_model.cpp
+  policy_step.cpp
+  policy_process.cpp
+)
+target_include_directories(uvd_policy_runtime PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uvd_policy_runtime
+  PUBLIC uvd_core uvd_encode uvd_image_codec uvd_proto uvd_client Eigen3::Eigen
+         nlohmann_json::nlohmann_json
+  PRIVATE uvd_report fmt::fmt ${TORCH_LIBRARIES})
 
 add_library(uvd_policy
   demo_dataset.cpp
   goal_labels.cpp
   training_set.cpp
-  policy.cpp
   trainer.cpp
-  policy_model.cpp
-  policy_step.cpp
   rollout.cpp
   table_sweep.cpp
 )
 target_include_directories(uvd_policy PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uvd_policy
-  PUBLIC uvd_core uvd_encode uvd_sim uvd_image_codec Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC uvd_policy_runtime uvd_core uvd_encode uvd_sim uvd_image_codec Eigen3::Eigen
+         nlohmann_json::nlohmann_json
   PRIVATE uvd_io uvd_report ${TORCH_LIBRARIES})
 
-# uvd_policy_process: the policy as a process on the bus (LCM, the client library).
-add_library(uvd_policy_process policy_process.cpp)
-target_link_libraries(uvd_policy_process PUBLIC uvd_policy uvd_client PRIVATE fmt::fmt)
+# The option table and `run`, shared by both programs.
+add_library(uvd_policy_cli STATIC app/policy_options.cpp app/run_command.cpp)
+target_link_libraries(uvd_policy_cli
+  PUBLIC uvd_policy_runtime uvd_options uvd_proto uvd_bus CLI11::CLI11 fmt::fmt)
 
 add_executable(uvd-policy
   app/main.cpp
-  app/policy_options.cpp
   app/train_command.cpp
   app/evaluate_command.cpp
-  app/run_command.cpp
   app/table_command.cpp
 )
-target_link_libraries(uvd-policy PRIVATE uvd_policy uvd_policy_process uvd_report uvd_term uvd_options uvd_proto CLI11::CLI11 fmt::fmt)
-install(TARGETS uvd-policy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_link_libraries(uvd-policy PRIVATE uvd_policy_cli uvd_policy uvd_report uvd_term uvd_options uvd_proto CLI11::CLI11 fmt::fmt)
+
+add_executable(uvd-policy-run app/run_main.cpp)
+target_link_libraries(uvd-policy-run PRIVATE uvd_policy_cli)
+install(TARGETS uvd-policy uvd-policy-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,7 +10,10 @@
 
 #include "daemon/core/embeddings.h"
 #include "daemon/encode/encoder.h"
-#include "sim/episode.h"
+
+namespace uvd::sim {
+struct Episode;
+}
 
 namespace uvd::policy {
 
@@ -37,9 +40,10 @@ struct Demo {
   bool complete() const { return completions.size() == order.size(); }
 };
 
-/// Reads one episode folder (meta.json, actions.npy, proprio.npy and frames/ or video.mp4) and
-/// embeds its frames as they look on the wire (JPEG-encoded and decoded, as the sim sends them
-/// to uvdd and the policy process). Throws std::invalid_argument naming the file and the reason.
+/// Reads one episode folder (sim::read_episode: meta.json, actions.npy, proprio.npy and frames/
+/// or video.mp4) and embeds its frames as they look on the wire (JPEG-encoded and decoded, as the
+/// sim sends them to uvdd and the policy process). Throws std::invalid_argument naming the file and
+/// the reason.
 Demo load_demo(const std::string& folder, encode::Encoder& encoder);
 
 /// An episode recorded in-process (run_expert_episode), embedded like load_demo would embed its
@@ -49,7 +53,8 @@ Demo embed_episode(const sim::Episode& episode, const std::string& name, encode:
 /// Called after each demo is loaded with (loaded, total).
 using LoadProgress = std::function<void(int done, int total)>;
 
-/// Every episode listed in DIR/index.json (written by `uvd-sim generate`), in index order.
+/// Every episode listed in DIR/index.json (sim::read_dataset_index; written by `uvd-sim
+/// generate`), in index order.
 /// Throws std::invalid_argument if the index is missing or an episode is bad.
 std::vector<Demo> load_dataset(const std::string& dir, encode::Encoder& encoder,
                                const LoadProgress& progress = {});

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "proto_lcm/sim_action.h"
 #include "uvd/sim_action_t.hpp"
 
 namespace uvd::policy {
@@ -18,11 +19,6 @@ using Clock = std::chrono::steady_clock;
 constexpr std::size_t kMaxPending = 64;
 /// Goals kept for observations that have not arrived yet.
 constexpr std::size_t kMaxGoals = 1024;
-
-std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-      .count();
-}
 
 }  // namespace
 
@@ -150,7 +146,7 @@ const Embeddings& PolicyProcess::subgoals_of(const std::string& task_id) {
 }
 
 void PolicyProcess::answer(const Pending& pending) {
-  // Only the camera image and the proprioception are read; the privileged fields are not.
+  // The observation holds only the camera image and the proprioception (no privileged state).
   const uvd::sim_observation_t& obs = pending.observation;
   if (obs.num_proprio != static_cast<int>(obs.proprio.size())) {
     throw std::invalid_argument("sim_observation_t.num_proprio: does not match proprio");
@@ -175,13 +171,10 @@ void PolicyProcess::answer(const Pending& pending) {
   out.stream = obs.stream;
   out.episode = obs.episode;
   out.step = obs.step;
-  out.dx = action.action[0];
-  out.dy = action.action[1];
-  out.dz = action.action[2];
-  out.gripper = action.action[3];
+  proto::set_action_values(out, action.action);
   out.goal_index = action.goal_index;
   bus_.publish(channels_.action, out);
-  latencies_ms_.push_back(static_cast<double>(steady_ns() - pending.recv_ns) / 1e6);
+  latencies_ms_.push_back(static_cast<double>(bus::steady_ns() - pending.recv_ns) / 1e6);
   ++answered_;
   goals_.erase(std::make_pair(obs.episode, obs.step));
 }

@@ -3,8 +3,9 @@
 /// sim_observation_t of its stream with a sim_action_t, seeing only what a real robot's policy
 /// would: the camera image (embedded in-process by the model's encoder), the proprioception and
 /// the goal uvdd names for that frame (goal_t.next_goal_index of the task it follows). The task's
-/// subgoal embeddings come over the bus (Client::fetch_task_subgoals), once per task. It never
-/// reads the observation's qpos, seed, task order, grasped part or completion flags.
+/// subgoal embeddings come over the bus (Client::fetch_task_subgoals), once per task. The
+/// simulator's privileged state (qpos, seed, task order, grasped part, completion) travels on
+/// another channel (SIM_STATE, sim_state_t) that it never subscribes to.
 
 #include <chrono>
 #include <cstdint>
@@ -18,7 +19,6 @@
 #include "clients/lib/uvd_client.h"
 #include "clients/policy/policy_model.h"
 #include "clients/policy/policy_step.h"
-#include "clients/policy/rollout.h"
 #include "daemon/bus/bus.h"
 #include "daemon/encode/encoder.h"
 #include "uvd/goal_t.hpp"
@@ -43,9 +43,10 @@ struct PolicyProcessOptions {
 /// Answers observations on a bus. Not thread-safe: poll() from one thread.
 class PolicyProcess {
  public:
-  /// Subscribes to the observation and goal channels of `options.prefix`. `encoder` must be the
-  /// one `model` was loaded with (load_policy_model checks the fingerprint). Throws
-  /// std::invalid_argument if the policy does not fit the encoder or the kitchen.
+  /// Subscribes to the observation and goal channels of `options.prefix` (never the sim's
+  /// state). `encoder` must be the one `model` was loaded with (load_policy_model checks the
+  /// fingerprint). Throws std::invalid_argument if the policy does not fit the encoder or
+  /// sim_action_t.
   PolicyProcess(bus::Bus& bus, encode::Encoder& encoder, PolicyModel& model,
                 PolicyProcessOptions options);
   ~PolicyProcess();

@@ -9,10 +9,6 @@
 
 namespace uvd::policy {
 
-uvd::image_data_t wire_image(const cv::Mat& rgb) {
-  return proto::encode(rgb, uvd::image_data_t::ENCODING_JPEG);
-}
-
 int conditioning_goal(int next_goal_index, int num_goals) {
   if (num_goals < 1) throw std::invalid_argument("num_goals: no subgoals to condition on");
   if (next_goal_index < 0) {
@@ -30,9 +26,9 @@ PolicyStep::PolicyStep(encode::Encoder& encoder, Policy& policy)
                                 " != encoder '" + encoder_.name() + "' dim " +
                                 std::to_string(encoder_.dim()));
   }
-  if (d.action_dim != sim::Action::kSize) {
+  if (d.action_dim != proto::kActionSize) {
     throw std::invalid_argument("policy: action_dim " + std::to_string(d.action_dim) +
-                                " != the kitchen's " + std::to_string(sim::Action::kSize));
+                                " != sim_action_t's " + std::to_string(proto::kActionSize));
   }
 }
 
@@ -52,6 +48,12 @@ StepAction PolicyStep::act(const Embedding& observation,
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::copy(action.data(), action.data() + out.action.size(), out.action.begin());
   return out;
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(q * (values.size() - 1))];
 }
 
 }  // namespace uvd::policy

@@ -4,19 +4,24 @@
 /// it travels on the wire, embedded by the frozen encoder, and the action conditioned on the
 /// subgoal the goal relay names. Both paths call this code, so they take the same actions.
 
-#include <array>
-#include <opencv2/core.hpp>
+#include <vector>
 
 #include "clients/policy/policy.h"
 #include "daemon/core/embeddings.h"
 #include "daemon/encode/encoder.h"
-#include "sim/kitchen_env.h"
+#include "proto_lcm/sim_action.h"
 #include "uvd/image_data_t.hpp"
 
 namespace uvd::policy {
 
 /// An action of the kitchen (dx, dy, dz, gripper), as sim_action_t carries it.
-using ActionValues = std::array<float, sim::Action::kSize>;
+using ActionValues = proto::ActionValues;
+
+/// The goals a rollout is conditioned on: a demonstration's subgoal embeddings and budgets.
+struct RelayGoals {
+  Embeddings subgoals;       ///< K x D.
+  std::vector<int> budgets;  ///< K entries (core::budgets of the subgoal frames).
+};
 
 /// What the policy did on one observation.
 struct StepAction {
@@ -24,10 +29,6 @@ struct StepAction {
   int goal_index = 0;     ///< The subgoal it was conditioned on.
   double policy_ms = 0;   ///< Time of the forward pass.
 };
-
-/// The camera image as the sim sends it in sim_observation_t and to uvdd (frame_t): JPEG at the
-/// wire codec's default quality (proto::encode, as `uvd-sim rollout` and Client::send_frame).
-uvd::image_data_t wire_image(const cv::Mat& rgb);
 
 /// The subgoal to condition on when the relay says `next_goal_index` (== num_goals once done):
 /// min(next_goal_index, num_goals - 1). Throws std::invalid_argument naming the field for a
@@ -37,8 +38,8 @@ int conditioning_goal(int next_goal_index, int num_goals);
 /// The encoder and policy of one process, applied to one observation at a time.
 class PolicyStep {
  public:
-  /// Throws std::invalid_argument if the policy's sizes do not fit the encoder or the kitchen
-  /// (embedding dimension, action size).
+  /// Throws std::invalid_argument if the policy's sizes do not fit the encoder or the wire's
+  /// action (embedding dimension, proto::kActionSize).
   PolicyStep(encode::Encoder& encoder, Policy& policy);
 
   /// Embedding of a camera image received on the wire, decoded with the wire decoder uvdd uses
@@ -55,5 +56,8 @@ class PolicyStep {
   encode::Encoder& encoder_;
   Policy& policy_;
 };
+
+/// The q-quantile (0..1, nearest rank below) of `values` (timings per action); 0 for none.
+double percentile(std::vector<double> values, double q);
 
 }  // namespace uvd::policy

@@ -1,23 +1,15 @@
 #include "clients/policy/rollout.h"
 
 #include <algorithm>
-#include <chrono>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
+#include "daemon/bus/bus.h"
 #include "daemon/core/decompose.h"
+#include "proto_lcm/image_codec.h"
 
 namespace uvd::policy {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-}  // namespace
-
 void RolloutTally::add(const RolloutResult& r) {
   ++rollouts;
   successes += r.success ? 1 : 0;
@@ -31,12 +23,6 @@ double RolloutTally::success() const {
 
 double RolloutTally::completion() const {
   return subtasks ? static_cast<double>(completed) / subtasks : 0.0;
-}
-
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<std::size_t>(q * (values.size() - 1))];
 }
 
 RelayGoals relay_goals(const Embeddings& demo_embeddings, const std::vector<int>& subgoals) {
@@ -70,15 +56,15 @@ RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
   };
   while (result.steps < spec.max_steps && !all_done()) {
     const cv::Mat frame = renderer.render(env.model(), env.data());
-    const uvd::image_data_t image = wire_image(frame);
-    const auto start = Clock::now();
+    const uvd::image_data_t image = proto::wire_image(frame);
+    const std::int64_t start = bus::steady_ns();
     const Embedding observation = policy_step.embed(image);
     const RelayStep relayed = relay.observe(observation);
     result.goal_switches += relayed.switched ? 1 : 0;
     const StepAction step =
         policy_step.act(observation, env.proprio(), goals.subgoals, relayed.next_goal_index);
     result.policy_ms.push_back(step.policy_ms);
-    result.step_ms.push_back(ms_since(start));
+    result.step_ms.push_back(bus::ms_since(start));
     result.actions.push_back(step.action);
     result.goal_indices.push_back(step.goal_index);
     env.step(sim::Action::from_array(step.action.data()));
@@ -91,6 +77,34 @@ RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
   }
   result.success = result.completed == static_cast<int>(spec.order.size());
   return result;
+}
+
+void evaluate_rollouts(encode::Encoder& encoder, Policy& policy,
+                       const std::vector<ConditionedRollouts>& items, int max_steps,
+                       const RelayParams& relay, const RolloutDone& done) {
+  if (items.empty()) throw std::invalid_argument("evaluate: no rollouts to run");
+  for (const ConditionedRollouts& item : items) {
+    if (!item.demo) throw std::invalid_argument("evaluate: a rollout has no conditioning demo");
+    if (item.demo->width != items.front().demo->width ||
+        item.demo->height != items.front().demo->height) {
+      throw std::invalid_argument(item.demo->folder + ": image size differs from the first demo's");
+    }
+  }
+  sim::KitchenEnv env;
+  sim::Renderer renderer(env.model(), items.front().demo->width, items.front().demo->height);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const ConditionedRollouts& item = items[i];
+    const RelayGoals goals = relay_goals(item.demo->embeddings, item.subgoals);
+    for (const std::uint64_t seed : item.seeds) {
+      RolloutSpec spec;
+      spec.order = item.order;
+      spec.seed = seed;
+      spec.max_steps = max_steps;
+      spec.relay = relay;
+      const RolloutResult r = rollout_policy(env, renderer, encoder, policy, goals, spec);
+      if (done) done(i, seed, r);
+    }
+  }
 }
 
 }  // namespace uvd::policy

@@ -5,9 +5,11 @@
 /// runs the same PolicyStep as `uvd-policy run`; completion is read by the evaluator only.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
+#include "clients/policy/demo_dataset.h"
 #include "clients/policy/policy.h"
 #include "clients/policy/policy_step.h"
 #include "daemon/core/goal_relay.h"
@@ -16,12 +18,6 @@
 #include "sim/renderer.h"
 
 namespace uvd::policy {
-
-/// The goals a rollout is conditioned on: a demonstration's subgoal embeddings and budgets.
-struct RelayGoals {
-  Embeddings subgoals;       ///< K x D.
-  std::vector<int> budgets;  ///< K entries (core::budgets of the subgoal frames).
-};
 
 /// The subgoal frames `subgoals` of a demonstration with embeddings `demo_embeddings`.
 /// Throws std::invalid_argument for an empty list or a frame out of range.
@@ -62,16 +58,35 @@ struct RolloutTally {
   double completion() const;
 };
 
-/// The q-quantile (0..1, nearest rank below) of `values`; 0 for none.
-double percentile(std::vector<double> values, double q);
-
 /// Resets `env` with the spec's seed and runs the policy until every subtask of the order is
 /// complete or the step limit is reached. Each step, as on the bus: render, JPEG round trip
-/// (wire_image, decode), embed with `encoder`, relay (as uvdd does for the live frame), the
+/// (proto::wire_image, decode), embed with `encoder`, relay (as uvdd does for the live frame), the
 /// policy on (embedding, proprioception, subgoal conditioning_goal(next goal)), env.step.
 /// Throws std::invalid_argument if the policy does not fit `encoder` or the kitchen.
 RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
                              encode::Encoder& encoder, Policy& policy, const RelayGoals& goals,
                              const RolloutSpec& spec);
+
+/// Rollouts conditioned on one demonstration: its subgoals, the task order to complete and one
+/// initial state (seed) per rollout.
+struct ConditionedRollouts {
+  const Demo* demo = nullptr;        ///< The conditioning demonstration (its embeddings).
+  std::vector<int> subgoals;         ///< Its subgoal frames (demo_subgoals).
+  std::vector<sim::Subtask> order;   ///< What each rollout must complete.
+  std::vector<std::uint64_t> seeds;  ///< One rollout per seed, in this order.
+};
+
+/// Called after each rollout with the index of its ConditionedRollouts, its seed and result.
+using RolloutDone =
+    std::function<void(std::size_t item, std::uint64_t seed, const RolloutResult& result)>;
+
+/// The evaluation loop of `uvd-policy evaluate` and of the table: in a kitchen and renderer of
+/// its own (the demonstrations' image size), every rollout of every item in turn
+/// (rollout_policy with the item's relay_goals, `max_steps` and `relay`), each reported to
+/// `done`. Throws std::invalid_argument for no items, an item without a demo, or demos of
+/// different image sizes (naming the demo).
+void evaluate_rollouts(encode::Encoder& encoder, Policy& policy,
+                       const std::vector<ConditionedRollouts>& items, int max_steps,
+                       const RelayParams& relay, const RolloutDone& done);
 
 }  // namespace uvd::policy

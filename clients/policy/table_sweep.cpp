@@ -1,7 +1,6 @@
 #include "clients/policy/table_sweep.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <future>
 #include <memory>
@@ -14,6 +13,7 @@
 #include "clients/policy/policy_model.h"
 #include "clients/policy/rollout.h"
 #include "clients/policy/training_set.h"
+#include "daemon/bus/bus.h"
 #include "sim/episode.h"
 #include "sim/kitchen_env.h"
 #include "sim/renderer.h"
@@ -21,14 +21,8 @@
 namespace uvd::policy {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 constexpr int kConditioningAttempts = 10;
 constexpr int kConditioningSeedOffset = 900;  // + attempt (< 100): within the order's 1000 seeds
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // Seeds: demonstrations, conditioning demonstrations and rollouts never share an initial state.
 std::uint64_t training_demo_seed(const SweepSpec& s, int order, int n) {
@@ -139,29 +133,30 @@ std::vector<int> training_order_indices(int num_orders, int held_out, std::uint6
 
 namespace {
 
-// Rolls out one trained policy on every order (own kitchen and renderer: it runs on its own
-// thread while the next policy trains) and fills the cell's counts.
+// Rolls out one trained policy on every order (evaluate_rollouts: own kitchen and renderer, as
+// it runs on its own thread while the next policy trains) and fills the cell's counts.
 void evaluate_cell(const SweepSpec& spec, const std::vector<std::vector<sim::Subtask>>& orders,
                    const DemoSet& demos, const std::set<int>& in_domain, const LabelMethod& method,
                    std::uint64_t label_seed, Policy& policy, encode::Encoder& encoder,
                    SweepCell& cell, std::vector<double>& policy_ms) {
-  sim::KitchenEnv env;
-  sim::Renderer renderer(env.model(), spec.width, spec.height);
+  std::vector<ConditionedRollouts> items;
   for (std::size_t o = 0; o < orders.size(); ++o) {
     const Demo& condition = demos.conditioning[o];
-    const RelayGoals goals = relay_goals(
-        condition.embeddings, demo_subgoals(condition, method, spec.decompose, label_seed));
+    ConditionedRollouts item;
+    item.demo = &condition;
+    item.subgoals = demo_subgoals(condition, method, spec.decompose, label_seed);
+    item.order = orders[o];
     for (int k = 0; k < spec.rollouts_per_order; ++k) {
-      RolloutSpec rollout;
-      rollout.order = orders[o];
-      rollout.seed = rollout_seed(spec, static_cast<int>(o), k);
-      rollout.max_steps = spec.rollout_max_steps;
-      rollout.relay = spec.relay;
-      const RolloutResult r = rollout_policy(env, renderer, encoder, policy, goals, rollout);
-      (in_domain.count(static_cast<int>(o)) ? cell.in_domain : cell.out_of_domain).add(r);
-      policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
+      item.seeds.push_back(rollout_seed(spec, static_cast<int>(o), k));
     }
+    items.push_back(std::move(item));
   }
+  evaluate_rollouts(
+      encoder, policy, items, spec.rollout_max_steps, spec.relay,
+      [&](std::size_t o, std::uint64_t, const RolloutResult& r) {
+        (in_domain.count(static_cast<int>(o)) ? cell.in_domain : cell.out_of_domain).add(r);
+        policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
+      });
 }
 
 SweepRow summarize(const std::string& method, const std::vector<SweepCell>& cells) {
@@ -187,12 +182,12 @@ SweepRow summarize(const std::string& method, const std::vector<SweepCell>& cell
 SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
                       const SweepProgress& progress, const CellDone& cell_done) {
   validate(spec);
-  const auto start = Clock::now();
+  const std::int64_t start = bus::steady_ns();
   const std::vector<std::vector<sim::Subtask>> orders = sim::all_orders(spec.task_set);
   const int num_orders = static_cast<int>(orders.size());
   SweepResult result;
   const DemoSet demos = record_demos(spec, orders, encoder, result, progress);
-  result.demo_seconds = seconds_since(start);
+  result.demo_seconds = bus::seconds_since(start);
 
   const Demo& any = demos.conditioning.front();
   PolicyDims dims;
@@ -252,10 +247,10 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
     pending_cell = c;
     pending =
         std::async(std::launch::async, [&, c, p, label_seed = train.seed, net = evaluating.get()] {
-          const auto rollouts_start = Clock::now();
+          const std::int64_t rollouts_start = bus::steady_ns();
           evaluate_cell(spec, orders, demos, in_domain[p], spec.methods[c / spec.partitions],
                         label_seed, *net, encoder, result.cells[c], policy_ms_of[c]);
-          return seconds_since(rollouts_start);
+          return bus::seconds_since(rollouts_start);
         });
   }
   finish_pending();
@@ -265,7 +260,7 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
   for (const LabelMethod& method : spec.methods) {
     result.rows.push_back(summarize(method.name(), result.cells));
   }
-  result.wall_seconds = seconds_since(start);
+  result.wall_seconds = bus::seconds_since(start);
   return result;
 }
 

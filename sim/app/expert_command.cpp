@@ -1,7 +1,8 @@
 /// @file `uvd-sim expert`: the scripted demonstrator as a process on the bus, answering a
-/// rollout's observations in place of a policy. It mirrors the sim from each observation's
-/// privileged state (qpos, task order, grasped part), which a learned policy never sees
-/// (`uvd-policy run`), and answers with the expert's action; it logs uvdd's goal for the stream.
+/// rollout's steps in place of a policy. It subscribes to the privileged state (sim_state_t on
+/// SIM_STATE: qpos, task order, grasped part), which a learned policy never subscribes to
+/// (`uvd-policy run` reads only SIM_OBS), mirrors the sim from it and answers each step with the
+/// expert's action; it logs uvdd's goal for the stream.
 
 #include <cstdio>
 #include <iostream>
@@ -13,48 +14,45 @@
 #include "daemon/bus/bus.h"
 #include "daemon/options/stop_signal.h"
 #include "proto_lcm/channels.h"
+#include "proto_lcm/sim_action.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
 #include "sim/episode.h"
 #include "sim/kitchen_env.h"
 #include "uvd/sim_action_t.hpp"
-#include "uvd/sim_observation_t.hpp"
+#include "uvd/sim_state_t.hpp"
 
 namespace uvd::sim {
 namespace {
 
 const std::vector<std::string> kOptions = {"lcm-url", "prefix", "stream", "quiet"};
 
-/// Answers every observation of the configured stream with the expert's action.
+/// Answers every step (its privileged state) of the configured stream with the expert's action.
 class ExpertProcess {
  public:
   ExpertProcess(bus::Bus& bus, const SimConfig& config)
       : bus_(bus), config_(config), channels_(config.prefix) {}
 
-  void on_observation(const uvd::sim_observation_t& obs, const bus::Received&) {
-    if (obs.stream != config_.stream) return;
-    if (obs.episode != episode_ || !expert_) {
-      episode_ = obs.episode;
-      const auto seed = static_cast<std::uint64_t>(obs.seed);
-      expert_.emplace(parse_task_order(obs.task_order), expert_seed(seed));
+  void on_state(const uvd::sim_state_t& st, const bus::Received&) {
+    if (st.stream != config_.stream) return;
+    if (st.episode != episode_ || !expert_) {
+      episode_ = st.episode;
+      const auto seed = static_cast<std::uint64_t>(st.seed);
+      expert_.emplace(parse_task_order(st.task_order), expert_seed(seed));
       goal_index_ = -1;
-      std::printf("expert: new rollout '%s' (%s, seed %llu)\n", obs.episode.c_str(),
-                  obs.task_order.c_str(), static_cast<unsigned long long>(seed));
+      std::printf("expert: new rollout '%s' (%s, seed %llu)\n", st.episode.c_str(),
+                  st.task_order.c_str(), static_cast<unsigned long long>(seed));
     }
     std::optional<Subtask> grasped;
-    if (obs.grasped >= 0 && obs.grasped < kNumSubtasks) grasped = kAllSubtasks[obs.grasped];
-    env_.mirror(static_cast<std::uint64_t>(obs.seed), obs.qpos, grasped);
+    if (st.grasped >= 0 && st.grasped < kNumSubtasks) grasped = kAllSubtasks[st.grasped];
+    env_.mirror(static_cast<std::uint64_t>(st.seed), st.qpos, grasped);
     const Action action = expert_->act(env_);
     uvd::sim_action_t out;
     out.utime = bus::now_utime();
-    out.stream = obs.stream;
-    out.episode = obs.episode;
-    out.step = obs.step;
-    const auto a = action.to_array();
-    out.dx = a[0];
-    out.dy = a[1];
-    out.dz = a[2];
-    out.gripper = a[3];
+    out.stream = st.stream;
+    out.episode = st.episode;
+    out.step = st.step;
+    proto::set_action_values(out, action.to_array());
     out.goal_index = goal_index_;
     bus_.publish(channels_.action, out);
     ++answered_;
@@ -86,8 +84,8 @@ void run(const SimConfig& config) {
   auto bus = bus::make_lcm_bus(config.lcm_url);
   client::Client client(*bus, config.prefix);
   ExpertProcess expert(*bus, config);
-  const bus::Subscription observations = bus->subscribe(
-      proto::Channels(config.prefix).observation, &ExpertProcess::on_observation, &expert, 100);
+  const bus::Subscription states =
+      bus->subscribe(proto::Channels(config.prefix).state, &ExpertProcess::on_state, &expert, 100);
   client.on_goal([&expert](const uvd::goal_t& goal) { expert.on_goal(goal); });
   options::install_stop_handlers();
   std::printf("expert: scripted expert serving stream '%s' (Ctrl-C to stop)\n",
@@ -104,8 +102,8 @@ void run(const SimConfig& config) {
 
 void add_expert_command(CLI::App& app) {
   add_sim_command(app, "expert",
-                  "The scripted expert on the bus, answering a rollout's observations (reads the "
-                  "sim's privileged state; the demonstrator, not a learned policy)",
+                  "The scripted expert on the bus, answering a rollout's steps (reads the sim's "
+                  "privileged state on SIM_STATE; the demonstrator, not a learned policy)",
                   kOptions, run);
 }
 

@@ -2,17 +2,15 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "clients/term/progress_bar.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
-#include "sim/dataset_writer.h"
 #include "sim/episode.h"
+#include "sim/episode_folder.h"
 
 namespace uvd::sim {
 namespace {
@@ -34,7 +32,7 @@ void run(const SimConfig& config) {
   Renderer renderer(env.model(), config.width, config.height);
   term::ProgressBar progress("generate", !config.quiet && term::stderr_is_terminal(), "episodes",
                              "episodes/s");
-  nlohmann::json index = nlohmann::json::array();
+  std::vector<DatasetEntry> index;
   int failures = 0;
   for (int i = 0; i < total; ++i) {
     EpisodeSpec spec;
@@ -47,17 +45,11 @@ void run(const SimConfig& config) {
     std::snprintf(name, sizeof(name), "episode_%05d", i);
     write_episode(episode, (std::filesystem::path(config.out) / name).string(), format);
     failures += episode.success() ? 0 : 1;
-    index.push_back({{"folder", name},
-                     {"task_order", format_task_order(spec.order)},
-                     {"seed", spec.seed},
-                     {"num_steps", episode.size()},
-                     {"success", episode.success()}});
+    index.push_back(dataset_entry(episode, name));
     progress.update(i + 1, total);
   }
   progress.finish();
-  std::ofstream out(std::filesystem::path(config.out) / "index.json");
-  out << index.dump(2) << "\n";
-  if (!out) throw std::runtime_error("cannot write " + config.out + "/index.json");
+  write_dataset_index(config.out, index);
   std::cout << "wrote " << total << " episodes (" << orders.size() << " orders x " << config.seeds
             << " seeds) to " << config.out << "; " << failures << " incomplete\n";
 }

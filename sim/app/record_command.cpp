@@ -14,9 +14,9 @@
 #include "daemon/bus/bus.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
-#include "sim/dataset_writer.h"
 #include "sim/demo_report.h"
 #include "sim/episode.h"
+#include "sim/episode_folder.h"
 
 namespace uvd::sim {
 namespace {

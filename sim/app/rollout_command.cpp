@@ -1,5 +1,6 @@
 /// @file `uvd-sim rollout`: the kitchen on the bus. Each control step it sends the camera frame
-/// to uvdd (live), publishes an observation, and applies the action a policy process answers
+/// to uvdd (live), publishes the privileged state (SIM_STATE, for an expert) and the observation
+/// (SIM_OBS, what a policy sees), and applies the action a policy process answers
 /// with (holding still on a timeout); logs rewards, subgoal switches and ground truth.
 
 #include <array>
@@ -18,6 +19,7 @@
 #include "daemon/bus/bus.h"
 #include "proto_lcm/channels.h"
 #include "proto_lcm/image_codec.h"
+#include "proto_lcm/sim_action.h"
 #include "sim/app/commands.h"
 #include "sim/app/sim_options.h"
 #include "sim/demo_report.h"
@@ -25,6 +27,7 @@
 #include "sim/renderer.h"
 #include "uvd/sim_action_t.hpp"
 #include "uvd/sim_observation_t.hpp"
+#include "uvd/sim_state_t.hpp"
 
 namespace uvd::sim {
 namespace {
@@ -64,25 +67,36 @@ struct ActionInbox {
 
 uvd::sim_observation_t observation(const KitchenEnv& env, const SimConfig& config,
                                    const std::string& episode, int step, const cv::Mat& rgb,
-                                   std::int64_t utime, const std::vector<Subtask>& order) {
+                                   std::int64_t utime) {
   uvd::sim_observation_t obs;
   obs.utime = utime;
   obs.stream = config.stream;
   obs.episode = episode;
   obs.step = step;
-  obs.image = proto::encode(rgb, uvd::image_data_t::ENCODING_JPEG);
+  obs.image = proto::wire_image(rgb);
   const Eigen::VectorXf proprio = env.proprio();
   obs.proprio.assign(proprio.data(), proprio.data() + proprio.size());
   obs.num_proprio = static_cast<int>(obs.proprio.size());
-  obs.seed = static_cast<std::int64_t>(env.seed());
-  obs.task_order = format_task_order(order);
-  obs.qpos = env.qpos();
-  obs.nq = static_cast<int>(obs.qpos.size());
-  obs.grasped = env.grasped() ? static_cast<std::int8_t>(subtask_index(*env.grasped())) : -1;
-  const auto done = env.completed();
-  for (Subtask s : order) obs.completed.push_back(done[subtask_index(s)]);
-  obs.num_subtasks = static_cast<int>(obs.completed.size());
   return obs;
+}
+
+/// The privileged state of the same step, for experts and evaluation (never the policy).
+uvd::sim_state_t state(const KitchenEnv& env, const SimConfig& config, const std::string& episode,
+                       int step, std::int64_t utime, const std::vector<Subtask>& order) {
+  uvd::sim_state_t st;
+  st.utime = utime;
+  st.stream = config.stream;
+  st.episode = episode;
+  st.step = step;
+  st.seed = static_cast<std::int64_t>(env.seed());
+  st.task_order = format_task_order(order);
+  st.qpos = env.qpos();
+  st.nq = static_cast<int>(st.qpos.size());
+  st.grasped = env.grasped() ? static_cast<std::int8_t>(subtask_index(*env.grasped())) : -1;
+  const auto done = env.completed();
+  for (Subtask s : order) st.completed.push_back(done[subtask_index(s)]);
+  st.num_subtasks = static_cast<int>(st.completed.size());
+  return st;
 }
 
 int count_done(const KitchenEnv& env, const std::vector<Subtask>& order) {
@@ -154,8 +168,7 @@ Action take_action(bus::Bus& bus, ActionInbox& inbox, const KitchenEnv& env,
     ++tally.timeouts;
     return Action::hold(env.gripper_closed() ? 1.0 : -1.0);
   }
-  const std::array<float, Action::kSize> values = {it->second.dx, it->second.dy, it->second.dz,
-                                                   it->second.gripper};
+  const proto::ActionValues values = proto::action_values(it->second);
   step.action = values;
   step.policy_goal_index = it->second.goal_index;
   const Action action = Action::from_array(values.data());
@@ -267,7 +280,8 @@ void run(const SimConfig& config) {
     const cv::Mat rgb = renderer.render(env.model(), env.data());
     const std::int64_t utime =
         client.send_frame(config.stream, episode, t, client::Role::kLive, rgb);
-    bus->publish(channels.observation, observation(env, config, episode, t, rgb, utime, order));
+    bus->publish(channels.state, state(env, config, episode, t, utime, order));
+    bus->publish(channels.observation, observation(env, config, episode, t, rgb, utime));
 
     RolloutStep step;
     step.step = t;

@@ -44,8 +44,8 @@ add_dependencies(e2e_test xwd_to_png make_test_media uvd_lcm_jar)
 # The learned policy: `uvd-policy run` on the bus and the in-process evaluator take the same
 # actions (real uvdd, uvd-sim and uvd-policy processes; policy_parity_check reruns in-process).
 add_executable(policy_parity_check policy_parity_check.cpp)
-target_link_libraries(policy_parity_check PRIVATE uvd_policy_process nlohmann_json::nlohmann_json)
-add_dependencies(policy_parity_check uvdd uvd-sim uvd-policy)
+target_link_libraries(policy_parity_check PRIVATE uvd_policy nlohmann_json::nlohmann_json)
+add_dependencies(policy_parity_check uvdd uvd-sim uvd-policy uvd-policy-run)
 add_test(NAME policy_bus_same_actions_as_in_process
          COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/policy_bus_test.sh ${CMAKE_BINARY_DIR}/bin
                  $<TARGET_FILE:policy_parity_check>)

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The learned policy on the bus and in-process take the same actions. A tiny light_switch
-# dataset, a small model (30 steps), uvdd, a recorded two-subtask demo; `uvd-policy run`
+# dataset, a small model (30 steps), uvdd, a recorded two-subtask demo; `uvd-policy-run`
 # answers an unpaced 100-step `uvd-sim rollout` (long enough for the relay to switch subgoals);
 # then the in-process evaluator (rollout_policy, via policy_parity_check) runs on the same
 # model, seed and the task's subgoals from uvdd and must take the same actions (1e-4),
 # conditioned on the same subgoals, with the same completion.
+# The bus side is the lean robot-side binary, uvd-policy-run (`uvd-policy run` alone, no
+# simulator linked); it sees only SIM_OBS (the sim's privileged state travels on SIM_STATE).
 # Run through netns_run.sh (ttl=0, loopback only). Usage: policy_bus_test.sh BIN_DIR CHECK_BIN
 set -euo pipefail
 bin=$1
@@ -20,7 +22,7 @@ pids+=($!)
 # Started before the demo, as in deploy/demo.sh: loading libtorch and the model takes about a
 # second, and a rollout started at once had its first observation go unanswered (seen once in
 # a full ctest run: 99 of 100 actions). `record` publishes no observations for it to answer.
-"$bin/uvd-policy" run --lcm-url "$url" --model "$dir/model" --stream sim0 >"$dir/policy.log" 2>&1 &
+"$bin/uvd-policy-run" --lcm-url "$url" --model "$dir/model" --stream sim0 >"$dir/policy.log" 2>&1 &
 policy_pid=$!
 pids+=($policy_pid)
 # A two-subtask demo, so the relay has several subgoals to switch between.
@@ -30,12 +32,12 @@ pids+=($policy_pid)
   --max-steps 100 --task demo-ml --episode rollout-ml --report "$dir/report" --quiet |
   tee "$dir/rollout.log"
 kill -TERM "$policy_pid"
-wait "$policy_pid" || { echo "uvd-policy run failed:"; cat "$dir/policy.log"; exit 1; }
+wait "$policy_pid" || { echo "uvd-policy-run failed:"; cat "$dir/policy.log"; exit 1; }
 cat "$dir/policy.log"
 grep -q " 0 action timeouts" "$dir/rollout.log" || { echo "the policy process missed actions"; exit 1; }
 steps=$(grep -o "^rollout: [0-9]* steps" "$dir/rollout.log" | grep -o "[0-9]*")
 grep -q "policy: $steps actions answered, 0 errors" "$dir/policy.log" ||
-  { echo "uvd-policy run did not answer all $steps observations"; exit 1; }
+  { echo "uvd-policy-run did not answer all $steps observations"; exit 1; }
 
 grep -q "subgoal switch" "$dir/rollout.log" ||
   { echo "the relay never switched: the goal index was not exercised"; exit 1; }

@@ -36,6 +36,10 @@ done
 for sub in train evaluate run; do
   round_trip "policy_$sub" "$bin/uvd-policy" "$sub"
 done
+# The lean uvd-policy-run is `uvd-policy run`: the same options, the same file.
+round_trip policy_run_lean "$bin/uvd-policy-run"
+diff -u "$dir/policy_run.toml" "$dir/policy_run_lean.toml" ||
+  { echo "uvd-policy-run: its configuration differs from uvd-policy run's"; exit 1; }
 # A subcommand's own default (evaluate starts from initial states no demo used).
 [[ $(toml_value "$dir/policy_train.toml" seed) == 0 ]] || { echo "train: seed default"; exit 1; }
 [[ $(toml_value "$dir/policy_evaluate.toml" seed) == 1000000 ]] ||

@@ -1,21 +1,28 @@
-# Tests of the learned policy: goal labels, the MLP's interface, the model on disk (real libtorch).
-add_executable(policy_test policy_test.cpp)
+# Tests of the learned policy: goal labels, the MLP's interface and training, the model on disk,
+# the table sweep (real libtorch). One program, one file per source file.
+add_executable(policy_test goal_labels_test.cpp policy_model_test.cpp table_sweep_test.cpp)
 target_link_libraries(policy_test PRIVATE uvd_policy GTest::gtest_main)
 gtest_discover_tests(policy_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 
 # The step the policy process and the in-process evaluator share; what the policy process
 # accepts from uvdd.
 add_executable(policy_step_test policy_step_test.cpp)
-target_link_libraries(policy_step_test PRIVATE uvd_policy GTest::gtest_main)
+target_link_libraries(policy_step_test PRIVATE uvd_policy_runtime GTest::gtest_main)
 gtest_discover_tests(policy_step_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 add_executable(policy_process_test policy_process_test.cpp)
-target_link_libraries(policy_process_test PRIVATE uvd_policy_process GTest::gtest_main)
+target_link_libraries(policy_process_test PRIVATE uvd_policy_runtime GTest::gtest_main)
 gtest_discover_tests(policy_process_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 # The policy process against a real uvdd in-process over memq://.
 add_executable(policy_process_daemon_test policy_process_daemon_test.cpp)
 target_link_libraries(policy_process_daemon_test
-  PRIVATE uvd_policy_process uvdd_lib uvd_test_media GTest::gtest_main)
+  PRIVATE uvd_policy_runtime uvdd_lib uvd_test_media GTest::gtest_main)
 gtest_discover_tests(policy_process_daemon_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
+
+# The robot-side policy process links no simulator: uvd-policy-run's direct dependencies
+# (readelf -d NEEDED) hold no MuJoCo, EGL or GL.
+add_test(NAME policy_run_links_no_sim
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_run_links.sh $<TARGET_FILE:uvd-policy-run>)
+set_tests_properties(policy_run_links_no_sim PROPERTIES TIMEOUT 60)
 
 # `uvd-policy run` refuses a model trained with another encoder (real model, memq://).
 add_test(NAME policy_run_refuses_other_encoder

@@ -1,7 +1,8 @@
 /// @file The policy process against a real uvdd in-process (memq://): it answers each
 /// observation with the action PolicyStep gives for uvdd's goal of that frame and the task's
-/// subgoals fetched over the bus, ignores the observation's privileged fields, and keeps serving
-/// after an observation it cannot answer.
+/// subgoals fetched over the bus, is not moved by the sim's privileged state (published beside
+/// each observation on SIM_STATE, which it does not subscribe to), and keeps serving after an
+/// observation it cannot answer.
 
 #include <gtest/gtest.h>
 
@@ -10,9 +11,11 @@
 #include <vector>
 
 #include "clients/policy/policy_process.h"
+#include "proto_lcm/image_codec.h"
 #include "tests/daemon/daemon_harness.h"
 #include "tests/encode/test_media.h"
 #include "uvd/sim_action_t.hpp"
+#include "uvd/sim_state_t.hpp"
 
 namespace uvd::policy {
 namespace {
@@ -32,25 +35,33 @@ Eigen::VectorXf proprio_at(int t) {
   return p;
 }
 
-/// What a rollout would publish for step t; `privileged` varies only the fields a policy must
-/// not read.
-uvd::sim_observation_t observation(const std::string& episode, int t, int privileged) {
+/// What a rollout would publish for step t as the observation.
+uvd::sim_observation_t observation(const std::string& episode, int t) {
   uvd::sim_observation_t obs{};
   obs.stream = "sim0";
   obs.episode = episode;
   obs.step = t;
-  obs.image = wire_image(scene(t));
+  obs.image = proto::wire_image(scene(t));
   const Eigen::VectorXf p = proprio_at(t);
   obs.proprio.assign(p.data(), p.data() + p.size());
   obs.num_proprio = kProprio;
-  obs.seed = 1000 * privileged + t;
-  obs.task_order = privileged ? "kettle,microwave" : "microwave";
-  obs.qpos.assign(30, 0.1 * privileged);
-  obs.nq = 30;
-  obs.grasped = static_cast<std::int8_t>(privileged ? 2 : -1);
-  obs.completed = {privileged != 0};
-  obs.num_subtasks = 1;
   return obs;
+}
+
+/// ... and as the privileged state of that step, varied by `privileged`.
+uvd::sim_state_t state(const std::string& episode, int t, int privileged) {
+  uvd::sim_state_t st{};
+  st.stream = "sim0";
+  st.episode = episode;
+  st.step = t;
+  st.seed = 1000 * privileged + t;
+  st.task_order = privileged ? "kettle,microwave" : "microwave";
+  st.qpos.assign(30, 0.1 * privileged);
+  st.nq = 30;
+  st.grasped = static_cast<std::int8_t>(privileged ? 2 : -1);
+  st.completed = {privileged != 0};
+  st.num_subtasks = 1;
+  return st;
 }
 
 struct Fixture {
@@ -83,10 +94,12 @@ struct Fixture {
     h.client->follow_task("sim0", "demo-1");
   }
 
-  /// Sends the live frame and the observation of step t; true once its action arrived.
+  /// Sends the live frame, the privileged state and the observation of step t, as `uvd-sim
+  /// rollout` does; true once its action arrived.
   bool step(const std::string& episode, int t, int privileged) {
     h.client->send_frame("sim0", episode, t, Role::kLive, scene(t));
-    h.bus->publish(proto::Channels().observation, observation(episode, t, privileged));
+    h.bus->publish(proto::Channels().state, state(episode, t, privileged));
+    h.bus->publish(proto::Channels().observation, observation(episode, t));
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     while (!actions.count({episode, t}) && std::chrono::steady_clock::now() < deadline)
       process->poll(5);
@@ -94,7 +107,7 @@ struct Fixture {
   }
 };
 
-TEST(PolicyProcess, ActsOnUvddsGoalAndTheTasksSubgoalsAndIgnoresPrivilegedFields) {
+TEST(PolicyProcess, ActsOnUvddsGoalAndTheTasksSubgoalsAndIgnoresThePrivilegedState) {
   Fixture f;
   f.record_and_follow();
   const RelayGoals task =
@@ -103,14 +116,14 @@ TEST(PolicyProcess, ActsOnUvddsGoalAndTheTasksSubgoalsAndIgnoresPrivilegedFields
   PolicyStep reference(*f.h.encoder, f.model.policy);
   int switched = 0;
   // Two rollouts, one after the other (uvdd's relay restarts with each), alike but for the
-  // privileged fields.
+  // privileged state on SIM_STATE.
   for (int t = 0; t < kFrames; ++t) ASSERT_TRUE(f.step("r1", t, 0)) << "no action for step " << t;
   for (int t = 0; t < kFrames; ++t) ASSERT_TRUE(f.step("r2", t, 1)) << "no action for step " << t;
   for (int t = 0; t < kFrames; ++t) {
     const uvd::goal_t& goal = f.goals.at({"r1", t});
     switched += goal.switched ? 1 : 0;
-    const StepAction expected = reference.act(reference.embed(wire_image(scene(t))), proprio_at(t),
-                                              task.subgoals, goal.next_goal_index);
+    const StepAction expected = reference.act(reference.embed(proto::wire_image(scene(t))),
+                                              proprio_at(t), task.subgoals, goal.next_goal_index);
     const uvd::sim_action_t& a = f.actions.at({"r1", t});
     const uvd::sim_action_t& b = f.actions.at({"r2", t});
     EXPECT_EQ(a.goal_index, expected.goal_index) << t;
@@ -132,7 +145,7 @@ TEST(PolicyProcess, ActsOnUvddsGoalAndTheTasksSubgoalsAndIgnoresPrivilegedFields
 TEST(PolicyProcess, CountsAnObservationItCannotAnswerAndKeepsServing) {
   Fixture f;
   f.record_and_follow();
-  uvd::sim_observation_t bad = observation("r3", 0, 0);
+  uvd::sim_observation_t bad = observation("r3", 0);
   bad.image.data = {1, 2, 3};
   bad.image.size = 3;
   f.h.client->send_frame("sim0", "r3", 0, Role::kLive, scene(0));

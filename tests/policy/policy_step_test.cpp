@@ -41,7 +41,7 @@ TEST(PolicyStep, EmbedsTheImageAsTheWireCarriesIt) {
   PolicyStep step(*encoder, policy);
   cv::Mat rgb(96, 128, CV_8UC3);
   cv::randu(rgb, 0, 255);
-  const uvd::image_data_t image = wire_image(rgb);
+  const uvd::image_data_t image = proto::wire_image(rgb);
   EXPECT_EQ(image.encoding, uvd::image_data_t::ENCODING_JPEG);
   const Embedding received = step.embed(image);
   EXPECT_TRUE(received.isApprox(encoder->encode_one(proto::decode(image))));

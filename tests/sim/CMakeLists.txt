@@ -1,6 +1,14 @@
 # Tests of the simulator: real MuJoCo physics, real EGL rendering (Mesa llvmpipe, surfaceless),
 # real files and, for the end-to-end demo, real LCM between processes in a network namespace.
-add_executable(sim_test sim_test.cpp)
+# One program (one GL context per process, shared by its tests), one file per source file.
+add_executable(sim_test
+  renderer_test.cpp
+  kitchen_env_test.cpp
+  expert_test.cpp
+  episode_folder_test.cpp
+  quality_test.cpp
+  subtask_test.cpp
+)
 target_link_libraries(sim_test PRIVATE uvd_sim uvd_io GTest::gtest_main)
 gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

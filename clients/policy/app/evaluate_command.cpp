@@ -39,44 +39,40 @@ void run(const PolicyConfig& config) {
       config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
   loading.finish();
 
-  sim::KitchenEnv env;
-  sim::Renderer renderer(env.model(), demos.front().width, demos.front().height);
+  // Demo i's rollouts start from seeds seed + i * rollouts, ...; its labels draw from the first.
+  std::vector<ConditionedRollouts> items;
+  std::uint64_t seed = config.seed;
+  for (const Demo& demo : demos) {
+    ConditionedRollouts item;
+    item.demo = &demo;
+    item.subgoals = demo_subgoals(demo, goals, decompose, seed);
+    item.order = sim::parse_task_order(demo.order_text());
+    for (int k = 0; k < config.rollouts; ++k) item.seeds.push_back(seed++);
+    items.push_back(std::move(item));
+  }
   std::map<std::string, RolloutTally> by_order;
   RolloutTally all;
   std::vector<double> policy_ms, step_ms;
   nlohmann::json runs = nlohmann::json::array();
   term::ProgressBar progress("evaluate", bars, "rollouts", "rollouts/s");
   const int total = static_cast<int>(demos.size()) * config.rollouts;
-  std::uint64_t seed = config.seed;
-  for (const Demo& demo : demos) {
-    if (demo.width != demos.front().width || demo.height != demos.front().height) {
-      throw std::invalid_argument(demo.folder + ": image size differs from the first demo's");
-    }
-    const std::vector<int> subgoals = demo_subgoals(demo, goals, decompose, seed);
-    const RelayGoals relay_goal = relay_goals(demo.embeddings, subgoals);
-    for (int k = 0; k < config.rollouts; ++k, ++seed) {
-      RolloutSpec spec;
-      spec.order = sim::parse_task_order(demo.order_text());
-      spec.seed = seed;
-      spec.max_steps = config.max_steps;
-      spec.relay = relay_params(config);
-      const RolloutResult r =
-          rollout_policy(env, renderer, *encoder, model.policy, relay_goal, spec);
-      by_order[demo.order_text()].add(r);
-      all.add(r);
-      policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
-      step_ms.insert(step_ms.end(), r.step_ms.begin(), r.step_ms.end());
-      runs.push_back({{"demo", demo.folder},
-                      {"task_order", demo.order_text()},
-                      {"seed", seed},
-                      {"subgoals", subgoals},
-                      {"steps", r.steps},
-                      {"completed", r.completed},
-                      {"success", r.success},
-                      {"goal_switches", r.goal_switches}});
-      progress.update(all.rollouts, total);
-    }
-  }
+  evaluate_rollouts(*encoder, model.policy, items, config.max_steps, relay_params(config),
+                    [&](std::size_t i, std::uint64_t rollout_seed, const RolloutResult& r) {
+                      const Demo& demo = *items[i].demo;
+                      by_order[demo.order_text()].add(r);
+                      all.add(r);
+                      policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
+                      step_ms.insert(step_ms.end(), r.step_ms.begin(), r.step_ms.end());
+                      runs.push_back({{"demo", demo.folder},
+                                      {"task_order", demo.order_text()},
+                                      {"seed", rollout_seed},
+                                      {"subgoals", items[i].subgoals},
+                                      {"steps", r.steps},
+                                      {"completed", r.completed},
+                                      {"success", r.success},
+                                      {"goal_switches", r.goal_switches}});
+                      progress.update(all.rollouts, total);
+                    });
   progress.finish();
 
   std::printf(

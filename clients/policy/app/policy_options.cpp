@@ -193,11 +193,11 @@ void require(const std::string& value, const std::string& name) {
   if (value.empty()) throw std::invalid_argument("--" + name + ": required");
 }
 
-void add_policy_command(CLI::App& app, const std::string& command, const std::string& description,
+void add_policy_options(CLI::App& app, const std::string& command,
                         void (*run)(const PolicyConfig&)) {
   const options::OptionTable<PolicyConfig> table = policy_command_options(command);
   auto config = std::make_shared<PolicyConfig>(options::default_config(table));
-  CLI::App* cmd = app.add_subcommand(command, description);
+  CLI::App* cmd = &app;
   options::add_options(*cmd, *config, table);
   options::add_config_file_options(*cmd);
   cmd->callback([cmd, config, table, command, run] {
@@ -208,6 +208,11 @@ void add_policy_command(CLI::App& app, const std::string& command, const std::st
       run(*config);
     }
   });
+}
+
+void add_policy_command(CLI::App& app, const std::string& command, const std::string& description,
+                        void (*run)(const PolicyConfig&)) {
+  add_policy_options(*app.add_subcommand(command, description), command, run);
 }
 
 }  // namespace uvd::policy

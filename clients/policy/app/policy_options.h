@@ -77,5 +77,9 @@ void require(const std::string& value, const std::string& name);
 /// --print-config; it runs `run` on the effective config unless --print-config was asked for.
 void add_policy_command(CLI::App& app, const std::string& command, const std::string& description,
                         void (*run)(const PolicyConfig&));
+/// As add_policy_command, but declares the options of `command` on `app` itself (a program
+/// that is that one command); --print-config prints the same file as `uvd-policy COMMAND`.
+void add_policy_options(CLI::App& app, const std::string& command,
+                        void (*run)(const PolicyConfig&));
 
 }  // namespace uvd::policy

@@ -1,6 +1,7 @@
-/// @file `uvd-policy run`: the learned policy as a process on the LCM bus (PolicyProcess),
-/// answering a rollout's observations until SIGINT/SIGTERM or --max-actions; prints the
-/// actions answered and the per-action latency (observation received -> action published).
+/// @file `uvd-policy run` and `uvd-policy-run`: the learned policy as a process on the LCM bus
+/// (PolicyProcess), answering a rollout's observations until SIGINT/SIGTERM or --max-actions;
+/// prints the actions answered and the per-action latency (observation received -> action
+/// published).
 
 #include <algorithm>
 #include <cstdio>
@@ -10,7 +11,6 @@
 #include "clients/policy/app/policy_options.h"
 #include "clients/policy/policy_model.h"
 #include "clients/policy/policy_process.h"
-#include "clients/policy/rollout.h"
 #include "daemon/bus/bus.h"
 #include "daemon/encode/encoder.h"
 #include "daemon/options/stop_signal.h"
@@ -60,5 +60,7 @@ void add_run_command(CLI::App& app) {
                      "the proprioception)",
                      run);
 }
+
+void add_run_options(CLI::App& app) { add_policy_options(app, "run", run); }
 
 }  // namespace uvd::policy
