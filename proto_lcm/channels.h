@@ -21,6 +21,7 @@ struct Channels {
   std::string tasks;            ///< out: uvd.task_list_t, on start, change and LIST_TASKS
   std::string following;        ///< out: uvd.following_t, one per accepted SET_TASK
   std::string observation;      ///< sim out: uvd.sim_observation_t, one per rollout control step
+  std::string state;            ///< sim out: uvd.sim_state_t, privileged, one per control step
   std::string action;           ///< sim in: uvd.sim_action_t, one per observation, from the policy
 
   /// The channels for `prefix`.
@@ -36,6 +37,7 @@ struct Channels {
         tasks(prefix + "TASKS"),
         following(prefix + "FOLLOWING"),
         observation(prefix + "SIM_OBS"),
+        state(prefix + "SIM_STATE"),
         action(prefix + "SIM_ACTION") {}
 };
 
