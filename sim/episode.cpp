@@ -1,5 +1,8 @@
 #include "sim/episode.h"
 
+#include <random>
+#include <stdexcept>
+
 namespace uvd::sim {
 
 bool Episode::success() const {
@@ -19,8 +22,12 @@ std::vector<int> Episode::completion_frames() const {
 
 Episode run_expert_episode(KitchenEnv& env, Renderer& renderer, const EpisodeSpec& spec,
                            const StepCallback& on_step) {
+  if (!(spec.dart_noise >= 0)) throw std::invalid_argument("dart_noise: must be >= 0");
   env.reset(spec.seed);
   ScriptedExpert expert(spec.order, expert_seed(spec.seed), spec.expert);
+  // Its own stream: the same seed gives the same expert noise with or without DART.
+  std::mt19937_64 dart_rng(expert_seed(spec.seed) ^ 0xD1B54A32D192ED03ull);
+  std::normal_distribution<double> dart(0.0, spec.dart_noise > 0 ? spec.dart_noise : 1.0);
   Episode episode;
   episode.order = spec.order;
   episode.seed = spec.seed;
@@ -35,7 +42,10 @@ Episode run_expert_episode(KitchenEnv& env, Renderer& renderer, const EpisodeSpe
     objects.push_back(env.object_state());
     if (on_step) on_step(episode.size() - 1, episode.frames.back());
     if (expert.done() && ++hold > spec.final_hold) break;
-    env.step(action);
+    Action executed = action;
+    if (spec.dart_noise > 0 && !expert.done())
+      executed.displacement += Eigen::Vector3d(dart(dart_rng), dart(dart_rng), dart(dart_rng));
+    env.step(executed);
   }
   const int steps = episode.size();
   episode.actions.resize(steps, Action::kSize);

@@ -22,6 +22,11 @@ struct EpisodeSpec {
   int max_steps = 600;         ///< Hard cap on control steps.
   int final_hold = 1;          ///< Still frames appended after the expert is done.
   ExpertParams expert;         ///< Expert motion parameters.
+  /// DART (Laskey et al. 2017): the environment executes the expert's displacement plus
+  /// Gaussian noise of this standard deviation per axis (m), while the episode records the
+  /// expert's own action; the expert then acts from the perturbed state, so the data shows how
+  /// to recover from small drifts. 0: the expert's action is executed as is.
+  double dart_noise = 0.0;
 };
 
 /// A recorded episode: T observations, each with the action taken after it.

@@ -69,14 +69,21 @@ const uvd::stream_status_t* find_stream(const uvd::status_t& s, const std::strin
 
 void follow(const ControlOptions& o) {
   auto client = connect(o.bus);
-  client->follow_task(o.stream, o.id,
-                      static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
-                      static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)));
-  // SET_TASK is not answered; the heartbeat says which task each stream follows.
-  await_status(*client, o, "follow '" + o.id + "'", [&](const uvd::status_t& s) {
-    const uvd::stream_status_t* st = find_stream(s, o.stream);
-    return st != nullptr && st->task_id == o.id;
-  });
+  // Confirmed by uvdd (following_t) or refused with its error.
+  try {
+    client->follow_task(
+        o.stream, o.id, static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
+        static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)),
+        timeout_of(o.bus));
+  } catch (const client::ClientError& e) {
+    const std::string what = "follow '" + o.id + "'";
+    if (e.error)
+      throw InputError(what + ": uvdd refused it: " + e.error->code + ": " + e.error->text);
+    throw InputError(fmt::format(
+        "{}: no confirmation from uvdd within {} s (is it running with --prefix {} on this LCM "
+        "URL?)",
+        what, o.bus.timeout_s, o.bus.client.prefix));
+  }
   std::cout << "stream '" << o.stream << "' follows task '" << o.id << "'\n";
 }
 

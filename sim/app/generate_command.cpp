@@ -15,9 +15,9 @@
 namespace uvd::sim {
 namespace {
 
-const std::vector<std::string> kOptions = {"tasks",  "seeds",     "seed",   "width",
-                                           "height", "out",       "format", "max-steps",
-                                           "timing", "one-order", "quiet"};
+const std::vector<std::string> kOptions = {"tasks",  "seeds",      "seed",      "width",
+                                           "height", "out",        "format",    "max-steps",
+                                           "timing", "dart-noise", "one-order", "quiet"};
 
 void run(const SimConfig& config) {
   if (config.out.empty()) throw std::invalid_argument("--out: required (dataset folder)");
@@ -40,6 +40,7 @@ void run(const SimConfig& config) {
     spec.seed = config.seed + static_cast<std::uint64_t>(i);
     spec.max_steps = config.max_steps;
     spec.expert = expert;
+    spec.dart_noise = config.dart_noise;
     const Episode episode = run_expert_episode(env, renderer, spec);
     char name[32];
     std::snprintf(name, sizeof(name), "episode_%05d", i);

@@ -68,6 +68,9 @@ options::OptionTable<SimConfig> build_table() {
           number("rate", &C::rate, 15.0, 0.0, 1000.0,
                  "Control steps per second on the bus (0 = as fast as the loop goes)"),
           flag("quiet", &C::quiet, false, "No progress bar, fewer lines"),
+          number("dart-noise", &C::dart_noise, 0.0, 0.0, 0.05,
+                 "DART: Gaussian noise (m, per axis) added to the executed displacement; the "
+                 "recorded action stays the expert's (0 = none)"),
           flag("one-order", &C::one_order, false,
                "Every episode does --tasks in the order given (no permutations)"),
       },

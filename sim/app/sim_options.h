@@ -43,6 +43,7 @@ struct SimConfig {
   double rate = 0;            ///< Control steps per second on the bus (0 = as fast as possible).
   bool quiet = false;         ///< No progress bar, fewer lines.
   bool one_order = false;     ///< generate: --tasks is the one order (no permutations).
+  double dart_noise = 0;      ///< generate: DART noise on the executed displacement (m).
 };
 
 /// Every option, in --help order.
