@@ -2,8 +2,10 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
-# Tests mirror the source tree; each folder adds its own test executables and is labelled by
-# kind, so `ctest -L unit|daemon` picks them (the sanitizer step in .ci/run runs those two):
+# Tests mirror the source tree by name (tests/uvdd tests daemon/uvdd, tests/lib clients/lib);
+# shared fixtures are in tests/fixtures. Each folder adds its own test executables and is
+# labelled by kind, so `ctest -L unit|daemon` picks them (the sanitizer step in .ci/run runs
+# those two):
 #   unit    one library or tool, in-process (core, io, encode, proto_lcm, the CLI, the replay
 #           of the fuzz corpus and regressions)
 #   daemon  uvdd in-process over LCM memq:// (its parts, the client library against it)
@@ -16,6 +18,9 @@ function(add_test_folder folder label)
   set_property(DIRECTORY ${folder} PROPERTY LABELS ${label})
 endfunction()
 
+# Shared test fixtures (test media, the in-process daemon harness): libraries, no tests.
+add_subdirectory(fixtures)
+
 add_test_folder(core unit)
 add_test_folder(io unit)
 add_test_folder(encode unit)
@@ -25,8 +30,8 @@ add_test_folder(proto_lcm unit)
 add_test_folder(cli unit)
 add_test_folder(fuzz unit)
 add_test_folder(bus daemon)
-add_test_folder(daemon daemon)
-add_test_folder(clients daemon)
+add_test_folder(uvdd daemon)
+add_test_folder(lib daemon)
 add_test_folder(policy policy)
 add_test_folder(sim sim)
 add_test_folder(e2e e2e)

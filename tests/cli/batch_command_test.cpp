@@ -15,7 +15,7 @@
 #include <string>
 
 #include "tests/cli/run_uvd.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd {
 namespace {

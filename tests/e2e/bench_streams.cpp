@@ -29,7 +29,7 @@
 #include "proto_lcm/image_codec.h"
 #include "proto_lcm/lcm_url.h"
 #include "tests/e2e/process.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace {
 

@@ -24,7 +24,7 @@
 #include "proto_lcm/lcm_url.h"
 #include "tests/e2e/e2e_fixture.h"
 #include "tests/e2e/process.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::e2e {
 namespace {

@@ -20,7 +20,7 @@
 #include "clients/lib/uvd_client.h"
 #include "proto_lcm/lcm_url.h"
 #include "tests/e2e/process.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::e2e {
 namespace {

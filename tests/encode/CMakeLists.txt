@@ -1,7 +1,5 @@
-# Tests of uvd_encode: real OpenCV decoding of media the tests write themselves.
-add_library(uvd_test_media STATIC test_media.cpp)
-target_link_libraries(uvd_test_media PUBLIC uvd_encode)
-
+# Tests of uvd_encode: real OpenCV decoding of media the tests write themselves
+# (uvd_test_media, tests/fixtures).
 add_executable(make_test_media make_test_media.cpp)
 target_link_libraries(make_test_media PRIVATE uvd_test_media uvd_options)
 

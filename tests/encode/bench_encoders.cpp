@@ -32,7 +32,7 @@
 #include "daemon/encode/preset.h"
 #include "daemon/options/last_resort.h"
 #include "proto_lcm/image_decode.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "daemon/encode/pixel_encoder.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::encode {
 namespace {

@@ -13,7 +13,7 @@
 
 #include "daemon/encode/pipeline.h"
 #include "daemon/encode/pixel_encoder.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::encode {
 namespace {

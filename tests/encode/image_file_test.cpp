@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::encode {
 namespace {

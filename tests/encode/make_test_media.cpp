@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "daemon/options/last_resort.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace {
 

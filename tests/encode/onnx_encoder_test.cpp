@@ -17,7 +17,7 @@
 
 #include "daemon/encode/pixel_encoder.h"
 #include "tests/encode/model_fixture.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::encode {
 namespace {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon/encode/resize.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::encode {
 namespace {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "clients/policy/policy_process.h"
-#include "tests/daemon/daemon_harness.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/daemon_harness.h"
+#include "tests/fixtures/test_media.h"
 #include "uvd/sim_action_t.hpp"
 
 namespace uvd::policy {

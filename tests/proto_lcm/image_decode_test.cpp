@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::proto {
 namespace {

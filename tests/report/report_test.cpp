@@ -12,7 +12,7 @@
 #include "daemon/report/contact_sheet.h"
 #include "daemon/report/decomposition_report.h"
 #include "daemon/report/plot.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::report {
 namespace {

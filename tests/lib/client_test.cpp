@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "clients/lib/uvd_client.h"
-#include "tests/daemon/daemon_harness.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/daemon_harness.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::client {
 namespace {

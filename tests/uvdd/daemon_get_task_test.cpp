@@ -9,8 +9,8 @@
 
 #include "daemon/core/decompose.h"
 #include "proto_lcm/image_codec.h"
-#include "tests/daemon/daemon_harness.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/daemon_harness.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::uvdd {
 namespace {

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "proto_lcm/image_codec.h"
-#include "tests/daemon/daemon_harness.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/daemon_harness.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::uvdd {
 namespace {

@@ -8,8 +8,8 @@
 #include <chrono>
 #include <vector>
 
-#include "tests/daemon/daemon_harness.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/daemon_harness.h"
+#include "tests/fixtures/test_media.h"
 
 namespace uvd::uvdd {
 namespace {

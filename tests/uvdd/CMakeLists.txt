@@ -1,4 +1,4 @@
-# Tests of uvdd: unit tests of its parts and the daemon in-process over LCM memq://.
+# Tests of uvdd (daemon/uvdd): unit tests of its parts and the daemon in-process over LCM memq://.
 foreach(name config task_store work_queue demo_recorder index_ranges error_limiter daemon
              daemon_bad_input daemon_intake outputs live_follower daemon_get_task daemon_embedding)
   add_executable(${name}_test ${name}_test.cpp)
