@@ -53,6 +53,26 @@ find_package(Threads REQUIRED)
 
 enable_testing()
 
+# uvd_layer_headers(TARGET SCOPE FOLDER): TARGET's sources (SCOPE PRIVATE) or its dependents as
+# well (PUBLIC) include FOLDER's headers by their path from the project root ("FOLDER/x.h").
+# Each folder gets an include root of its own in the build tree, build/layers/<folder>/, holding
+# FOLDER as a link to the sources, so a target sees the headers of the libraries it links and no
+# others: including one it does not link fails to compile. Which way links and includes may go
+# is the layer table, tests/layers/layers.txt, checked by the ctest
+# layers_includes_follow_the_table. (Compiler messages name headers by the linked path.)
+function(uvd_layer_root folder out)
+  string(REPLACE "/" "+" name ${folder})
+  set(root ${PROJECT_BINARY_DIR}/layers/${name})
+  get_filename_component(parent ${root}/${folder} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  set(${out} ${root} PARENT_SCOPE)
+endfunction()
+function(uvd_layer_headers target scope folder)
+  uvd_layer_root(${folder} root)
+  target_include_directories(${target} ${scope} $<BUILD_INTERFACE:${root}>)
+endfunction()
+
 # Layers, lowest first (README "Layers"): the wire contract, the daemon's libraries and uvdd,
 # the clients, the simulator, and the tests that mirror them.
 add_subdirectory(proto_lcm)

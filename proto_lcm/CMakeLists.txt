@@ -87,7 +87,8 @@ endif()
 find_package(fmt REQUIRED)
 add_library(uvd_proto channels.h error_code.cpp ids.cpp lcm_url.cpp modes.cpp paging.cpp shard.cpp task_file.cpp
                       wire_check.cpp)
-target_include_directories(uvd_proto PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uvd>)
+uvd_layer_headers(uvd_proto PUBLIC proto_lcm)
+target_include_directories(uvd_proto PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uvd>)
 target_link_libraries(uvd_proto PUBLIC uvd_lcm_types PRIVATE fmt::fmt)
 
 # uvd_image_codec: the wire-image codec, uvd.image_data_t / bot_core.image_t <-> OpenCV RGB
@@ -97,6 +98,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 # libjpeg directly for JPEG, so that its corrupt-data warnings can be errors (imdecode hides them).
 find_package(JPEG REQUIRED)
 add_library(uvd_image_codec image_decode.cpp image_codec.cpp jpeg_strict.cpp)
-target_include_directories(uvd_image_codec PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uvd>)
+uvd_layer_headers(uvd_image_codec PUBLIC proto_lcm)
+target_include_directories(uvd_image_codec PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uvd>)
 target_link_libraries(uvd_image_codec
   PUBLIC uvd_lcm_types opencv_core opencv_imgproc opencv_imgcodecs PRIVATE fmt::fmt JPEG::JPEG)

@@ -4,9 +4,10 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+// An installed header: it includes the others by their public names (clients/lib/CMakeLists.txt).
 #include "bot_core/image_t.hpp"
-#include "proto_lcm/image_decode.h"
 #include "uvd/image_data_t.hpp"
+#include "uvd/proto/image_decode.h"
 
 namespace uvd::proto {
 

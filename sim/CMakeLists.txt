@@ -20,7 +20,7 @@ add_library(uvd_sim
   quality.cpp
   demo_report.cpp
 )
-target_include_directories(uvd_sim PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvd_sim PUBLIC sim)
 target_include_directories(uvd_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_sim
   PUBLIC mujoco::mujoco Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json

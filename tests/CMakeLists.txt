@@ -13,6 +13,11 @@ include(GoogleTest)
 #   e2e     real processes on real LCM in a network namespace
 #   policy  the learned policy (libtorch): tests/policy, and e2e tests of it carry it as well
 # Tests that need Debian's torch add the label `python` (tests/encode).
+# The tests include their own headers as "tests/<folder>/x.h" (uvd_layer_headers in the top
+# CMakeLists.txt); every other header through the libraries they link.
+uvd_layer_root(tests tests_root)
+include_directories(${tests_root})
+
 function(add_test_folder folder label)
   add_subdirectory(${folder})
   set_property(DIRECTORY ${folder} PROPERTY LABELS ${label})

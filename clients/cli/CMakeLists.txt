@@ -13,9 +13,11 @@ add_library(uvd_cli_commands
   stream_command.cpp
   tasks_command.cpp
 )
-target_link_libraries(uvd_cli_commands PUBLIC uvd_core uvd_io uvd_encode uvd_report uvd_options CLI11::CLI11
-  nlohmann_json::nlohmann_json)
-target_link_libraries(uvd_cli_commands PUBLIC uvd_client PRIVATE uvd_term)
+# PUBLIC: what the headers of clients/cli include; the other libraries only its sources.
+target_link_libraries(uvd_cli_commands
+  PUBLIC uvd_core uvd_encode uvd_options uvd_client CLI11::CLI11 nlohmann_json::nlohmann_json
+  PRIVATE uvd_io uvd_report uvd_term)
+uvd_layer_headers(uvd_cli_commands PUBLIC clients/cli)
 
 add_executable(uvd main.cpp)
 target_link_libraries(uvd PRIVATE uvd_cli_commands)

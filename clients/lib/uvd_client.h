@@ -21,8 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "proto_lcm/channels.h"
-#include "proto_lcm/lcm_url.h"
+// An installed header: it includes the others by their public names (clients/lib/CMakeLists.txt).
 #include "uvd/control_t.hpp"
 #include "uvd/embedding_t.hpp"
 #include "uvd/error_t.hpp"
@@ -30,6 +29,8 @@
 #include "uvd/frame_t.hpp"
 #include "uvd/goal_t.hpp"
 #include "uvd/image_data_t.hpp"
+#include "uvd/proto/channels.h"
+#include "uvd/proto/lcm_url.h"
 #include "uvd/status_t.hpp"
 #include "uvd/subgoals_t.hpp"
 #include "uvd/task_list_t.hpp"

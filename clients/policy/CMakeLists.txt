@@ -16,7 +16,7 @@ add_library(uvd_policy
   rollout.cpp
   table_sweep.cpp
 )
-target_include_directories(uvd_policy PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvd_policy PUBLIC clients/policy)
 target_link_libraries(uvd_policy
   PUBLIC uvd_core uvd_encode uvd_sim uvd_image_codec Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE uvd_io uvd_report ${TORCH_LIBRARIES})

@@ -3,5 +3,5 @@
 find_package(fmt REQUIRED)
 
 add_library(uvd_term progress_bar.cpp)
-target_include_directories(uvd_term PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvd_term PUBLIC clients/term)
 target_link_libraries(uvd_term PRIVATE fmt::fmt)

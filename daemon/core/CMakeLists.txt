@@ -7,7 +7,7 @@ add_library(uvd_core
   reward.cpp
   synthetic.cpp
 )
-target_include_directories(uvd_core PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvd_core PUBLIC daemon/core)
 target_link_libraries(uvd_core PUBLIC Eigen3::Eigen)
 # No FMA contraction: distances must not depend on the instruction set picked at run time.
 target_compile_options(uvd_core PRIVATE -O3 -ffp-contract=off)

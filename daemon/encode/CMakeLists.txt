@@ -19,10 +19,10 @@ add_library(uvd_encode
   sidecar.cpp
   sidecar_encoder.cpp
 )
-target_include_directories(uvd_encode PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvd_encode PUBLIC daemon/encode)
 target_include_directories(uvd_encode SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_encode
-  PUBLIC uvd_image_codec ${OpenCV_LIBS} Eigen3::Eigen
+  PUBLIC uvd_core uvd_image_codec ${OpenCV_LIBS} Eigen3::Eigen
   PRIVATE OpenSSL::Crypto fmt::fmt nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 # Position-independent: the TorchScript plugin below links a copy of it.
 set_target_properties(uvd_encode PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -5,6 +5,6 @@
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 add_library(uvd_options config_file.cpp last_resort.cpp stop_signal.cpp toml.cpp)
-target_include_directories(uvd_options PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvd_options PUBLIC daemon/options)
 target_link_libraries(uvd_options PUBLIC uvd_core CLI11::CLI11 fmt::fmt
                       PRIVATE tomlplusplus::tomlplusplus)

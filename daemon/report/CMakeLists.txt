@@ -9,7 +9,7 @@ add_library(uvd_report
   plot.cpp
   text.cpp
 )
-target_include_directories(uvd_report PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvd_report PUBLIC daemon/report)
 target_include_directories(uvd_report SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(uvd_report
   PUBLIC uvd_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json

@@ -14,7 +14,7 @@ add_library(uvdd_lib
   task_store.cpp
   work_queue.cpp
 )
-target_include_directories(uvdd_lib PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvdd_lib PUBLIC daemon/uvdd)
 target_link_libraries(uvdd_lib
   PUBLIC uvd_core uvd_encode uvd_bus uvd_image_codec uvd_lcm_types uvd_options uvd_proto
          CLI11::CLI11 spdlog::spdlog fmt::fmt Threads::Threads)

@@ -2,8 +2,9 @@
 # An installed uvd, used by a project outside the tree: `cmake --install` into a fresh prefix;
 # the consumer project (tests/e2e/consumer, copied out of the tree) built against the prefix
 # with find_package(uvd) (the client in a shared library) and a second build of it with
-# pkg-config; neither may see an include path into uvd's source or build tree. Both then
-# record a demo and follow it through the installed uvdd.
+# pkg-config; neither may see an include path into uvd's source or build tree, and the consumer
+# includes the public names only (<uvd/client.h>). Both then record a demo and follow it
+# through the installed uvdd.
 # Run through netns_run.sh (ttl=0, loopback only).
 # Usage: install_consumer_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
@@ -14,14 +15,23 @@ prefix=$dir/prefix
 url="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 
 cmake --install "$build" --prefix "$prefix" >"$dir/install.log"
-for f in bin/uvdd bin/uvd bin/uvd-sim bin/uvd-policy include/uvd/clients/lib/uvd_client.h \
-         include/uvd/uvd/frame_t.hpp lib/cmake/uvd/uvdConfig.cmake lib/pkgconfig/uvd-client.pc \
-         lib/uvd/libuvd_torchscript.so; do
+for f in bin/uvdd bin/uvd bin/uvd-sim bin/uvd-policy include/uvd/uvd/client.h \
+         include/uvd/uvd/bus.h include/uvd/uvd/proto/channels.h include/uvd/uvd/frame_t.hpp \
+         include/uvd/bot_core/image_t.hpp lib/cmake/uvd/uvdConfig.cmake \
+         lib/pkgconfig/uvd-client.pc lib/uvd/libuvd_torchscript.so; do
   [[ -e "$prefix/$f" ]] || { echo "install: $prefix/$f missing"; exit 1; }
 done
-# Every header the client's header reaches must be under the prefix: compile it on its own.
-echo '#include <clients/lib/uvd_client.h>' | g++ -std=c++17 -fsyntax-only -x c++ - \
-  -I"$prefix/include/uvd" $(pkg-config --cflags opencv4 lcm)
+# The public API is uvd/ (and the bot_core message types) under include/uvd, nothing that
+# spells the source layout (clients/, daemon/, proto_lcm/).
+extra=$(ls "$prefix/include/uvd" | grep -vx -e uvd -e bot_core || true)
+[[ -z "$extra" ]] || { echo "install: include/uvd holds more than uvd/ and bot_core/:" $extra; exit 1; }
+# Every public header compiles on its own with only the prefix (and OpenCV, LCM): each reaches
+# only headers under the prefix, by their public names.
+for header in $(cd "$prefix/include/uvd" && find uvd bot_core -name '*.h' -o -name '*.hpp' | sort); do
+  echo "#include <$header>" | g++ -std=c++17 -fsyntax-only -x c++ - \
+    -I"$prefix/include/uvd" $(pkg-config --cflags opencv4 lcm) ||
+    { echo "install: <$header> does not compile against the prefix alone"; exit 1; }
+done
 
 cp -r "$source/tests/e2e/consumer" "$dir/consumer"
 cmake -S "$dir/consumer" -B "$dir/consumer/build" -DCMAKE_PREFIX_PATH="$prefix" \

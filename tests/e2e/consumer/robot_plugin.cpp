@@ -1,7 +1,7 @@
 // Uses the installed client library the way a robot stack would.
 #include "robot_plugin.h"
 
-#include <clients/lib/uvd_client.h>
+#include <uvd/client.h>
 
 #include <chrono>
 #include <cmath>
