@@ -7,7 +7,7 @@ include(GoogleTest)
 # labelled by kind, so `ctest -L unit|daemon` picks them (the sanitizer step in .ci/run runs
 # those two):
 #   unit    one library or tool, in-process (core, io, encode, proto_lcm, the CLI, the replay
-#           of the fuzz corpus and regressions)
+#           of the fuzz corpus and regressions, the layer table)
 #   daemon  uvdd in-process over LCM memq:// (its parts, the client library against it)
 #   sim     MuJoCo and EGL (slow)
 #   e2e     real processes on real LCM in a network namespace
@@ -26,6 +26,7 @@ endfunction()
 # Shared test fixtures (test media, the in-process daemon harness): libraries, no tests.
 add_subdirectory(fixtures)
 
+add_test_folder(layers unit)
 add_test_folder(core unit)
 add_test_folder(io unit)
 add_test_folder(encode unit)
