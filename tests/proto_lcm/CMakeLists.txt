@@ -40,12 +40,22 @@ if(UVD_LCM_JAR)
   add_dependencies(lcm_types_test uvd_lcm_jar)
 endif()
 
-# Every program defaults to $LCM_DEFAULT_URL when it is set (a value no built-in default has).
+# Every program defaults to $LCM_DEFAULT_URL when it is set (a value no built-in default has):
+# it prints it, and exits 0 (expect_output.sh checks both).
 set(url_from_env "memq://from-lcm-default-url")
-add_test(NAME lcm_default_url_uvdd COMMAND uvdd --print-config)
-add_test(NAME lcm_default_url_uvd COMMAND uvd stream --help)
-add_test(NAME lcm_default_url_uvd_sim COMMAND uvd-sim rollout --print-config)
-add_test(NAME lcm_default_url_client_example COMMAND uvd_client_example --help)
+set(expect_output ${PROJECT_SOURCE_DIR}/tests/fixtures/expect_output.sh)
+add_test(NAME lcm_default_url_uvdd COMMAND ${expect_output} ${url_from_env} $<TARGET_FILE:uvdd>
+                                           --print-config)
+add_test(NAME lcm_default_url_uvd COMMAND ${expect_output} ${url_from_env} $<TARGET_FILE:uvd>
+                                          stream --help)
+add_test(NAME lcm_default_url_uvd_sim COMMAND ${expect_output} ${url_from_env}
+                                              $<TARGET_FILE:uvd-sim> rollout --print-config)
+add_test(NAME lcm_default_url_client_example
+         COMMAND ${expect_output} ${url_from_env} $<TARGET_FILE:uvd_client_example> --help)
+# The check itself: the URL printed, then a crash, fails.
+add_test(NAME lcm_default_url_check_fails_on_a_crash
+         COMMAND ${expect_output} ${url_from_env} sh -c "echo $LCM_DEFAULT_URL; kill -SEGV $$")
+set_tests_properties(lcm_default_url_check_fails_on_a_crash PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(lcm_default_url_uvdd lcm_default_url_uvd lcm_default_url_uvd_sim
-                     lcm_default_url_client_example PROPERTIES
-  ENVIRONMENT LCM_DEFAULT_URL=${url_from_env} PASS_REGULAR_EXPRESSION ${url_from_env})
+                     lcm_default_url_client_example lcm_default_url_check_fails_on_a_crash
+                     PROPERTIES ENVIRONMENT LCM_DEFAULT_URL=${url_from_env})

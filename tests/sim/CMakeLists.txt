@@ -10,14 +10,15 @@ set_tests_properties(sim_dataset_cli PROPERTIES TIMEOUT 300)
 
 # The main-job demo, short version: a policy trained for a few steps, uvdd + sim record +
 # `uvd-policy run` + rollout over LCM. The learned policy answers all 60 observations in time
-# (a 5-step policy is not expected to complete anything).
+# (a 5-step policy is not expected to complete anything); the demo exits 0 (expect_output.sh).
 add_test(NAME sim_demo_short
-         COMMAND ${PROJECT_SOURCE_DIR}/tests/e2e/netns_run.sh
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/fixtures/expect_output.sh
+                 "0 action timeouts \\(held still\\), 0 goal timeouts.*policy process: 60 actions answered, 0 errors"
+                 ${PROJECT_SOURCE_DIR}/tests/e2e/netns_run.sh
                  ${PROJECT_SOURCE_DIR}/deploy/demo_system.sh ${CMAKE_BINARY_DIR}/bin
                  ${CMAKE_CURRENT_BINARY_DIR}/demo_short --short)
 set_tests_properties(sim_demo_short PROPERTIES
   TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "0 action timeouts \\(held still\\), 0 goal timeouts.*policy process: 60 actions answered, 0 errors"
   FAIL_REGULAR_EXPRESSION "NOT stored|error:")
 
 add_executable(bench_sim bench_sim.cpp)
