@@ -11,10 +11,14 @@ endforeach()
 
 # The Python side (Debian python3-torch/torchvision/onnx): images made with OpenCV, a random
 # ResNet-50 exported with the VIP preset, torch vs `uvd embed` on the same decoded images.
+# encode_make_media is the fixture that writes the images, not a test of its own: labelled like
+# the tests that require it (python), so a run without them (the sanitizer step's
+# `-L 'unit|daemon' -LE python`) no longer runs it alone; ctest runs it first whenever one of
+# them runs (even when picked with -R), and none of them if it fails.
 set(UVD_ENCODE_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/media)
 add_test(NAME encode_make_media
          COMMAND make_test_media ${UVD_ENCODE_TEST_DIR}/images ${UVD_ENCODE_TEST_DIR}/scene.mp4)
-set_tests_properties(encode_make_media PROPERTIES FIXTURES_SETUP encode_media)
+set_tests_properties(encode_make_media PROPERTIES FIXTURES_SETUP encode_media LABELS python)
 add_test(NAME encode_export_parity
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/deploy/export_encoder.py
                  --preset vip --random-weights --seed 3 --out ${UVD_ENCODE_TEST_DIR}/vip.onnx
