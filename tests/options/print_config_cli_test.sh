@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every program's --print-config is TOML (Python's tomllib reads it) that --config reads back to
-# the same configuration: uvdd and each uvd-sim and uvd-policy subcommand, at their defaults and with strings
-# holding `"` and `\`. Usage: print_config_cli_test.sh BIN_DIR
+# the same configuration: uvdd and each uvd-sim and uvd-policy subcommand (train, evaluate, run,
+# table), at their defaults and with strings holding `"` and `\`.
+# Usage: print_config_cli_test.sh BIN_DIR
 set -euo pipefail
 bin=$1
 dir=$(mktemp -d)
@@ -33,17 +34,26 @@ grep -qx 'bot-core = \[\]' "$dir/uvdd.toml"
 for sub in render generate quality record rollout expert; do
   round_trip "sim_$sub" "$bin/uvd-sim" "$sub"
 done
-for sub in train evaluate run; do
+for sub in train evaluate run table; do
   round_trip "policy_$sub" "$bin/uvd-policy" "$sub"
 done
 # A subcommand's own default (evaluate starts from initial states no demo used).
 [[ $(toml_value "$dir/policy_train.toml" seed) == 0 ]] || { echo "train: seed default"; exit 1; }
 [[ $(toml_value "$dir/policy_evaluate.toml" seed) == 1000000 ]] ||
   { echo "evaluate: seed default"; exit 1; }
+# table's own defaults (the configuration of the README's Table I).
+[[ $(toml_value "$dir/policy_table.toml" steps) == 700 ]] || { echo "table: steps default"; exit 1; }
+[[ $(toml_value "$dir/policy_table.toml" timing) == regular ]] ||
+  { echo "table: timing default"; exit 1; }
+[[ $(toml_value "$dir/policy_train.toml" steps) != 700 ]] ||
+  { echo "train: steps took table's default"; exit 1; }
 
 round_trip uvdd_quotes "$bin/uvdd" -- --prefix 'LAB"1\'
 [[ $(toml_value "$dir/uvdd_quotes.toml" prefix) == 'LAB"1\' ]] || { echo "uvdd: prefix changed"; exit 1; }
 round_trip sim_quotes "$bin/uvd-sim" record -- --episode 'a"b\c # d'
 [[ $(toml_value "$dir/sim_quotes.toml" episode) == 'a"b\c # d' ]] ||
   { echo "uvd-sim record: episode changed"; exit 1; }
+round_trip policy_table_quotes "$bin/uvd-policy" table -- --out 'tab"le\ # x'
+[[ $(toml_value "$dir/policy_table_quotes.toml" out) == 'tab"le\ # x' ]] ||
+  { echo "uvd-policy table: out changed"; exit 1; }
 echo "print_config_cli_test: ok"
