@@ -17,7 +17,7 @@ add_library(uvd_policy_runtime
   policy_step.cpp
   policy_process.cpp
 )
-target_include_directories(uvd_policy_runtime PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvd_policy_runtime PUBLIC clients/policy)
 target_link_libraries(uvd_policy_runtime
   PUBLIC uvd_core uvd_encode uvd_image_codec uvd_proto uvd_client Eigen3::Eigen
          nlohmann_json::nlohmann_json
@@ -31,7 +31,7 @@ add_library(uvd_policy
   rollout.cpp
   table_sweep.cpp
 )
-target_include_directories(uvd_policy PUBLIC ${PROJECT_SOURCE_DIR})
+uvd_layer_headers(uvd_policy PUBLIC clients/policy)  # the same root: one folder, one layer
 target_link_libraries(uvd_policy
   PUBLIC uvd_policy_runtime uvd_core uvd_encode uvd_sim uvd_image_codec Eigen3::Eigen
          nlohmann_json::nlohmann_json

@@ -12,8 +12,8 @@
 
 #include "clients/policy/policy_process.h"
 #include "proto_lcm/image_codec.h"
-#include "tests/daemon/daemon_harness.h"
-#include "tests/encode/test_media.h"
+#include "tests/fixtures/daemon_harness.h"
+#include "tests/fixtures/test_media.h"
 #include "uvd/sim_action_t.hpp"
 #include "uvd/sim_state_t.hpp"
 
