@@ -19,8 +19,13 @@ if [[ "${UVD_IN_NETNS:-}" != 1 ]]; then
 fi
 order=microwave,kettle,bottom_burner,light_switch
 rate=15
-demos=8        # training demonstrations of the order (human timing, as the recorded demo)
-train_steps=400  # lr 1e-3 for this short schedule, as `uvd-policy table`
+# The policy's recipe, chosen by the ablation in docs/results.md ("What makes the policy move"),
+# measured on validation demonstrations and initial states, never on this rollout's seed 7:
+demos=32         # training demonstrations of the order (human timing, as the recorded demo)
+dart_noise=0.005 # DART: the demonstrator acts under 5 mm of noise per axis, records clean actions
+train_steps=6000 # lr 1e-3; cheap steps thanks to --input-dim
+drop_idle=0.001  # pauses and hesitations (44% of human-timed steps) are not trained on
+input_dim=64     # a fixed PCA of the 3072-d pixel embedding: 1.3 M parameters, not 7.5 M
 max_steps=600  # rollout step limit
 if [[ "$short" == --short ]]; then
   order=microwave,light_switch
@@ -49,9 +54,10 @@ trap cleanup EXIT
 echo "== 1/3 train: a GCBC+UVD policy on $demos scripted demonstrations of $order =="
 train_start=$(date +%s%N)
 "$bin/uvd-sim" generate --tasks "$order" --one-order --seeds "$demos" --seed 1000 \
-  --out "$out/train-data" --quiet | tee "$out/logs/generate.log"
+  --dart-noise "$dart_noise" --out "$out/train-data" --quiet | tee "$out/logs/generate.log"
 "$bin/uvd-policy" train --data "$out/train-data" --out "$out/policy" --labels uvd \
-  --steps "$train_steps" --batch-size 256 --lr 1e-3 --quiet | tee "$out/logs/train.log"
+  --steps "$train_steps" --batch-size 256 --lr 1e-3 --drop-idle "$drop_idle" \
+  --input-dim "$input_dim" --quiet | tee "$out/logs/train.log"
 train_ms=$((($(date +%s%N) - train_start) / 1000000))
 
 "$bin/uvdd" --lcm-url "$url" --data-dir "$out/uvd-data" --log-level info \
@@ -79,8 +85,8 @@ echo
 echo "== summary =="
 grep -h "uvdd announced\|ground-truth completions" "$out/logs/record.log" | sed 's/^record: /  /'
 tail -n 1 "$out/logs/rollout.log" | sed 's/^rollout: /  rollout: /'
-printf '  policy: GCBC+UVD, trained on %d demonstrations for %d steps; data and training took %d.%01d s\n' \
-  "$demos" "$train_steps" $((train_ms / 1000)) $((train_ms % 1000 / 100))
+printf '  policy: GCBC+UVD, trained on %d demonstrations (DART %s m, idle steps left out, %d-d PCA input) for %d steps; data and training took %d.%01d s\n' \
+  "$demos" "$dart_noise" "$input_dim" "$train_steps" $((train_ms / 1000)) $((train_ms % 1000 / 100))
 echo "  policy process: $(tail -n 1 "$out/logs/policy.log" | sed 's/^policy: //')"
 printf '  wall time of the system run: %d.%01d s\n' $((elapsed_ms / 1000)) $((elapsed_ms % 1000 / 100))
 echo "policy: $out/policy/ (card.json, loss_curve.png)"

@@ -2,6 +2,8 @@
 
 #include "clients/cli/bus_options.h"
 
+#include <algorithm>
+
 #include "clients/cli/commands.h"
 #include "proto_lcm/modes.h"
 
@@ -36,6 +38,11 @@ std::unique_ptr<client::Client> connect(const BusOptions& options) {
 
 std::chrono::milliseconds timeout_of(const BusOptions& options) {
   return std::chrono::milliseconds(static_cast<std::int64_t>(options.timeout_s * 1000));
+}
+
+std::chrono::milliseconds resend_every_of(const BusOptions& options) {
+  return std::clamp(timeout_of(options) / 5, std::chrono::milliseconds(100),
+                    std::chrono::milliseconds(1000));
 }
 
 }  // namespace uvd::cli

@@ -26,5 +26,8 @@ std::unique_ptr<client::Client> connect(const BusOptions& options);
 
 /// --timeout as a duration.
 std::chrono::milliseconds timeout_of(const BusOptions& options);
+/// How often a confirmed command (SET_TASK) is sent again within timeout_of(): a fifth of it,
+/// between 100 ms and 1 s, so even a short --timeout has several tries on a lossy network.
+std::chrono::milliseconds resend_every_of(const BusOptions& options);
 
 }  // namespace uvd::cli

@@ -74,7 +74,7 @@ void follow(const ControlOptions& o) {
     client->follow_task(
         o.stream, o.id, static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
         static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)),
-        timeout_of(o.bus));
+        timeout_of(o.bus), resend_every_of(o.bus));
   } catch (const client::ClientError& e) {
     const std::string what = "follow '" + o.id + "'";
     if (e.error)

@@ -224,7 +224,7 @@ void run(const StreamOptions& o) {
             o.stream, o.live,
             static_cast<client::GoalMode>(proto::goal_mode_from_name(o.goal_mode)),
             static_cast<client::RewardMode>(proto::reward_mode_from_name(o.reward_mode)),
-            timeout_of(o.bus));
+            timeout_of(o.bus), resend_every_of(o.bus));
       } catch (const client::ClientError& e) {
         if (e.error)
           throw InputError("uvdd refused the stream: " + e.error->code + ": " + e.error->text);

@@ -321,8 +321,8 @@ TEST_F(Loss, LostBeginDemoIsSentAgain) {
   std::cout << "BEGIN_DEMO lost: " << missing.size() << " frames sent before its repeat\n";
 }
 
-// A lost SET_TASK: the first live frames get no_task, `uvd stream` sends SET_TASK again, and
-// the rest of the frames get their goals.
+// A lost SET_TASK: it is confirmed (following_t), so `uvd stream` sends it again before any live
+// frame goes out, and every frame gets its goal.
 TEST_F(Loss, LostSetTaskIsSentAgain) {
   start_behind_relay(0, {}, {"CONTROL:0"});
   const std::string demo = write_frames("demo", range(kDemoFrames));
@@ -335,17 +335,17 @@ TEST_F(Loss, LostSetTaskIsSentAgain) {
       run(cli("stream --frames " + demo + " --stream cam1 --live t --episode r --fps 30 --json " +
               goals_file.string() + " --timeout 2") +
           " 2>" + stderr_file.string());
-  EXPECT_EQ(rc, 0);
-  EXPECT_NE(file_text(stderr_file).find("SET_TASK was lost"), std::string::npos);
+  EXPECT_EQ(rc, 0) << file_text(stderr_file);
   std::vector<int> goal_frames;
   std::ifstream in(goals_file);
   for (std::string line; std::getline(in, line);)
     goal_frames.push_back(nlohmann::json::parse(line).at("frame").get<int>());
   ASSERT_FALSE(goal_frames.empty());
-  EXPECT_GT(goal_frames.front(), 0);  // frame 0 went before the repeat
-  EXPECT_GE(static_cast<int>(goal_frames.size()), kDemoFrames - 10);
+  EXPECT_EQ(goal_frames.front(), 0);  // no frame went before the task was confirmed
+  EXPECT_EQ(static_cast<int>(goal_frames.size()), kDemoFrames);
   const auto counts = stop_relay();
-  EXPECT_EQ(counts.at("to_daemon CONTROL").forwarded, 1);
+  EXPECT_EQ(counts.at("to_daemon CONTROL").forwarded, 1);  // the repeated SET_TASK
+  EXPECT_EQ(counts.at("to_clients FOLLOWING").forwarded, 1);
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 /// @file lossy_relay: joins two LCM URLs and forwards uvd traffic between them, dropping each
 /// message with a given probability: datagram loss for the end-to-end tests (this kernel has
 /// no netem). Inputs (FRAME, CONTROL) go from --clients to --daemon, outputs (SUBGOALS, GOAL,
-/// ERROR, STATUS, TASKS, EMBEDDING) from --daemon to --clients. The direction follows the
-/// channel name, so the relay never hears its own republished messages as something to forward
+/// ERROR, STATUS, TASKS, FOLLOWING, EMBEDDING) from --daemon to --clients. The direction follows
+/// the channel name, so the relay never hears its own republished messages as something to forward
 /// again. Run it inside tests/e2e/netns_run.sh with ttl=0 URLs on different groups and ports.
 /// On SIGTERM or SIGINT it prints, per direction and channel, how many messages it forwarded
 /// and dropped, and exits 0.
@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
     for (const std::string& channel : {ch.frame, ch.control})
       clients.subscribe(channel, &Direction::on_message, &to_daemon);
     for (const std::string& channel :
-         {ch.subgoals, ch.goal, ch.error, ch.status, ch.tasks, ch.embedding})
+         {ch.subgoals, ch.goal, ch.error, ch.status, ch.tasks, ch.following, ch.embedding})
       daemon.subscribe(channel, &Direction::on_message, &to_clients);
 
     std::signal(SIGTERM, request_stop);

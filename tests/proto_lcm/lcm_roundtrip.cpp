@@ -16,6 +16,7 @@
 #include "uvd/control_t.hpp"
 #include "uvd/embedding_t.hpp"
 #include "uvd/error_t.hpp"
+#include "uvd/following_t.hpp"
 #include "uvd/frame_embedding_t.hpp"
 #include "uvd/frame_t.hpp"
 #include "uvd/goal_t.hpp"
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
       entry<uvd::embedding_t>("uvd.embedding_t"),
       entry<uvd::error_t>("uvd.error_t"),
       entry<uvd::frame_embedding_t>("uvd.frame_embedding_t"),
+      entry<uvd::following_t>("uvd.following_t"),
       entry<uvd::frame_t>("uvd.frame_t"),
       entry<uvd::goal_t>("uvd.goal_t"),
       entry<uvd::image_data_t>("uvd.image_data_t"),

@@ -13,6 +13,7 @@
 #include "uvd/control_t.hpp"
 #include "uvd/embedding_t.hpp"
 #include "uvd/error_t.hpp"
+#include "uvd/following_t.hpp"
 #include "uvd/frame_embedding_t.hpp"
 #include "uvd/frame_t.hpp"
 #include "uvd/goal_t.hpp"
@@ -283,6 +284,16 @@ TEST(LcmTypes, EveryUvdMessageRoundTrips) {
   ss.completed = {1, 0};
   ss.num_subtasks = 2;
   check(ss);
+
+  uvd::following_t follow{};
+  follow.utime = 16;
+  follow.request_utime = 15;
+  follow.stream = "cam0";
+  follow.task_id = "pick-1";
+  follow.goal_mode = uvd::control_t::GOAL_MODE_BUDGETED;
+  follow.reward_mode = uvd::control_t::REWARD_MODE_UVD;
+  follow.num_goals = 4;
+  check(follow);
 
   uvd::status_t st{};
   st.utime = 17;
