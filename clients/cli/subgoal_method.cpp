@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "clients/cli/commands.h"
+#include "daemon/core/baselines.h"
 #include "daemon/io/npy.h"
 
 namespace uvd::cli {
@@ -40,10 +41,18 @@ SubgoalMethod parse_subgoal_method(const std::string& text) {
   if (name == "uvd" || name == "final") {
     if (colon != std::string::npos) throw InputError("--method: '" + name + "' takes no argument");
     method.kind = name == "uvd" ? SubgoalMethod::Kind::kUvd : SubgoalMethod::Kind::kFinal;
-  } else if (name == "equal" || name == "uniform" || name == "near") {
-    // uniform:W is uvd-policy's name (a subgoal every W frames); near:K its old alias here.
-    method.kind = name == "equal" ? SubgoalMethod::Kind::kEqual : SubgoalMethod::Kind::kUniform;
-    method.count = parse_count(rest, name == "equal" ? "N" : name == "near" ? "K" : "W");
+  } else if (name == "equal") {
+    method.kind = SubgoalMethod::Kind::kEqual;
+    method.count = parse_count(rest, "N");
+  } else if (name == "uniform" || name == "near") {
+    // uniform:W (a subgoal every W frames), parsed by the core as uvd-policy's --labels does;
+    // near:W is its old name here.
+    method.kind = SubgoalMethod::Kind::kUniform;
+    try {
+      method.count = *parse_uniform_window(text);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--method: ") + e.what());
+    }
   } else if (name == "random") {
     method.kind = SubgoalMethod::Kind::kRandom;
     const auto second = rest.find(':');

@@ -10,7 +10,7 @@
 namespace uvd::policy {
 namespace fs = std::filesystem;
 
-std::string Demo::order_text() const {
+std::string EmbeddedEpisode::order_text() const {
   std::string text;
   for (const std::string& s : order) text += (text.empty() ? "" : ",") + s;
   return text;
@@ -30,13 +30,14 @@ Embeddings embed_as_on_the_wire(const std::vector<cv::Mat>& frames, encode::Enco
 
 }  // namespace
 
-Demo load_demo(const std::string& folder, encode::Encoder& encoder) {
+EmbeddedEpisode load_episode(const std::string& folder, encode::Encoder& encoder) {
   return embed_episode(sim::read_episode(folder), folder, encoder);
 }
 
-Demo embed_episode(const sim::Episode& episode, const std::string& name, encode::Encoder& encoder) {
+EmbeddedEpisode embed_episode(const sim::Episode& episode, const std::string& name,
+                              encode::Encoder& encoder) {
   if (episode.size() == 0) throw std::invalid_argument(name + ": empty episode");
-  Demo demo;
+  EmbeddedEpisode demo;
   demo.folder = name;
   for (sim::Subtask s : episode.order) demo.order.push_back(sim::subtask_name(s));
   demo.seed = episode.seed;
@@ -49,12 +50,12 @@ Demo embed_episode(const sim::Episode& episode, const std::string& name, encode:
   return demo;
 }
 
-std::vector<Demo> load_dataset(const std::string& dir, encode::Encoder& encoder,
-                               const LoadProgress& progress) {
+std::vector<EmbeddedEpisode> load_dataset(const std::string& dir, encode::Encoder& encoder,
+                                          const LoadProgress& progress) {
   const std::vector<sim::DatasetEntry> index = sim::read_dataset_index(dir);
-  std::vector<Demo> demos;
+  std::vector<EmbeddedEpisode> demos;
   for (const sim::DatasetEntry& entry : index) {
-    demos.push_back(load_demo((fs::path(dir) / entry.folder).string(), encoder));
+    demos.push_back(load_episode((fs::path(dir) / entry.folder).string(), encoder));
     if (progress) progress(static_cast<int>(demos.size()), static_cast<int>(index.size()));
   }
   return demos;

@@ -20,8 +20,10 @@ namespace uvd::policy {
 /// Row-major float matrix (one row per frame), like the dataset's .npy files.
 using FrameMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-/// One embedded demonstration.
-struct Demo {
+/// One demonstration, embedded. One thing has one name: an episode; `uvd-sim generate` writes
+/// it as an episode folder (sim/episode_folder.h), the sim records it as a sim::Episode, and the
+/// policy trains on it as an EmbeddedEpisode (its frames through the frozen encoder).
+struct EmbeddedEpisode {
   std::string folder;              ///< Episode folder it was read from.
   std::vector<std::string> order;  ///< Task order (subtask names).
   std::uint64_t seed = 0;          ///< Episode seed (initial state).
@@ -44,11 +46,12 @@ struct Demo {
 /// or video.mp4) and embeds its frames as they look on the wire (JPEG-encoded and decoded, as the
 /// sim sends them to uvdd and the policy process). Throws std::invalid_argument naming the file and
 /// the reason.
-Demo load_demo(const std::string& folder, encode::Encoder& encoder);
+EmbeddedEpisode load_episode(const std::string& folder, encode::Encoder& encoder);
 
-/// An episode recorded in-process (run_expert_episode), embedded like load_demo would embed its
+/// An episode recorded in-process (run_expert_episode), embedded like load_episode would embed its
 /// saved frames; `name` stands in for the folder in messages.
-Demo embed_episode(const sim::Episode& episode, const std::string& name, encode::Encoder& encoder);
+EmbeddedEpisode embed_episode(const sim::Episode& episode, const std::string& name,
+                              encode::Encoder& encoder);
 
 /// Called after each demo is loaded with (loaded, total).
 using LoadProgress = std::function<void(int done, int total)>;
@@ -56,7 +59,7 @@ using LoadProgress = std::function<void(int done, int total)>;
 /// Every episode listed in DIR/index.json (sim::read_dataset_index; written by `uvd-sim
 /// generate`), in index order.
 /// Throws std::invalid_argument if the index is missing or an episode is bad.
-std::vector<Demo> load_dataset(const std::string& dir, encode::Encoder& encoder,
-                               const LoadProgress& progress = {});
+std::vector<EmbeddedEpisode> load_dataset(const std::string& dir, encode::Encoder& encoder,
+                                          const LoadProgress& progress = {});
 
 }  // namespace uvd::policy

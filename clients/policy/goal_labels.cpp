@@ -12,7 +12,7 @@ namespace {
 constexpr int kRandomMin = 3;
 constexpr int kRandomMax = 5;
 
-std::uint64_t demo_seed(const Demo& demo, std::uint64_t seed) {
+std::uint64_t demo_seed(const EmbeddedEpisode& demo, std::uint64_t seed) {
   return seed * 0x9E3779B97F4A7C15ull + demo.seed;
 }
 
@@ -40,23 +40,16 @@ LabelMethod parse_label_method(const std::string& text, const std::string& optio
   if (text == "uvd") return {LabelKind::kUvd, 0};
   if (text == "random") return {LabelKind::kRandom, 0};
   if (text == "oracle") return {LabelKind::kOracle, 0};
-  const std::string prefix = "uniform:";
-  if (text.rfind(prefix, 0) == 0) {
-    const std::string w = text.substr(prefix.size());
-    std::size_t used = 0;
-    int window = 0;
-    try {
-      window = std::stoi(w, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == w.size() && !w.empty() && window >= 1) return {LabelKind::kUniform, window};
-    throw std::invalid_argument(option + ": '" + text + "': the window W must be an integer >= 1");
+  try {
+    if (const std::optional<int> window = parse_uniform_window(text))
+      return {LabelKind::kUniform, *window};
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(option + ": '" + text + "': " + e.what());
   }
   throw std::invalid_argument(option + ": '" + text + "' is not one of " + choices);
 }
 
-std::vector<int> demo_subgoals(const Demo& demo, const LabelMethod& method,
+std::vector<int> demo_subgoals(const EmbeddedEpisode& demo, const LabelMethod& method,
                                const DecomposeParams& params, std::uint64_t seed) {
   const int frames = demo.size();
   if (frames == 0) throw std::invalid_argument(demo.folder + ": empty demonstration");
@@ -78,7 +71,7 @@ std::vector<int> demo_subgoals(const Demo& demo, const LabelMethod& method,
   throw std::logic_error("demo_subgoals: unknown label kind");
 }
 
-std::vector<int> goal_frames(const Demo& demo, const LabelMethod& method,
+std::vector<int> goal_frames(const EmbeddedEpisode& demo, const LabelMethod& method,
                              const DecomposeParams& params, std::uint64_t seed) {
   const int frames = demo.size();
   std::vector<int> goals(frames);

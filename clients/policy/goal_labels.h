@@ -36,11 +36,11 @@ LabelMethod parse_label_method(const std::string& text, const std::string& optio
 /// The subgoal frames of `demo` under `method`, chronological, ending on the last frame (what a
 /// goal relay follows when conditioned on this demonstration). kUniform: a subgoal every W
 /// frames. `seed` drives the random choices.
-std::vector<int> demo_subgoals(const Demo& demo, const LabelMethod& method,
+std::vector<int> demo_subgoals(const EmbeddedEpisode& demo, const LabelMethod& method,
                                const DecomposeParams& params, std::uint64_t seed);
 
 /// Per frame t, the frame index of its goal (>= t). `seed` drives the random choices.
-std::vector<int> goal_frames(const Demo& demo, const LabelMethod& method,
+std::vector<int> goal_frames(const EmbeddedEpisode& demo, const LabelMethod& method,
                              const DecomposeParams& params, std::uint64_t seed);
 
 }  // namespace uvd::policy

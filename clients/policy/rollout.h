@@ -70,10 +70,10 @@ RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
 /// Rollouts conditioned on one demonstration: its subgoals, the task order to complete and one
 /// initial state (seed) per rollout.
 struct ConditionedRollouts {
-  const Demo* demo = nullptr;        ///< The conditioning demonstration (its embeddings).
-  std::vector<int> subgoals;         ///< Its subgoal frames (demo_subgoals).
-  std::vector<sim::Subtask> order;   ///< What each rollout must complete.
-  std::vector<std::uint64_t> seeds;  ///< One rollout per seed, in this order.
+  const EmbeddedEpisode* demo = nullptr;  ///< The conditioning demonstration (its embeddings).
+  std::vector<int> subgoals;              ///< Its subgoal frames (demo_subgoals).
+  std::vector<sim::Subtask> order;        ///< What each rollout must complete.
+  std::vector<std::uint64_t> seeds;       ///< One rollout per seed, in this order.
 };
 
 /// Called after each rollout with the index of its ConditionedRollouts, its seed and result.

@@ -48,8 +48,8 @@ MeanStd mean_std(const std::vector<double>& values) {
 
 // Every order's demonstrations: demos[order][0..N-1] train, conditioning[order] conditions.
 struct DemoSet {
-  std::vector<std::vector<Demo>> training;
-  std::vector<Demo> conditioning;
+  std::vector<std::vector<EmbeddedEpisode>> training;
+  std::vector<EmbeddedEpisode> conditioning;
 };
 
 DemoSet record_demos(const SweepSpec& spec, const std::vector<std::vector<sim::Subtask>>& orders,
@@ -78,7 +78,7 @@ DemoSet record_demos(const SweepSpec& spec, const std::vector<std::vector<sim::S
         ++result.demos;
         result.demo_frames += episode.size();
         if (episode.success()) {
-          Demo demo =
+          EmbeddedEpisode demo =
               embed_episode(episode, sim::default_episode_id(orders[o], episode.seed), encoder);
           (conditioning ? set.conditioning : set.training[o]).push_back(std::move(demo));
           break;
@@ -141,7 +141,7 @@ void evaluate_cell(const SweepSpec& spec, const std::vector<std::vector<sim::Sub
                    SweepCell& cell, std::vector<double>& policy_ms) {
   std::vector<ConditionedRollouts> items;
   for (std::size_t o = 0; o < orders.size(); ++o) {
-    const Demo& condition = demos.conditioning[o];
+    const EmbeddedEpisode& condition = demos.conditioning[o];
     ConditionedRollouts item;
     item.demo = &condition;
     item.subgoals = demo_subgoals(condition, method, spec.decompose, label_seed);
@@ -189,7 +189,7 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
   const DemoSet demos = record_demos(spec, orders, encoder, result, progress);
   result.demo_seconds = bus::seconds_since(start);
 
-  const Demo& any = demos.conditioning.front();
+  const EmbeddedEpisode& any = demos.conditioning.front();
   PolicyDims dims;
   dims.embedding_dim = static_cast<int>(any.embeddings.cols());
   dims.proprio_dim = static_cast<int>(any.proprio.cols());
@@ -222,7 +222,7 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
     SweepCell& cell = result.cells[c];
     cell.method = method.name();
     cell.partition = p;
-    std::vector<Demo> training;
+    std::vector<EmbeddedEpisode> training;
     for (int o = 0; o < num_orders; ++o) {
       const std::string name = sim::format_task_order(orders[o]);
       if (in_domain[p].count(o)) {

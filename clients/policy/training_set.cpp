@@ -4,12 +4,12 @@
 
 namespace uvd::policy {
 
-TrainingSet make_training_set(const std::vector<Demo>& demos, const LabelMethod& method,
+TrainingSet make_training_set(const std::vector<EmbeddedEpisode>& demos, const LabelMethod& method,
                               const DecomposeParams& params, std::uint64_t seed) {
   if (demos.empty()) throw std::invalid_argument("training set: no demonstrations");
-  const Demo& first = demos.front();
+  const EmbeddedEpisode& first = demos.front();
   int rows = 0;
-  for (const Demo& d : demos) {
+  for (const EmbeddedEpisode& d : demos) {
     if (d.embeddings.cols() != first.embeddings.cols() ||
         d.actions.cols() != first.actions.cols() || d.proprio.cols() != first.proprio.cols()) {
       throw std::invalid_argument(d.folder + ": embedding, action or proprio size differs from " +
@@ -23,7 +23,7 @@ TrainingSet make_training_set(const std::vector<Demo>& demos, const LabelMethod&
   set.proprio.resize(rows, first.proprio.cols());
   set.goal.reserve(rows);
   int offset = 0;
-  for (const Demo& d : demos) {
+  for (const EmbeddedEpisode& d : demos) {
     set.embeddings.middleRows(offset, d.size()) = d.embeddings;
     set.actions.middleRows(offset, d.size()) = d.actions;
     set.proprio.middleRows(offset, d.size()) = d.proprio;
@@ -33,14 +33,15 @@ TrainingSet make_training_set(const std::vector<Demo>& demos, const LabelMethod&
   return set;
 }
 
-int drop_idle_samples(TrainingSet& set, const std::vector<Demo>& demos, double min_displacement) {
+int drop_idle_samples(TrainingSet& set, const std::vector<EmbeddedEpisode>& demos,
+                      double min_displacement) {
   if (min_displacement <= 0) return 0;
   if (set.actions.cols() < 4)
     throw std::invalid_argument("training set: idle steps need [dx, dy, dz, gripper] actions");
   std::vector<int> kept;
   kept.reserve(set.size());
   int offset = 0;
-  for (const Demo& d : demos) {
+  for (const EmbeddedEpisode& d : demos) {
     for (int t = 0; t < d.size(); ++t) {
       const int row = offset + t;
       const bool still = set.actions.row(row).head<3>().norm() < min_displacement;

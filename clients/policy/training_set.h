@@ -32,11 +32,12 @@ struct TrainingSet {
 /// and hesitations of a demonstrator look like the moving states around them; trained on, they
 /// teach the policy to stand still there. Returns how many rows were left out (0 for
 /// min_displacement <= 0). Throws std::invalid_argument if actions have fewer than 4 entries.
-int drop_idle_samples(TrainingSet& set, const std::vector<Demo>& demos, double min_displacement);
+int drop_idle_samples(TrainingSet& set, const std::vector<EmbeddedEpisode>& demos,
+                      double min_displacement);
 
 /// Stacks `demos` with each frame's goal from goal_frames(). Throws std::invalid_argument for
 /// no demos or demos of different sizes of embedding, action or proprioception.
-TrainingSet make_training_set(const std::vector<Demo>& demos, const LabelMethod& method,
+TrainingSet make_training_set(const std::vector<EmbeddedEpisode>& demos, const LabelMethod& method,
                               const DecomposeParams& params, std::uint64_t seed);
 
 }  // namespace uvd::policy

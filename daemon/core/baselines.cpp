@@ -80,4 +80,18 @@ std::vector<int> oracle_subgoals(int num_frames, const std::vector<int>& complet
   return finish(completions, num_frames);
 }
 
+std::optional<int> parse_uniform_window(const std::string& text) {
+  const auto colon = text.find(':');
+  const std::string name = text.substr(0, colon);
+  if (colon == std::string::npos || (name != "uniform" && name != "near")) return std::nullopt;
+  const std::string w = text.substr(colon + 1);
+  const bool digits = !w.empty() && w.size() <= 9 &&
+                      std::all_of(w.begin(), w.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const long value = digits ? std::stol(w) : 0;
+  if (value < 1 || value > 100000000)
+    throw std::invalid_argument("the window W must be an integer between 1 and 100000000, got '" +
+                                w + "'");
+  return static_cast<int>(value);
+}
+
 }  // namespace uvd

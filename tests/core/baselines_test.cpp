@@ -26,6 +26,17 @@ TEST(Baselines, NearFutureEveryKFrames) {
   EXPECT_EQ(near_future_subgoals(8, 4), (std::vector<int>{3, 7}));
 }
 
+TEST(Baselines, UniformWindowHasOneParserForBothSpellings) {
+  EXPECT_EQ(parse_uniform_window("uniform:30"), 30);
+  EXPECT_EQ(parse_uniform_window("near:7"), 7);
+  EXPECT_EQ(parse_uniform_window("uvd"), std::nullopt);
+  EXPECT_EQ(parse_uniform_window("uniform"), std::nullopt);
+  EXPECT_EQ(parse_uniform_window("equal:3"), std::nullopt);
+  for (const std::string bad :
+       {"uniform:", "uniform:0", "uniform:3x", "near:-2", "uniform:1000000000", "near: 4"})
+    EXPECT_THROW(parse_uniform_window(bad), std::invalid_argument) << bad;
+}
+
 TEST(Baselines, RandomIsSeededDistinctAndSorted) {
   const std::vector<int> a = random_subgoals(1000, 6, 42);
   EXPECT_EQ(a, random_subgoals(1000, 6, 42));

@@ -33,7 +33,7 @@ TEST(GoalLabels, ParseEveryMethodAndRejectBadOnes) {
 }
 
 TEST(GoalLabels, EachMethodLabelsEveryFrameWithAGoalAtOrAfterIt) {
-  const Demo demo = synthetic_demo(120, 7);
+  const EmbeddedEpisode demo = synthetic_demo(120, 7);
   const DecomposeParams params;
   const int last = demo.size() - 1;
   // final: the last frame everywhere.

@@ -28,7 +28,7 @@ TEST(Policy, ChecksInputSizesAndSurvivesSaveAndLoadWithItsCard) {
   auto encoder = encode::make_encoder("pixel");
   const PolicyDims dims{encoder->dim(), 8, 4};
   // A briefly trained policy (so the BatchNorm statistics and normalisation are not defaults).
-  std::vector<Demo> demos = {synthetic_demo(60, 1)};
+  std::vector<EmbeddedEpisode> demos = {synthetic_demo(60, 1)};
   demos[0].embeddings = Embeddings::Random(60, dims.embedding_dim);
   const TrainingSet data = make_training_set(demos, {LabelKind::kFinal, 0}, {}, 0);
   Policy policy(dims, 3);

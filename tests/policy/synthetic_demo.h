@@ -8,8 +8,8 @@
 namespace uvd::policy::testing {
 
 // A demonstration of T frames with piecewise-constant-velocity embeddings (three segments).
-inline Demo synthetic_demo(int frames, std::uint64_t seed) {
-  Demo demo;
+inline EmbeddedEpisode synthetic_demo(int frames, std::uint64_t seed) {
+  EmbeddedEpisode demo;
   demo.folder = "synthetic";
   demo.order = {"microwave"};
   demo.seed = seed;

@@ -15,8 +15,8 @@ namespace {
 
 // T frames whose actions move 1 cm per step, except frames 10..19 (still) and frame 30 (still,
 // but the gripper closes there).
-Demo demo_with_pause(int frames, int dim) {
-  Demo demo;
+EmbeddedEpisode demo_with_pause(int frames, int dim) {
+  EmbeddedEpisode demo;
   demo.folder = "paused";
   demo.order = {"microwave"};
   demo.embeddings = Embeddings::Zero(frames, dim);
@@ -34,7 +34,7 @@ Demo demo_with_pause(int frames, int dim) {
 }
 
 TEST(TrainingSet, IdleStepsAreLeftOutOfTheSamplesButStayGoals) {
-  const std::vector<Demo> demos = {demo_with_pause(40, 4), demo_with_pause(40, 4)};
+  const std::vector<EmbeddedEpisode> demos = {demo_with_pause(40, 4), demo_with_pause(40, 4)};
   TrainingSet set = make_training_set(demos, parse_label_method("final", "--labels"), {}, 0);
   ASSERT_EQ(set.size(), 80);
   EXPECT_EQ(drop_idle_samples(set, demos, 0.0), 0);
@@ -55,7 +55,7 @@ TEST(TrainingSet, IdleStepsAreLeftOutOfTheSamplesButStayGoals) {
 }
 
 TEST(Trainer, APolicyWithAnInputProjectionTrainsOnSamplesOnlyAndKeepsItsShape) {
-  const std::vector<Demo> demos = {demo_with_pause(40, 16), demo_with_pause(40, 16)};
+  const std::vector<EmbeddedEpisode> demos = {demo_with_pause(40, 16), demo_with_pause(40, 16)};
   TrainingSet set = make_training_set(demos, parse_label_method("final", "--labels"), {}, 0);
   drop_idle_samples(set, demos, 0.001);
   PolicyDims dims{16, 3, 4, 4};

@@ -35,14 +35,15 @@ void run(const PolicyConfig& config) {
   validate(decompose);
   const bool bars = !config.quiet && term::stderr_is_terminal();
   term::ProgressBar loading("embed", bars, "demos", "demos/s");
-  const std::vector<Demo> demos = load_dataset(
+  const std::vector<EmbeddedEpisode> demos = load_dataset(
       config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
   loading.finish();
 
-  // Demo i's rollouts start from seeds seed + i * rollouts, ...; its labels draw from the first.
+  // Demonstration i's rollouts start from seeds seed + i * rollouts, ...; its labels draw from the
+  // first.
   std::vector<ConditionedRollouts> items;
   std::uint64_t seed = config.seed;
-  for (const Demo& demo : demos) {
+  for (const EmbeddedEpisode& demo : demos) {
     ConditionedRollouts item;
     item.demo = &demo;
     item.subgoals = demo_subgoals(demo, goals, decompose, seed);
@@ -58,7 +59,7 @@ void run(const PolicyConfig& config) {
   const int total = static_cast<int>(demos.size()) * config.rollouts;
   evaluate_rollouts(*encoder, model.policy, items, config.max_steps, relay_params(config),
                     [&](std::size_t i, std::uint64_t rollout_seed, const RolloutResult& r) {
-                      const Demo& demo = *items[i].demo;
+                      const EmbeddedEpisode& demo = *items[i].demo;
                       by_order[demo.order_text()].add(r);
                       all.add(r);
                       policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());

@@ -33,14 +33,14 @@ void run(const PolicyConfig& config) {
   const bool bars = !config.quiet && term::stderr_is_terminal();
 
   term::ProgressBar loading("embed", bars, "demos", "demos/s");
-  std::vector<Demo> demos = load_dataset(config.data, *encoder,
-                                         [&](int done, int total) { loading.update(done, total); });
+  std::vector<EmbeddedEpisode> demos = load_dataset(
+      config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
   loading.finish();
   // A failed demonstration teaches failure (as in `uvd-policy table`): dropped, and said so.
   const std::size_t loaded = demos.size();
-  demos.erase(
-      std::remove_if(demos.begin(), demos.end(), [](const Demo& d) { return !d.complete(); }),
-      demos.end());
+  demos.erase(std::remove_if(demos.begin(), demos.end(),
+                             [](const EmbeddedEpisode& d) { return !d.complete(); }),
+              demos.end());
   if (demos.empty()) {
     throw std::invalid_argument("--data: none of the " + std::to_string(loaded) +
                                 " demonstrations completed its task order");
@@ -56,7 +56,7 @@ void run(const PolicyConfig& config) {
         "train: left out %d of %d frames as idle (displacement < %g m, gripper unchanged)\n",
         dropped_idle, data.size(), train.drop_idle);
   std::set<std::string> orders;
-  for (const Demo& d : demos) orders.insert(d.order_text());
+  for (const EmbeddedEpisode& d : demos) orders.insert(d.order_text());
 
   PolicyDims dims;
   dims.embedding_dim = encoder->dim();
