@@ -55,9 +55,14 @@ TEST(TrainingSet, IdleStepsAreLeftOutOfTheSamplesButStayGoals) {
 }
 
 TEST(Trainer, APolicyWithAnInputProjectionTrainsOnSamplesOnlyAndKeepsItsShape) {
-  const std::vector<EmbeddedEpisode> demos = {demo_with_pause(40, 16), demo_with_pause(40, 16)};
+  std::vector<EmbeddedEpisode> demos = {demo_with_pause(40, 16), demo_with_pause(40, 16)};
+  // Frames 10..19 of each demo move backwards; they are left out of the samples, so a policy
+  // trained on the samples alone moves forwards there too.
+  for (EmbeddedEpisode& d : demos)
+    for (int t = 10; t < 20; ++t) d.actions(t, 0) = -0.01f;
   TrainingSet set = make_training_set(demos, parse_label_method("final", "--labels"), {}, 0);
-  drop_idle_samples(set, demos, 0.001);
+  for (int row = 0; row < set.size(); ++row)
+    if (row % 40 < 10 || row % 40 >= 20) set.samples.push_back(row);
   PolicyDims dims{16, 3, 4, 4};
   Policy projected(dims, 0);
   Policy full(PolicyDims{16, 3, 4, 0}, 0);
@@ -68,11 +73,10 @@ TEST(Trainer, APolicyWithAnInputProjectionTrainsOnSamplesOnlyAndKeepsItsShape) {
   options.learning_rate = 1e-3;
   const TrainResult result = train_policy(projected, set, options);
   EXPECT_LT(result.losses.back(), 0.5 * result.losses.front());
-  // Trained on moving steps only: the still frames' action is the moving one.
   const Eigen::VectorXf a =
       projected.act(demos[0].embeddings.row(15).transpose(),
                     demos[0].embeddings.row(39).transpose(), demos[0].proprio.row(15).transpose());
-  EXPECT_GT(a(0), 0.005f);
+  EXPECT_GT(a(0), 0.0f) << "trained on the left-out rows";
   // The projection is part of the weights on disk.
   const std::string file = ::testing::TempDir() + "projected_policy.pt";
   projected.save(file);
