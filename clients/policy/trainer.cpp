@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "clients/policy/policy_net.h"
 
@@ -53,8 +54,7 @@ void fit_projection(PolicyNetImpl& net, const torch::Tensor& embeddings, int wid
   const torch::Tensor covariance =
       torch::matmul(centred.t(), centred) / std::max<std::int64_t>(1, rows.size(0) - 1);
   // eigh: ascending eigenvalues; the last `width` columns are the top directions.
-  const auto [values, vectors] = torch::linalg::eigh(covariance, "L");
-  (void)values;
+  const torch::Tensor vectors = std::get<1>(torch::linalg::eigh(covariance, "L"));
   const torch::Tensor top = vectors.narrow(1, vectors.size(1) - width, width).flip({1});
   net.input_mean.copy_(mean);
   net.input_basis.copy_(top.toType(torch::kFloat32));
