@@ -23,13 +23,27 @@ std::vector<int> Episode::completion_frames() const {
 Episode run_expert_episode(KitchenEnv& env, Renderer& renderer, const EpisodeSpec& spec,
                            const StepCallback& on_step) {
   if (!(spec.dart_noise >= 0)) throw std::invalid_argument("dart_noise: must be >= 0");
+  if (spec.off_camera < 0 || spec.off_camera >= static_cast<int>(spec.order.size()))
+    throw std::invalid_argument("off_camera: must leave at least one subtask of the order");
   env.reset(spec.seed);
+  for (Subtask s : spec.done_at_start) env.put_in_goal_state(s);
   ScriptedExpert expert(spec.order, expert_seed(spec.seed), spec.expert);
   // Its own stream: the same seed gives the same expert noise with or without DART.
   std::mt19937_64 dart_rng(expert_seed(spec.seed) ^ 0xD1B54A32D192ED03ull);
   std::normal_distribution<double> dart(0.0, spec.dart_noise > 0 ? spec.dart_noise : 1.0);
+  auto perturbed = [&](Action action) {
+    if (spec.dart_noise > 0 && !expert.done())
+      action.displacement += Eigen::Vector3d(dart(dart_rng), dart(dart_rng), dart(dart_rng));
+    return action;
+  };
+  int off_camera_steps = 0;
+  while (expert.current() < spec.off_camera && !expert.done() &&
+         off_camera_steps < spec.max_steps) {
+    env.step(perturbed(expert.act(env)));
+    ++off_camera_steps;
+  }
   Episode episode;
-  episode.order = spec.order;
+  episode.order.assign(spec.order.begin() + spec.off_camera, spec.order.end());
   episode.seed = spec.seed;
   std::vector<std::array<float, Action::kSize>> actions;
   std::vector<Eigen::VectorXf> proprio, objects;
@@ -42,10 +56,7 @@ Episode run_expert_episode(KitchenEnv& env, Renderer& renderer, const EpisodeSpe
     objects.push_back(env.object_state());
     if (on_step) on_step(episode.size() - 1, episode.frames.back());
     if (expert.done() && ++hold > spec.final_hold) break;
-    Action executed = action;
-    if (spec.dart_noise > 0 && !expert.done())
-      executed.displacement += Eigen::Vector3d(dart(dart_rng), dart(dart_rng), dart(dart_rng));
-    env.step(executed);
+    env.step(perturbed(action));
   }
   const int steps = episode.size();
   episode.actions.resize(steps, Action::kSize);
@@ -56,9 +67,10 @@ Episode run_expert_episode(KitchenEnv& env, Renderer& renderer, const EpisodeSpe
     episode.proprio.row(t) = proprio[t].transpose();
     episode.object_state.row(t) = objects[t].transpose();
   }
-  for (Subtask s : spec.order) {
+  for (Subtask s : episode.order) {
     auto c = env.completion_steps()[subtask_index(s)];
-    if (c && *c >= steps) c.reset();
+    if (c) *c -= off_camera_steps;
+    if (c && (*c < 0 || *c >= steps)) c.reset();
     episode.completion_steps.push_back(c);
   }
   episode.failed = expert.failed();

@@ -27,6 +27,13 @@ struct EpisodeSpec {
   /// expert's own action; the expert then acts from the perturbed state, so the data shows how
   /// to recover from small drifts. 0: the expert's action is executed as is.
   double dart_noise = 0.0;
+  /// Parts put in their goal state right after the reset (KitchenEnv::put_in_goal_state), so
+  /// the scene shows them done before the expert starts on `order`.
+  std::vector<Subtask> done_at_start;
+  /// The first this many subtasks of `order` are done before the recording starts (off
+  /// camera): the episode begins where the expert starts the next one, with the robot where
+  /// the last left it. The episode's order and completions are those of the rest.
+  int off_camera = 0;
 };
 
 /// A recorded episode: T observations, each with the action taken after it.

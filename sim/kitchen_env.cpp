@@ -289,6 +289,22 @@ void KitchenEnv::reset(std::uint64_t seed) {
   update_visual_state();
 }
 
+void KitchenEnv::put_in_goal_state(Subtask subtask) {
+  const int i = subtask_index(subtask);
+  mjtNum* q = data_->qpos + model_->jnt_qposadr[part_joint_[i]];
+  if (subtask == Subtask::kKettle) {
+    const Eigen::Vector3d offset = kettle_target() - vec3(data_->xpos + 3 * kettle_body_);
+    q[0] += offset.x();
+    q[1] += offset.y();
+  } else {
+    q[0] = kParts[i].goal;
+  }
+  mj_forward(model_.get(), data_.get());
+  for (int k = 0; k < substeps_; ++k) mj_step(model_.get(), data_.get());
+  update_completion();
+  update_visual_state();
+}
+
 void KitchenEnv::mirror(std::uint64_t seed, const std::vector<double>& qpos,
                         std::optional<Subtask> grasped) {
   if (static_cast<int>(qpos.size()) != model_->nq) {

@@ -62,6 +62,10 @@ class KitchenEnv {
 
   /// Resets to a randomised initial state drawn from `seed` (same seed, same state).
   void reset(std::uint64_t seed);
+  /// Puts a part in its goal state as if its subtask had been done before the episode (door
+  /// open, knob turned, kettle on the pad), then lets the scene settle for one control period.
+  /// For scenes whose other parts vary beyond the reset's small jitter (single-skill clips).
+  void put_in_goal_state(Subtask subtask);
   /// Applies one action for one control period (1/15 s of physics).
   void step(const Action& action);
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <stdexcept>
 
 #include "clients/term/progress_bar.h"
@@ -17,7 +18,30 @@ namespace {
 
 const std::vector<std::string> kOptions = {"tasks",  "seeds",      "seed",      "width",
                                            "height", "out",        "format",    "max-steps",
-                                           "timing", "dart-noise", "one-order", "quiet"};
+                                           "timing", "dart-noise", "one-order", "clips",
+                                           "quiet"};
+
+/// The spec of clip `index`: one subtask of `tasks` in turn; each other part of `tasks` done at
+/// the start with probability 1/2, and with probability 1/2 one of those left done first off
+/// camera, so the clip starts with the robot where that skill left it (drawn from the seed).
+void make_clip(const std::vector<Subtask>& tasks, int index, EpisodeSpec& spec) {
+  const Subtask subtask = tasks[static_cast<std::size_t>(index) % tasks.size()];
+  std::mt19937_64 rng(spec.seed ^ 0xC2B2AE3D27D4EB4Full);
+  std::vector<Subtask> left;
+  for (Subtask other : tasks) {
+    if (other == subtask) continue;
+    if (std::bernoulli_distribution(0.5)(rng)) {
+      spec.done_at_start.push_back(other);
+    } else {
+      left.push_back(other);
+    }
+  }
+  spec.order = {subtask};
+  if (!left.empty() && std::bernoulli_distribution(0.5)(rng)) {
+    spec.order.insert(spec.order.begin(), left[rng() % left.size()]);
+    spec.off_camera = 1;
+  }
+}
 
 void run(const SimConfig& config) {
   if (config.out.empty()) throw std::invalid_argument("--out: required (dataset folder)");
@@ -25,7 +49,9 @@ void run(const SimConfig& config) {
   const std::vector<Subtask> tasks = parse_task_order(config.tasks);
   const auto orders =
       config.one_order ? std::vector<std::vector<Subtask>>{tasks} : all_orders(tasks);
-  const int total = static_cast<int>(orders.size()) * config.seeds;
+  if (config.clips && config.one_order)
+    throw std::invalid_argument("--clips: not with --one-order (a clip is one subtask)");
+  const int total = config.clips ? config.seeds : static_cast<int>(orders.size()) * config.seeds;
   const ExpertParams expert =
       ExpertParams::with_timing(parse_expert_timing(config.timing, "--timing"));
   KitchenEnv env;
@@ -41,6 +67,7 @@ void run(const SimConfig& config) {
     spec.max_steps = config.max_steps;
     spec.expert = expert;
     spec.dart_noise = config.dart_noise;
+    if (config.clips) make_clip(tasks, i, spec);
     const Episode episode = run_expert_episode(env, renderer, spec);
     char name[32];
     std::snprintf(name, sizeof(name), "episode_%05d", i);
@@ -51,8 +78,13 @@ void run(const SimConfig& config) {
   }
   progress.finish();
   write_dataset_index(config.out, index);
-  std::cout << "wrote " << total << " episodes (" << orders.size() << " orders x " << config.seeds
-            << " seeds) to " << config.out << "; " << failures << " incomplete\n";
+  if (config.clips) {
+    std::cout << "wrote " << total << " single-subtask clips of " << tasks.size() << " subtasks to ";
+  } else {
+    std::cout << "wrote " << total << " episodes (" << orders.size() << " orders x "
+              << config.seeds << " seeds) to ";
+  }
+  std::cout << config.out << "; " << failures << " incomplete\n";
 }
 
 }  // namespace

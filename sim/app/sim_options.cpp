@@ -34,7 +34,7 @@ options::OptionTable<SimConfig> build_table() {
                "Task set: every permutation of it is used in turn"),
           number("seed", &C::seed, 0, 0, UINT64_MAX / 2,
                  "Seed of the first episode (initial state and expert noise)"),
-          number("seeds", &C::seeds, 2, 1, 10000, "Episodes per task order"),
+          number("seeds", &C::seeds, 2, 1, 10000, "Episodes per task order (--clips: clips in all)"),
           number("episodes", &C::episodes, 24, 1, 10000, "Demonstrations to generate and score"),
           number("width", &C::width, 224, 16, 1024, "Camera image width (pixels)"),
           number("height", &C::height, 224, 16, 1024, "Camera image height (pixels)"),
@@ -44,7 +44,7 @@ options::OptionTable<SimConfig> build_table() {
           text("out", &C::out, "", "path", "Output folder (or .png file for render)"),
           choice("format", &C::format, "png", {"png", "mp4"},
                  "Frames on disk: PNG files or one MP4"),
-          text("encoder", &C::encoder, "pixel", "pixel|onnx:PATH", "Frozen visual encoder"),
+          text("encoder", &C::encoder, "pixel", "pixel|kitchen|onnx:PATH|torchscript:PATH", "Frozen visual encoder"),
           number("tolerance", &C::tolerance, 5, 0, 100,
                  "A subgoal hits a completion within +- this many control steps"),
       },
@@ -73,6 +73,11 @@ options::OptionTable<SimConfig> build_table() {
                  "recorded action stays the expert's (0 = none)"),
           flag("one-order", &C::one_order, false,
                "Every episode does --tasks in the order given (no permutations)"),
+          flag("clips", &C::clips, false,
+               "Single-skill clips: episode i films only subtask i mod |--tasks|; each other part "
+               "of --tasks is already done with probability 1/2, and half the clips start where "
+               "another skill, done off camera, left the robot (unlabeled video for training an "
+               "encoder)"),
       },
   });
 }

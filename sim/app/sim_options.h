@@ -44,6 +44,7 @@ struct SimConfig {
   bool quiet = false;         ///< No progress bar, fewer lines.
   bool one_order = false;     ///< generate: --tasks is the one order (no permutations).
   double dart_noise = 0;      ///< generate: DART noise on the executed displacement (m).
+  bool clips = false;         ///< generate: single-subtask clips from varied scenes.
 };
 
 /// Every option, in --help order.

@@ -30,6 +30,13 @@ orders=$(grep -o '"task_order": "[a-z_,]*"' "$dir/one/index.json" | sort -u)
 [[ "$orders" == '"task_order": "light_switch,microwave"' ]] ||
   { echo "--one-order wrote other orders: $orders"; exit 1; }
 [[ $(grep -c '"folder"' "$dir/one/index.json") == 2 ]] || { echo "--one-order: not 2 episodes"; exit 1; }
+# --clips: one subtask per episode, in turn, each succeeded.
+"$bin/uvd-sim" generate --out "$dir/clips" --tasks light_switch,microwave --clips --seeds 4 \
+  --quiet --width 64 --height 64
+orders=$(grep -o '"task_order": "[a-z_,]*"' "$dir/clips/index.json" | tr '\n' ' ')
+[[ "$orders" == '"task_order": "light_switch" "task_order": "microwave" "task_order": "light_switch" "task_order": "microwave" ' ]] ||
+  { echo "--clips: not one subtask per episode in turn: $orders"; exit 1; }
+[[ $(grep -c '"success": true' "$dir/clips/index.json") == 4 ]] || { echo "--clips: a clip failed"; exit 1; }
 "$bin/uvd-sim" quality --episodes 2 --tasks light_switch,microwave --width 128 --height 128 \
   --quiet --json "$dir/q.json" | tee "$dir/q.txt"
 grep -q "equally spaced" "$dir/q.txt"

@@ -42,6 +42,52 @@ TEST_P(EachSubtask, ExpertCompletesItAndOnlyIt) {
 INSTANTIATE_TEST_SUITE_P(Kitchen, EachSubtask, ::testing::Range(0, kNumSubtasks),
                          [](const auto& info) { return subtask_name(kAllSubtasks[info.param]); });
 
+TEST(ScriptedExpert, PartsDoneAtStartShowDoneAndTheExpertDoesTheRest) {
+  EpisodeSpec spec;
+  spec.order = {Subtask::kLightSwitch};
+  spec.seed = 77;
+  spec.done_at_start = {Subtask::kMicrowave, Subtask::kKettle, Subtask::kBottomBurner};
+  const Episode episode = run_expert_episode(shared().env, shared().renderer, spec);
+  ASSERT_TRUE(episode.success()) << "light switch not completed";
+  const auto done = shared().env.completed();
+  for (int i = 0; i < kNumSubtasks; ++i) {
+    const bool expected = i == subtask_index(Subtask::kLightSwitch) ||
+                          i == subtask_index(Subtask::kMicrowave) ||
+                          i == subtask_index(Subtask::kKettle) ||
+                          i == subtask_index(Subtask::kBottomBurner);
+    EXPECT_EQ(done[i], expected) << subtask_name(kAllSubtasks[i]);
+  }
+  // Done before the first frame, and visibly so: the first frame differs from a plain reset's.
+  for (Subtask s : spec.done_at_start) {
+    EXPECT_EQ(shared().env.completion_steps()[subtask_index(s)], 0) << subtask_name(s);
+  }
+  EpisodeSpec plain = spec;
+  plain.done_at_start.clear();
+  const Episode plain_episode = run_expert_episode(shared().env, shared().renderer, plain);
+  EXPECT_GT(changed_pixels(episode.frames.front(), plain_episode.frames.front(), 60), 200);
+}
+
+TEST(ScriptedExpert, OffCameraSubtasksAreDoneBeforeTheFirstFrame) {
+  EpisodeSpec spec;
+  spec.order = {Subtask::kMicrowave, Subtask::kLightSwitch};
+  spec.seed = 78;
+  const Episode both = run_expert_episode(shared().env, shared().renderer, spec);
+  ASSERT_TRUE(both.success());
+  spec.off_camera = 1;
+  const Episode last = run_expert_episode(shared().env, shared().renderer, spec);
+  ASSERT_EQ(last.order, std::vector<Subtask>{Subtask::kLightSwitch});
+  ASSERT_TRUE(last.success()) << "light switch not completed";
+  EXPECT_TRUE(shared().env.completed()[subtask_index(Subtask::kMicrowave)]);
+  // The recording starts where the expert starts the light switch: the microwave's frames and
+  // its completion are not in it, and the light switch completes at the same step, shifted.
+  const int microwave_done = *both.completion_steps[0];
+  EXPECT_LT(last.size(), both.size() - microwave_done);
+  EXPECT_EQ(*last.completion_steps[0], *both.completion_steps[1] - (both.size() - last.size()));
+  EXPECT_GT(changed_pixels(both.frames.front(), last.frames.front(), 60), 200);
+  spec.off_camera = 2;
+  EXPECT_THROW(run_expert_episode(shared().env, shared().renderer, spec), std::invalid_argument);
+}
+
 TEST(ScriptedExpert, AllSevenInOneLongEpisode) {
   EpisodeSpec spec;
   spec.order = parse_task_order(
