@@ -45,7 +45,7 @@ std::unique_ptr<encode::FrameSource> open_frame_input(const FrameInputOptions& o
 }
 
 void add_encoder_options(CLI::App* command, EncoderChoice& choice) {
-  command->add_option("--encoder", choice.spec, "pixel | onnx:PATH | torchscript:PATH (sidecar PATH.json next to it)")
+  command->add_option("--encoder", choice.spec, "pixel | kitchen | onnx:PATH | torchscript:PATH (sidecar PATH.json next to it)")
       ->capture_default_str();
   command->add_option("--threads", choice.options.threads, "Inference threads (0: all cores)")
       ->capture_default_str()

@@ -40,6 +40,17 @@ target_link_options(uvd_torchscript PRIVATE -Wl,--exclude-libs,ALL)
 file(RELATIVE_PATH UVD_INSTALLED_PLUGIN_DIR /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR}/uvd)
 file(RELATIVE_PATH UVD_BUILD_PLUGIN_DIR ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
      ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+# The shipped kitchen progress encoder (encoder spec `kitchen`, trained by
+# deploy/train_progress_encoder.py; its card and loss curve beside it): the install's
+# share/uvd/models relative to the program, else the source tree's sim/assets/models.
+set(UVD_MODEL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/sim/assets/models)
+file(RELATIVE_PATH UVD_INSTALLED_MODEL_DIR /${CMAKE_INSTALL_BINDIR}
+     /${CMAKE_INSTALL_DATADIR}/uvd/models)
 target_compile_definitions(uvd_encode PRIVATE
-  UVD_PLUGIN_DIRS_FROM_PROGRAM="${UVD_BUILD_PLUGIN_DIR}:${UVD_INSTALLED_PLUGIN_DIR}")
+  UVD_PLUGIN_DIRS_FROM_PROGRAM="${UVD_BUILD_PLUGIN_DIR}:${UVD_INSTALLED_PLUGIN_DIR}"
+  UVD_MODEL_DIRS_FROM_PROGRAM="${UVD_INSTALLED_MODEL_DIR}"
+  UVD_SOURCE_MODEL_DIR="${UVD_MODEL_SOURCE_DIR}")
 install(TARGETS uvd_torchscript LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/uvd)
+install(FILES ${UVD_MODEL_SOURCE_DIR}/kitchen.pt ${UVD_MODEL_SOURCE_DIR}/kitchen.json
+              ${UVD_MODEL_SOURCE_DIR}/kitchen.card.json
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/uvd/models)

@@ -69,9 +69,19 @@ class Encoder {
 
 /// Builds an encoder from a spec: "pixel" (built-in, no file), "onnx:PATH" (an ONNX model run by
 /// OpenCV dnn) or "torchscript:PATH" (a TorchScript module run by libtorch, for ViTs), each with
-/// its JSON sidecar next to it: PATH with the extension replaced by ".json". Throws
+/// its JSON sidecar next to it: PATH with the extension replaced by ".json"; or "kitchen", the
+/// progress encoder uvd ships for its kitchen simulator (torchscript: of kitchen_model_path()).
+/// Throws
 /// std::invalid_argument naming the spec and the reason (unknown kind, missing file, bad sidecar,
 /// model rejected by OpenCV dnn or libtorch).
 std::unique_ptr<Encoder> make_encoder(const std::string& spec, const EncoderOptions& options = {});
+
+/// Name of the shipped kitchen encoder's spec.
+inline constexpr const char* kKitchenEncoder = "kitchen";
+
+/// Where the shipped kitchen encoder is: the first existing of $UVD_MODEL_DIR/kitchen.pt, the
+/// install's share/uvd/models/kitchen.pt (relative to the program) and the source tree's
+/// sim/assets/models/kitchen.pt. Throws std::invalid_argument listing the places tried.
+std::string kitchen_model_path();
 
 }  // namespace uvd::encode

@@ -20,19 +20,28 @@ namespace {
 
 constexpr const char* kTorchScriptPlugin = "libuvd_torchscript.so";
 
+constexpr const char* kKitchenModel = "kitchen.pt";
+
+// Folders relative to the program, separated by ':', then the result's file name appended.
+std::vector<std::filesystem::path> next_to_program(const char* dirs_text, const char* file) {
+  std::vector<std::filesystem::path> out;
+  std::error_code error;
+  const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return out;
+  std::istringstream dirs(dirs_text);
+  for (std::string dir; std::getline(dirs, dir, ':');)
+    out.push_back((program.parent_path() / dir / file).lexically_normal());
+  return out;
+}
+
 // Where the TorchScript plugin may be: $UVD_PLUGIN_DIR, then the folders the build puts it in
 // relative to the program's own (the build tree's lib/, the install's lib/uvd/).
 std::vector<std::filesystem::path> plugin_candidates() {
   std::vector<std::filesystem::path> out;
   if (const char* dir = std::getenv("UVD_PLUGIN_DIR"); dir != nullptr && *dir != '\0')
     out.push_back(std::filesystem::path(dir) / kTorchScriptPlugin);
-  std::error_code error;
-  const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (!error) {
-    std::istringstream dirs(UVD_PLUGIN_DIRS_FROM_PROGRAM);
-    for (std::string dir; std::getline(dirs, dir, ':');)
-      out.push_back((program.parent_path() / dir / kTorchScriptPlugin).lexically_normal());
-  }
+  for (auto& path : next_to_program(UVD_PLUGIN_DIRS_FROM_PROGRAM, kTorchScriptPlugin))
+    out.push_back(std::move(path));
   return out;
 }
 
@@ -66,6 +75,24 @@ MakeTorchScript torchscript_factory(const std::string& spec) {
 
 }  // namespace
 
+std::string kitchen_model_path() {
+  std::vector<std::filesystem::path> candidates;
+  if (const char* dir = std::getenv("UVD_MODEL_DIR"); dir != nullptr && *dir != '\0')
+    candidates.push_back(std::filesystem::path(dir) / kKitchenModel);
+  for (auto& path : next_to_program(UVD_MODEL_DIRS_FROM_PROGRAM, kKitchenModel))
+    candidates.push_back(std::move(path));
+  candidates.push_back(std::filesystem::path(UVD_SOURCE_MODEL_DIR) / kKitchenModel);
+  std::string tried;
+  for (const std::filesystem::path& candidate : candidates) {
+    std::error_code error;
+    if (std::filesystem::is_regular_file(candidate, error)) return candidate.string();
+    tried += "\n  " + candidate.string();
+  }
+  throw std::invalid_argument(
+      fmt::format("encoder '{}': the shipped model {} is not in any of:{}", kKitchenEncoder,
+                  kKitchenModel, tried));
+}
+
 std::unique_ptr<Encoder> make_encoder(const std::string& spec, const EncoderOptions& options) {
   if (options.batch_size < 1)
     throw std::invalid_argument(
@@ -73,6 +100,8 @@ std::unique_ptr<Encoder> make_encoder(const std::string& spec, const EncoderOpti
   if (options.threads < 0)
     throw std::invalid_argument(fmt::format("threads: must be >= 0, got {}", options.threads));
   if (spec == "pixel") return std::make_unique<PixelEncoder>(options.batch_size);
+  if (spec == kKitchenEncoder)
+    return std::unique_ptr<Encoder>(torchscript_factory(spec)(kitchen_model_path(), options));
   for (const std::string_view kind : {"onnx:", "torchscript:"}) {
     if (spec.rfind(kind, 0) != 0) continue;
     if (spec.size() == kind.size())
@@ -83,7 +112,8 @@ std::unique_ptr<Encoder> make_encoder(const std::string& spec, const EncoderOpti
     return std::unique_ptr<Encoder>(torchscript_factory(spec)(path, options));
   }
   throw std::invalid_argument(fmt::format(
-      "encoder '{}': unknown kind; expected 'pixel', 'onnx:PATH' or 'torchscript:PATH'", spec));
+      "encoder '{}': unknown kind; expected 'pixel', 'kitchen', 'onnx:PATH' or 'torchscript:PATH'",
+      spec));
 }
 
 }  // namespace uvd::encode

@@ -53,7 +53,7 @@ options::OptionTable<Config> build_table() {
           text("data-dir", &C::data_dir, proto::default_data_dir(), "path",
                "task library root; tasks live in DATA_DIR/tasks and survive restarts (default: "
                "$XDG_DATA_HOME/uvd, else ~/.local/share/uvd)"),
-          text("encoder", &C::encoder, "pixel", "pixel|onnx:PATH|torchscript:PATH",
+          text("encoder", &C::encoder, "pixel", "pixel|kitchen|onnx:PATH|torchscript:PATH",
                "frozen visual encoder"),
           number("encoder-threads", &C::encoder_threads, 0, 0, 256,
                  "inference threads of the encoder (0 = one per core)"),

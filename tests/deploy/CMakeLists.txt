@@ -14,4 +14,12 @@ add_test(NAME k8s_jobs_parse_and_their_commands_cover_the_dataset
 set_tests_properties(k8s_jobs_parse_and_their_commands_cover_the_dataset PROPERTIES TIMEOUT 300
                                                                                 LABELS python)
 
+# deploy/train_progress_encoder.py: a short VIP training on sim clips makes the distance to a
+# clip's last frame fall along held-out clips more often than the untrained network (which
+# fails the same check), uvd's TorchScript encoder matches torch, the shipped model loads.
+add_test(NAME progress_encoder_learns_goal_distance
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_encoder_test.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(progress_encoder_learns_goal_distance PROPERTIES TIMEOUT 900 LABELS python)
+
 # The 1 -> 2 shard scaling of `uvd batch` (not a ctest): bench_batch.sh BIN_DIR [EPISODES]

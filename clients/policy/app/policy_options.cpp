@@ -37,7 +37,7 @@ options::OptionTable<PolicyConfig> build_table() {
                "Goal labels for training"),
           text("goals", &C::goals, "", "final|uvd|uniform:W|random|oracle",
                "Subgoals to relay (empty = the model's label method)"),
-          text("encoder", &C::encoder, "pixel", "pixel|onnx:PATH|torchscript:PATH",
+          text("encoder", &C::encoder, "pixel", "pixel|kitchen|onnx:PATH|torchscript:PATH",
                "Frozen visual encoder (must match the model's)"),
           number("steps", &C::steps, train.steps, 1, 10000000, "Optimiser steps"),
           number("batch-size", &C::batch_size, train.batch_size, 2, 65536, "Samples per step"),
