@@ -389,6 +389,11 @@ void StreamProcessor::end_demo(const ControlJob& job) {
       services_.tasks.put(demo.task(list, list.utime));
       list.stored = true;
       last_stored_demo_ = episode;
+    } catch (const TaskExistsError& e) {
+      // Another daemon sharing the data directory stored this id since BEGIN_DEMO: its task
+      // stays, this demo is refused.
+      error(where, ErrorCode::kTaskExists,
+            fmt::format("episode: task '{}' not stored: {}", episode, e.what()));
     } catch (const std::exception& e) {
       error(where, ErrorCode::kStorageFailed,
             fmt::format("task '{}' not stored: {}", episode, e.what()));

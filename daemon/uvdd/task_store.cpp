@@ -10,6 +10,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 
@@ -268,10 +269,11 @@ std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
     remove_quietly(temporary);  // a full disk gets its space back at once
     throw;
   }
-  if (::rename(temporary.c_str(), final_path.c_str()) != 0) {
-    const std::string reason = errno_text();
+  try {
+    create_from(temporary, final_path);
+  } catch (const StorageError&) {
     remove_quietly(temporary);
-    throw StorageError(fmt::format("{}: rename failed: {}", final_path.string(), reason));
+    throw;
   }
   fsync_path(directory_, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   const FileStamp stamp = stamp_of(final_path).value_or(FileStamp{});
@@ -279,6 +281,41 @@ std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
   std::lock_guard<std::mutex> lock(mutex_);
   tasks_[task->record.id] = {task, stamp};
   return task;
+}
+
+void TaskStore::create_from(const fs::path& temporary, const fs::path& final_path) {
+  const auto exists = [&] {
+    return TaskExistsError(
+        fmt::format("{}: task '{}' exists already (stored by this or another daemon sharing the "
+                    "directory); it is never overwritten",
+                    final_path.string(), final_path.stem().string()));
+  };
+  if (::renameat2(AT_FDCWD, temporary.c_str(), AT_FDCWD, final_path.c_str(), RENAME_NOREPLACE) == 0)
+    return;
+  if (errno == EEXIST) throw exists();
+  if (errno != EINVAL && errno != ENOSYS && errno != EOPNOTSUPP)
+    throw StorageError(fmt::format("{}: rename failed: {}", final_path.string(), errno_text()));
+  if (!warned_no_renameat2_.exchange(true))
+    spdlog::warn(
+        "tasks: {} has no renameat2(RENAME_NOREPLACE) ({}): new task files are made with "
+        "link() then unlink() instead",
+        directory_.string(), errno_text());
+  if (::link(temporary.c_str(), final_path.c_str()) == 0) {
+    remove_quietly(temporary);
+    return;
+  }
+  if (errno == EEXIST) throw exists();
+  if (errno != EPERM && errno != EOPNOTSUPP && errno != ENOSYS && errno != EMLINK)
+    throw StorageError(fmt::format("{}: link failed: {}", final_path.string(), errno_text()));
+  if (!warned_no_link_.exchange(true))
+    spdlog::warn(
+        "tasks: {} has no hard links either ({}): a new task file is renamed into place after "
+        "a check that none exists, so two daemons storing one id at the same instant may "
+        "replace one",
+        directory_.string(), errno_text());
+  if (stamp_of(final_path)) throw exists();
+  if (::rename(temporary.c_str(), final_path.c_str()) != 0)
+    throw StorageError(fmt::format("{}: rename failed: {}", final_path.string(), errno_text()));
 }
 
 std::shared_ptr<const StoredTask> TaskStore::get(const std::string& id) {

@@ -25,6 +25,12 @@ struct StorageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A task of that id is stored already (by this daemon or another sharing the directory); it
+/// was left as it is.
+struct TaskExistsError : StorageError {
+  using StorageError::StorageError;
+};
+
 /// A stored task with its matrices ready for the core.
 struct StoredTask {
   uvd::task_t record;        ///< What is on disk.
@@ -58,10 +64,15 @@ class TaskStore {
   /// the directory cannot be created (other than read-only) or read.
   explicit TaskStore(const std::filesystem::path& data_dir);
 
-  /// Writes a task atomically (temporary file, fsync, rename, fsync of the directory) and
-  /// makes it visible. Throws std::invalid_argument for a bad record, StorageError on I/O (the
-  /// temporary file is removed at once, so a full disk gets its space back) or if the
-  /// directory is read-only (the message names the directory and says "read-only").
+  /// Writes a new task atomically (temporary file, fsync, a rename that never replaces, fsync
+  /// of the directory) and makes it visible. An existing task is never overwritten, even one
+  /// another daemon sharing the directory stored a moment before: that throws TaskExistsError
+  /// and leaves it as it is. The rename is renameat2(RENAME_NOREPLACE); on a file system
+  /// without it, link() then unlink(); without hard links either, a check then rename()
+  /// (which two daemons storing one id at the same instant can race; each fallback is logged
+  /// once). Throws std::invalid_argument for a bad record, StorageError on I/O (the temporary
+  /// file is removed at once, so a full disk gets its space back) or if the directory is
+  /// read-only (the message names the directory and says "read-only").
   std::shared_ptr<const StoredTask> put(uvd::task_t record);
   /// The task with this id, or null. One stored by another process since the last refresh()
   /// is read from its file.
@@ -104,6 +115,9 @@ class TaskStore {
   /// The stamp of the file at `path`, or nullopt if there is none.
   static std::optional<FileStamp> stamp_of(const std::filesystem::path& path);
   std::filesystem::path path_of(const std::string& id) const;
+  /// Moves the written `temporary` to `final_path` unless a file is there (put()); throws
+  /// TaskExistsError if one is, StorageError on I/O. The caller removes the temporary.
+  void create_from(const std::filesystem::path& temporary, const std::filesystem::path& final_path);
   /// Removes (if `remove_temporaries`) or leaves the leftover temporaries of the directory
   /// (constructor only).
   void handle_temporaries(bool remove_temporaries);
@@ -117,6 +131,8 @@ class TaskStore {
   std::int64_t scanned_mtime_ns_ = -1;  // the directory's at the last refresh()
   bool scanned_recent_change_ = true;   // that change was under 2 s old (may hide another)
   std::atomic<std::uint64_t> write_counter_{0};
+  std::atomic<bool> warned_no_renameat2_{false};  // each fallback of put() is logged once
+  std::atomic<bool> warned_no_link_{false};
 };
 
 }  // namespace uvd::uvdd

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 
 #include "daemon/core/decompose.h"
 #include "daemon/core/goal_relay.h"
@@ -400,6 +402,60 @@ TEST(Daemon, DemoWithANaNEmbeddingIsABadEmbeddingNotAnEmptyDemo) {
   EXPECT_NE(errors[0].text.find("frame 50"), std::string::npos) << errors[0].text;
   EXPECT_FALSE(store.contains("nan"));
   std::filesystem::remove_all(dir);
+}
+
+// Two daemons sharing a data directory (as --shard 0/2 and 1/2 on one bus) record a demo of the
+// same id at once: both BEGIN_DEMOs are accepted (neither task exists yet), the first END_DEMO
+// stores its task and the second is refused with task_exists, leaving the first task as it is
+// (it was replaced, and both senders told stored=true).
+TEST(Daemon, TwoDaemonsSharingADataDirectoryNeverOverwriteEachOthersTask) {
+  Harness a("shared_a");
+  // The second daemon: its own bus, the first one's data directory.
+  const auto bus_b = bus::make_lcm_bus("memq://");
+  TaskStore store_b(a.dir);
+  Daemon daemon_b(a.config, *bus_b, *a.encoder, store_b);
+  client::Client client_b(*bus_b, a.config.prefix);
+  std::vector<uvd::error_t> errors_b;
+  client_b.on_error([&](const uvd::error_t& e) { errors_b.push_back(e); });
+
+  const int frames_a = 3 * kStage;
+  const int frames_b = 2 * kStage;
+  a.client->begin_demo("cam0", "same");
+  client_b.begin_demo("cam1", "same");
+  for (int t = 0; t < frames_a; ++t)
+    a.client->send_frame("cam0", "same", t, client::Role::kDemo, scene(t), client::Encoding::kPng);
+  int embedded_b = 0;
+  client_b.on_embedding([&](const uvd::embedding_t&) { ++embedded_b; });
+  for (int t = 0; t < frames_b; ++t)
+    client_b.send_frame("cam1", "same", t, client::Role::kDemo, scene(t), client::Encoding::kPng);
+  // The second demo is under way (every frame recorded) before the first one ends.
+  const auto recorded_by = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (embedded_b < frames_b && std::chrono::steady_clock::now() < recorded_by) daemon_b.poll(5);
+  ASSERT_EQ(embedded_b, frames_b);
+  a.client->end_demo("cam0", "same", frames_a);
+  ASSERT_TRUE(a.client->wait_final_subgoals("cam0", "same").stored);
+
+  client_b.end_demo("cam1", "same", frames_b);
+  std::optional<uvd::subgoals_t> final_b;
+  client_b.on_subgoals([&](const uvd::subgoals_t& s) {
+    if (s.is_final) final_b = s;
+  });
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!final_b && std::chrono::steady_clock::now() < deadline) {
+    daemon_b.poll(5);
+    a.daemon->poll(0);
+  }
+  ASSERT_TRUE(final_b.has_value());
+  EXPECT_FALSE(final_b->stored) << "the second daemon replaced the first one's task";
+  const auto refused = std::find_if(errors_b.begin(), errors_b.end(),
+                                    [](const uvd::error_t& e) { return e.code == "task_exists"; });
+  ASSERT_NE(refused, errors_b.end()) << "the loser got no task_exists";
+  EXPECT_EQ(refused->episode, "same");
+  EXPECT_NE(refused->text.find("never overwritten"), std::string::npos) << refused->text;
+  // The file holds the first daemon's task, and both daemons serve that one.
+  EXPECT_EQ(TaskStore(a.dir).get("same")->record.num_frames, frames_a);
+  EXPECT_EQ(store_b.get("same")->record.num_frames, frames_a);
+  EXPECT_EQ(a.store->get("same")->record.num_frames, frames_a);
 }
 
 TEST(Daemon, ShutdownFinishesQueuedWork) {

@@ -144,7 +144,9 @@ TEST(TaskStore, StoresSharingADirectorySeeEachOthersTasks) {
   EXPECT_EQ(b.size(), 2);
   EXPECT_FALSE(b.refresh());  // the same listing again: no change
 
-  a.put(make_task("second", 50));  // recorded again under the same id
+  // Deleted and recorded again under the same id (a new file: put() never overwrites).
+  EXPECT_TRUE(b.remove("second"));
+  a.put(make_task("second", 50));
   EXPECT_TRUE(b.refresh());
   EXPECT_EQ(b.get("second")->record.num_frames, 50);
   EXPECT_TRUE(a.remove("first"));
@@ -157,6 +159,34 @@ TEST(TaskStore, StoresSharingADirectorySeeEachOthersTasks) {
   EXPECT_TRUE(a.refresh());
   EXPECT_EQ(a.size(), 2);
   EXPECT_FALSE(a.refresh());
+}
+
+// Two daemons sharing a data directory store a demo of the same id at once: the second put()
+// is refused (TaskExistsError) and the first task stays, on disk and in both stores. Before,
+// the second silently replaced the first, and both senders were told it was stored.
+TEST(TaskStore, AnExistingTaskIsNeverOverwrittenByAnotherStore) {
+  TempDir dir;
+  TaskStore a(dir.path);
+  TaskStore b(dir.path);
+  a.put(make_task("same", 40));
+  try {
+    b.put(make_task("same", 60));
+    ADD_FAILURE() << "the second store overwrote the task";
+  } catch (const TaskExistsError& e) {
+    EXPECT_NE(std::string(e.what()).find("task 'same' exists already"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(TaskStore::read_file(dir.path / "tasks" / "same.task").num_frames, 40);
+  EXPECT_EQ(a.get("same")->record.num_frames, 40);
+  EXPECT_EQ(b.get("same")->record.num_frames, 40);
+  // Also within one store, and nothing is left behind.
+  EXPECT_THROW(a.put(make_task("same", 50)), TaskExistsError);
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir.path / "tasks")) {
+    EXPECT_EQ(entry.path().filename(), "same.task");
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
 }
 
 std::vector<std::string> files_in(const fs::path& directory) {
@@ -298,18 +328,19 @@ std::vector<char> read_all(int fd) {
   return bytes;
 }
 
-// Atomic means whoever reads the task file finds one version of the task, whole: the old one
-// or the new one, never a mix, a truncated file or no file.
-TEST(TaskStore, ReplacingATaskIsAtomic) {
+// Atomic means whoever reads the task file finds one version of the task, whole, or no file
+// (a task is never overwritten: it is deleted and stored again), never a mix or a truncated file.
+TEST(TaskStore, StoringATaskIsAtomic) {
   TempDir dir;
   TaskStore store(dir.path);
   store.put(make_task("t", 40));
   const fs::path file = dir.path / "tasks" / "t.task";
 
-  // A reader that opened the file before the replacement still reads the old task, whole: the
-  // new version arrives under the name in one step instead of being written over the old bytes.
+  // A reader that opened the file before it was deleted and stored again still reads the old
+  // task, whole: the new version arrives under the name in one step, never over the old bytes.
   const int before = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   ASSERT_GE(before, 0);
+  ASSERT_TRUE(store.remove("t"));
   store.put(make_task("t", 60));
   const std::vector<char> old_bytes = read_all(before);
   ::close(before);
@@ -319,8 +350,8 @@ TEST(TaskStore, ReplacingATaskIsAtomic) {
   EXPECT_EQ(old_task.num_frames, 40);
   EXPECT_EQ(TaskStore(dir.path).get("t")->record.num_frames, 60);
 
-  // A reader racing many replacements of a large task (megabytes, so a write takes a while)
-  // always finds one of the two versions, whole.
+  // A reader racing many stores of a large task (megabytes, so a write takes a while) always
+  // finds one of the versions, whole, or none.
   const uvd::task_t small = make_task("t", 8000, 64);
   const uvd::task_t large = make_task("t", 9000, 64);
   std::atomic<bool> writing{true};
@@ -330,6 +361,7 @@ TEST(TaskStore, ReplacingATaskIsAtomic) {
   std::string first_problem;
   std::thread reader([&] {
     while (writing) {
+      if (!fs::exists(file)) continue;
       try {
         const int frames = TaskStore::read_file(file).num_frames;
         if (frames == 8000 || frames == 9000 || frames == 60) {
@@ -339,15 +371,20 @@ TEST(TaskStore, ReplacingATaskIsAtomic) {
           if (first_problem.empty()) first_problem = "num_frames " + std::to_string(frames);
         }
       } catch (const StorageError& e) {
+        // Deleted between the check and the open: no file is allowed, a broken one is not.
+        if (std::string(e.what()).find("cannot open") != std::string::npos) continue;
         if (broken++ == 0) first_problem = e.what();
       }
       ++reads;
     }
   });
-  // At least twelve replacements, and on until the reader has read twelve times (however the
-  // two threads get scheduled); the last one writes the large version.
+  // At least twelve stores, and on until the reader has read twelve times (however the two
+  // threads get scheduled); the last one writes the large version.
   int puts = 0;
-  while (puts < 12 || reads < 12 || puts % 2 != 0) store.put(puts++ % 2 == 0 ? small : large);
+  while (puts < 12 || reads < 12 || puts % 2 != 0) {
+    store.remove("t");
+    store.put(puts++ % 2 == 0 ? small : large);
+  }
   writing = false;
   reader.join();
   EXPECT_EQ(broken, 0) << "first: " << first_problem;
