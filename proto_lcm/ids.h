@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace uvd::proto {
 
@@ -26,5 +27,14 @@ std::optional<std::string> stream_id_problem(const std::string& id);
 /// Why `fingerprint` is not a valid encoder fingerprint, or nothing: 1 to 256 printable ASCII
 /// characters, no spaces.
 std::optional<std::string> encoder_fingerprint_problem(const std::string& fingerprint);
+
+/// Why `text` is not printable text, or nothing: at most `limit` bytes of valid UTF-8 without
+/// control characters (C0, DEL, C1); empty text is fine (callers that need some check that).
+std::optional<std::string> printable_text_problem(std::string_view text, std::size_t limit);
+
+/// `text` safe to print on a terminal or in one log line: every control character (C0, DEL,
+/// C1: escape sequences, newlines) and every byte that is not part of valid UTF-8 is written
+/// as \xNN, and a backslash as \\; printable UTF-8 is kept as it is.
+std::string escape_unprintable(std::string_view text);
 
 }  // namespace uvd::proto

@@ -32,6 +32,9 @@ std::string default_data_dir() {
 void validate_task(const uvd::task_t& r) {
   if (auto problem = task_id_problem(r.id)) throw std::invalid_argument("id: " + *problem);
   require(!r.encoder.empty(), "encoder: is empty");
+  // Printed and put in JSON by every reader (uvd tasks list, export): text, never raw bytes.
+  if (auto problem = printable_text_problem(r.encoder, kMaxEncoderFingerprintLength))
+    throw std::invalid_argument("encoder: " + *problem);
   require(r.num_frames >= 1, fmt::format("num_frames: {} is not >= 1", r.num_frames));
   require(r.dim >= 1, fmt::format("dim: {} is not >= 1", r.dim));
   require(static_cast<int>(r.embeddings.size()) == r.num_frames,

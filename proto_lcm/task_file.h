@@ -2,6 +2,7 @@
 /// @file The task file: a stored task as uvdd keeps it on disk (DATA_DIR/tasks/<id>.task, the
 /// LCM encoding of uvd.task_t), and the checks every reader applies before trusting one.
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +14,10 @@ namespace uvd::proto {
 inline constexpr const char* kTasksSubdir = "tasks";
 inline constexpr const char* kTaskFileExtension = ".task";
 
+/// Largest thumbnail a reader decodes (uvdd writes them at most --thumbnail-size = 1024 pixels
+/// a side): width * height.
+inline constexpr std::int64_t kMaxThumbnailPixels = 1024 * 1024;
+
 /// uvdd's default --data-dir, per user (the XDG base directories): $XDG_DATA_HOME/uvd when
 /// that is an absolute path, else $HOME/.local/share/uvd, else "uvd-data" in the working
 /// directory when HOME is not set either.
@@ -23,8 +28,8 @@ struct TaskFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Checks the internal consistency of a task record (sizes, ranges, ids); throws
-/// std::invalid_argument naming the field.
+/// Checks the internal consistency of a task record (sizes, ranges, ids; the id and the encoder
+/// are printable text); throws std::invalid_argument naming the field.
 void validate_task(const uvd::task_t& record);
 
 /// Reads and validates one task file. Its length fields are checked against the file's size

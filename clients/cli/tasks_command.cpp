@@ -55,6 +55,13 @@ nlohmann::json task_json(const uvd::task_info_t& t) {
           {"budgets", t.budgets}};
 }
 
+// JSON text of what came over the bus: uvdd validates its task files, but a string that is
+// not UTF-8 (another publisher, an older uvdd) is printed with U+FFFD, never an exception that
+// loses the whole list.
+std::string dump(const nlohmann::json& json) {
+  return json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 uvd::task_list_t fetch(client::Client& client, const BusOptions& bus) {
   client.request_tasks();
   try {
@@ -76,14 +83,15 @@ void list_tasks(const TasksOptions& o) {
   if (o.json) {
     nlohmann::json json = nlohmann::json::array();
     for (const auto& t : list.tasks) json.push_back(task_json(t));
-    std::cout << json.dump(2) << "\n";
+    std::cout << dump(json) << "\n";
     return;
   }
   std::cout << fmt::format("{:<32} {:>7} {:>9} {:<17} {}\n", "ID", "FRAMES", "SUBGOALS", "ENCODER",
                            "CREATED");
   for (const auto& t : list.tasks)
-    std::cout << fmt::format("{:<32} {:>7} {:>9} {:<17} {}\n", t.id, t.num_frames, t.num_subgoals,
-                             t.encoder, iso_time(t.created_utime));
+    std::cout << fmt::format("{:<32} {:>7} {:>9} {:<17} {}\n", proto::escape_unprintable(t.id),
+                             t.num_frames, t.num_subgoals, proto::escape_unprintable(t.encoder),
+                             iso_time(t.created_utime));
   std::cout << list.num_tasks << " task(s)\n";
 }
 
@@ -92,10 +100,11 @@ void show_task(const TasksOptions& o) {
   const uvd::task_info_t t = find(fetch(*client, o.bus), o.id);
   const nlohmann::json json = task_json(t);
   if (o.json) {
-    std::cout << json.dump(2) << "\n";
+    std::cout << dump(json) << "\n";
     return;
   }
-  std::cout << "id:        " << t.id << "\nencoder:   " << t.encoder << " (dim " << t.dim
+  std::cout << "id:        " << proto::escape_unprintable(t.id)
+            << "\nencoder:   " << proto::escape_unprintable(t.encoder) << " (dim " << t.dim
             << ")\nframes:    " << t.num_frames << "\ncreated:   " << iso_time(t.created_utime)
             << "\nsubgoals:  " << json["subgoals"].dump()
             << "\nbudgets:   " << json["budgets"].dump() << "\n";
@@ -138,8 +147,33 @@ uvd::task_t read_stored_task(const TasksOptions& o) {
   }
 }
 
+// The thumbnails of a task file, decoded (RGB; empty where the demo was sent as embeddings).
+// A thumbnail beyond kMaxThumbnailPixels (uvdd writes at most 1024 pixels a side) is refused
+// naming the file, before anything is written: a 36 Mpx "thumbnail" took 16 s and 299 MB.
+std::vector<cv::Mat> decode_thumbnails(const TasksOptions& o, const uvd::task_t& t) {
+  proto::DecodeLimits limits;
+  limits.max_pixels = proto::kMaxThumbnailPixels;
+  std::vector<cv::Mat> images;
+  for (int k = 0; k < t.num_subgoals; ++k) {
+    if (t.thumbnails[k].size == 0) {
+      images.emplace_back();
+      continue;
+    }
+    try {
+      images.push_back(proto::decode(t.thumbnails[k], limits));
+    } catch (const std::exception& e) {
+      throw InputError(
+          fmt::format("task '{}': thumbnails[{}]: {} (a thumbnail is at most {} "
+                      "pixels; is the task file uvdd's?)",
+                      o.id, k, e.what(), proto::kMaxThumbnailPixels));
+    }
+  }
+  return images;
+}
+
 void export_task(const TasksOptions& o) {
   const uvd::task_t t = read_stored_task(o);
+  const std::vector<cv::Mat> images = decode_thumbnails(o, t);
   const fs::path out(o.out_dir);
   fs::create_directories(out / "thumbnails");
   std::vector<float> rows;
@@ -159,7 +193,7 @@ void export_task(const TasksOptions& o) {
     }
     const std::string name = fmt::format("thumbnails/subgoal_{:03d}.png", k);
     cv::Mat bgr;
-    cv::cvtColor(proto::decode(t.thumbnails[k]), bgr, cv::COLOR_RGB2BGR);
+    cv::cvtColor(images[k], bgr, cv::COLOR_RGB2BGR);
     if (!cv::imwrite((out / name).string(), bgr))
       throw InputError("--out: cannot write " + (out / name).string());
     thumbnails.push_back(name);

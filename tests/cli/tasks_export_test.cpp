@@ -141,5 +141,48 @@ TEST_F(TasksExport, UnknownOrBadIdsExitTwoNamingTheProblem) {
   EXPECT_FALSE(fs::exists(dir_ / "x" / "task.json"));
 }
 
+// Writes `t` as task file ID.task of the fixture's data directory without any check.
+void write_unchecked(const fs::path& data, const uvd::task_t& t) {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(t.getEncodedSize()));
+  t.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  std::ofstream(data / "tasks" / (t.id + ".task"), std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+}
+
+// A task file whose encoder is not text (byte 0xFF) is refused naming the file and the field;
+// before, it was exported (and its task.json written with the raw byte).
+TEST_F(TasksExport, AFileWithAnUnprintableEncoderIsRefusedByName) {
+  uvd::task_t bad = task_;
+  bad.id = "bad";
+  bad.encoder =
+      "pix\xff"
+      "el";
+  write_unchecked(dir_ / "data", bad);
+  const auto [rc, text] = run(uvd("bad --out " + (dir_ / "x").string()));
+  EXPECT_EQ(rc, 2) << text;
+  EXPECT_NE(text.find("bad.task: encoder: byte 3 (0xff) is not valid UTF-8"), std::string::npos)
+      << text;
+  EXPECT_FALSE(fs::exists(dir_ / "x" / "task.json"));
+  // The good task next to it is exported.
+  EXPECT_EQ(run(uvd("pick-1 --out " + (dir_ / "y").string())).first, 0);
+}
+
+// A "thumbnail" of 36 Mpx (a small PNG of one colour) is refused before anything is written:
+// before, it was decoded and written (16 s and 299 MB for a JPEG of that size).
+TEST_F(TasksExport, AThumbnailBeyondTheCapIsRefused) {
+  uvd::task_t big = task_;
+  big.id = "big";
+  big.thumbnails[1] = proto::encode(cv::Mat(6000, 6000, CV_8UC3, cv::Scalar(0, 0, 0)),
+                                    uvd::image_data_t::ENCODING_PNG);
+  write_unchecked(dir_ / "data", big);
+  const auto [rc, text] = run(uvd("big --out " + (dir_ / "x").string()));
+  EXPECT_EQ(rc, 2) << text;
+  EXPECT_NE(text.find("task 'big': thumbnails[1]: "), std::string::npos) << text;
+  EXPECT_NE(text.find("exceeds the cap of 1048576"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(dir_ / "x" / "thumbnails" / "subgoal_001.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "x" / "task.json"));
+}
+
 }  // namespace
 }  // namespace uvd

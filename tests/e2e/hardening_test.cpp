@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
@@ -15,12 +17,14 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bot_core/image_t.hpp"
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
 #include "proto_lcm/image_codec.h"
+#include "proto_lcm/task_file.h"
 #include "tests/e2e/e2e_fixture.h"
 #include "tests/proto_lcm/wire_bytes.h"
 
@@ -505,6 +509,91 @@ TEST_F(Hardening, AllowListRateAndSizeLimitsLeaveOtherStreamsServed) {
   EXPECT_THROW(
       client.send_frame("good", "g", 99, client::Role::kLive, huge, client::Encoding::kRgb8),
       std::invalid_argument);
+}
+
+// Issue 23 (second round), finding 2: a task file with byte 0xFF in its encoder was loaded and
+// published, and `uvd tasks list --json` failed for the whole library (JSON error 316). Now
+// uvdd refuses that file by name and lists the others.
+TEST_F(Hardening, ATaskFileThatIsNotTextIsRefusedByNameAndTheLibraryListed) {
+  start_daemon();
+  const std::string demo = write_frames("demo", range(3 * kStage));
+  ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo t --fps 60 --wait")).first,
+            0);
+  daemon_.reset();
+  const fs::path tasks = dir_ / "data" / "tasks";
+  uvd::task_t bad = proto::read_task_file((tasks / "t.task").string());
+  bad.id = "bad";
+  bad.encoder =
+      "pix\xff"
+      "el";
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(bad.getEncodedSize()));
+  bad.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  std::ofstream(tasks / "bad.task", std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+  start_daemon();
+  const auto [rc, out] = run(cli("tasks list --json"));
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("\"id\": \"t\""), std::string::npos) << out;
+  EXPECT_EQ(out.find("bad"), std::string::npos) << out;
+  std::ifstream log_file(dir_ / "uvdd.log");
+  const std::string log((std::istreambuf_iterator<char>(log_file)),
+                        std::istreambuf_iterator<char>());
+  EXPECT_NE(log.find("bad.task: encoder: byte 3 (0xff) is not valid UTF-8"), std::string::npos)
+      << log;
+}
+
+// Issue 23, finding 2: names in a task list were printed raw, so a name holding terminal escape
+// sequences (here from a publisher that is not uvdd, answering LIST_TASKS) could retitle or
+// clear the user's terminal. `uvd tasks list` prints them escaped, and --json as JSON.
+TEST_F(Hardening, TaskNamesFromTheBusArePrintedEscaped) {
+  lcm::LCM raw(kUrl);
+  ASSERT_TRUE(raw.good());
+  struct Answerer {
+    lcm::LCM* lcm;
+    std::string tasks_channel;
+    uvd::task_list_t list;
+    int answered = 0;
+  } answerer{&raw, prefix_ + "TASKS", {}, 0};
+  uvd::task_info_t evil{};
+  evil.id = "evil\x1b]0;owned\x07\x1b[2J";
+  evil.encoder = "e\xff";
+  evil.dim = 3;
+  evil.num_frames = 1;
+  evil.num_subgoals = 1;
+  evil.subgoals = {0};
+  evil.budgets = {1};
+  answerer.list.num_pages = 1;
+  answerer.list.total_tasks = 1;
+  answerer.list.num_tasks = 1;
+  answerer.list.tasks = {evil};
+  raw.subscribeFunction<uvd::control_t, Answerer*>(
+      prefix_ + "CONTROL",
+      [](const lcm::ReceiveBuffer*, const std::string&, const uvd::control_t* c, Answerer* a) {
+        if (c->command != uvd::control_t::COMMAND_LIST_TASKS) return;
+        a->list.utime = c->utime;
+        a->lcm->publish(a->tasks_channel, &a->list);
+        ++a->answered;
+      },
+      &answerer);
+  std::pair<int, std::string> text;
+  std::pair<int, std::string> json;
+  std::atomic<bool> done{false};
+  std::thread cli_thread([&] {
+    text = run(cli("tasks list --timeout 5"));
+    json = run(cli("tasks list --json --timeout 5"));
+    done = true;
+  });
+  while (!done) raw.handleTimeout(50);
+  cli_thread.join();
+  EXPECT_GE(answerer.answered, 2);
+  EXPECT_EQ(text.first, 0) << text.second;
+  EXPECT_EQ(text.second.find('\x1b'), std::string::npos) << text.second;
+  EXPECT_EQ(text.second.find('\x07'), std::string::npos) << text.second;
+  EXPECT_NE(text.second.find("evil\\x1b]0;owned\\x07\\x1b[2J"), std::string::npos) << text.second;
+  EXPECT_NE(text.second.find("e\\xff"), std::string::npos) << text.second;
+  EXPECT_EQ(json.first, 0) << json.second;
+  EXPECT_NE(json.second.find("\"e\xef\xbf\xbd\""), std::string::npos) << json.second;  // U+FFFD
 }
 
 }  // namespace

@@ -128,6 +128,49 @@ TEST(TaskStore, CorruptFilesAreSkippedAndLeftoverTemporariesRemoved) {
   EXPECT_THROW(TaskStore::read_file(tasks / "cut.task"), StorageError);
 }
 
+// Writes `record` as a task file without any check (as a corrupt disk or another program
+// would).
+void write_unchecked(const fs::path& file, const uvd::task_t& record) {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(record.getEncodedSize()));
+  record.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+}
+
+// A task file with byte 0xFF (or a control character) in its encoder is refused by name, and
+// the rest of the library is served: before, it was loaded and published, and every reader of
+// the task list failed on it (uvd tasks list --json: JSON error 316).
+TEST(TaskStore, AFileWithAnUnprintableEncoderIsRefusedAndTheOthersServed) {
+  TempDir dir;
+  { TaskStore(dir.path).put(make_task("good")); }
+  const fs::path tasks = dir.path / "tasks";
+  uvd::task_t bad = make_task("bad");
+  bad.encoder =
+      "pix\xff"
+      "el";
+  write_unchecked(tasks / "bad.task", bad);
+  uvd::task_t escape = make_task("escape");
+  escape.encoder = "x\x1b[2J\nfake";
+  write_unchecked(tasks / "escape.task", escape);
+  try {
+    TaskStore::read_file(tasks / "bad.task");
+    ADD_FAILURE() << "bad.task was read";
+  } catch (const StorageError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.task: encoder: byte 3 (0xff) is not valid UTF-8"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(TaskStore::read_file(tasks / "escape.task"), StorageError);
+  TaskStore store(dir.path);
+  EXPECT_EQ(store.size(), 1);
+  EXPECT_TRUE(store.contains("good"));
+  EXPECT_FALSE(store.contains("bad"));
+  EXPECT_FALSE(store.contains("escape"));
+  ASSERT_EQ(store.list().size(), 1u);
+  EXPECT_EQ(store.list()[0].id, "good");
+}
+
 // Two stores on one directory, as two daemons sharing a data directory: each sees the tasks the
 // other stores (at once through get(), in list() after refresh()), rewrites and deletions too.
 TEST(TaskStore, StoresSharingADirectorySeeEachOthersTasks) {
