@@ -56,6 +56,17 @@ Problem frame_problem(std::int8_t role, int frame_index) {
   return std::nullopt;
 }
 
+// Why the episode id of a frame or command is refused, if it is: the rules of task ids (a demo's
+// episode becomes one: 1-128 characters of [A-Za-z0-9._-], not starting with '.'); empty is
+// allowed (live frames need none; BEGIN_DEMO refuses it itself). Before, any bytes were taken:
+// 3 MB ids went into every heartbeat, "x\n<line>" forged a log line.
+Problem episode_problem(const std::string& episode) {
+  if (episode.empty()) return std::nullopt;
+  if (auto problem = proto::task_id_problem(episode))
+    return std::pair(ErrorCode::kBadTaskId, "episode: " + *problem);
+  return std::nullopt;
+}
+
 // Why an embedding a sender computed is refused, if it is.
 Problem embedding_problem(const uvd::frame_embedding_t& in) {
   const auto bad = [](std::string text) {
@@ -63,9 +74,8 @@ Problem embedding_problem(const uvd::frame_embedding_t& in) {
   };
   if (auto problem = proto::encoder_fingerprint_problem(in.encoder))
     return bad("encoder: " + *problem);
-  if (in.encoder_name.size() > proto::kMaxEncoderNameLength)
-    return bad(fmt::format("encoder_name: {} characters, more than {}", in.encoder_name.size(),
-                           proto::kMaxEncoderNameLength));
+  if (auto problem = proto::printable_text_problem(in.encoder_name, proto::kMaxEncoderNameLength))
+    return bad("encoder_name: " + *problem);
   if (in.dim < 1 || in.dim > kMaxEmbeddingDim)
     return bad(fmt::format("dim: {} is not in 1 .. {}", in.dim, kMaxEmbeddingDim));
   for (std::size_t k = 0; k < in.values.size(); ++k)
@@ -245,7 +255,9 @@ void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
   StreamProcessor* processor = processor_for(frame.stream, context);
   if (processor == nullptr) return;
   processor->count_received();
-  if (const auto problem = frame_problem(frame.role, frame.frame_index)) {
+  auto problem = frame_problem(frame.role, frame.frame_index);
+  if (!problem) problem = episode_problem(frame.episode);
+  if (problem) {
     processor->count_rejected();
     outputs_.error(context, problem->first, problem->second);
     return;
@@ -268,6 +280,7 @@ void Daemon::on_frame_embedding(const uvd::frame_embedding_t& in, const bus::Rec
   if (processor == nullptr) return;
   processor->count_received();
   auto problem = frame_problem(in.role, in.frame_index);
+  if (!problem) problem = episode_problem(in.episode);
   if (!problem) problem = embedding_problem(in);
   if (problem) {
     processor->count_rejected();
@@ -392,6 +405,14 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
   }
   StreamProcessor* processor = processor_for(control.stream, context);
   if (processor == nullptr) return;
+  // A refused SET_TASK also ends the task the stream followed: its worker checks its ids.
+  if (const Problem problem = control.command == uvd::control_t::COMMAND_SET_TASK
+                                  ? std::nullopt
+                                  : episode_problem(control.episode)) {
+    processor->count_rejected();
+    outputs_.error(context, problem->first, problem->second);
+    return;
+  }
   uvd::control_t command = control;
   processor->on_control_received(command);
   if (queue_.push(processor->lane(), ControlJob{std::move(command), where.channel, false,

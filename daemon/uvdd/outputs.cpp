@@ -7,10 +7,25 @@
 
 #include <chrono>
 
+#include "proto_lcm/ids.h"
 #include "proto_lcm/paging.h"
 #include "uvd/error_t.hpp"
 
 namespace uvd::uvdd {
+namespace {
+
+// Longest stream or episode echoed in an error_t.
+constexpr std::size_t kMaxEchoedId = 256;
+
+// An id of the refused input as it is echoed: itself when it is short printable text (so the
+// sender recognises its error, e.g. a stream id with a space), else empty: a 3 MB or
+// control-character id is never copied into an error, a heartbeat or a log line (the error's
+// text says what was wrong with it).
+std::string echoed(const std::string& id) {
+  return proto::printable_text_problem(id, kMaxEchoedId) ? std::string() : id;
+}
+
+}  // namespace
 
 Outputs::Outputs(bus::Bus& bus, proto::Channels channels, OutputLimits limits)
     : bus_(bus),
@@ -33,8 +48,8 @@ void Outputs::error(const ErrorContext& where, ErrorCode code, const std::string
   if (!suppressed) return;
   uvd::error_t message{};
   message.utime = bus::now_utime();
-  message.stream = where.stream;
-  message.episode = where.episode;
+  message.stream = echoed(where.stream);
+  message.episode = echoed(where.episode);
   message.frame_index = where.frame_index;
   message.channel = where.channel;
   message.code = std::string(proto::wire_name(code));
@@ -45,8 +60,8 @@ void Outputs::error(const ErrorContext& where, ErrorCode code, const std::string
                            "previous one)",
                            text, *suppressed, message.code);
   ++errors_;
-  spdlog::warn("rejected: stream '{}' episode '{}' frame {}: {}: {}", where.stream, where.episode,
-               where.frame_index, message.code, message.text);
+  spdlog::warn("rejected: stream '{}' episode '{}' frame {}: {}: {}", message.stream,
+               message.episode, where.frame_index, message.code, message.text);
   send(channels_.error, message);
 }
 

@@ -427,9 +427,9 @@ void StreamProcessor::set_task(const ControlJob& job) {
   const uvd::control_t& c = job.control;
   const ErrorContext where{stream_, c.episode, -1, job.channel};
   FollowSpec spec;
-  const bool resolved =
-      resolve_modes(c, where, spec) && (c.task_id.empty() ? encode_inline_subgoals(c, where, spec)
-                                                          : resolve_stored_task(c, where, spec));
+  const bool resolved = ids_acceptable(c, where) && resolve_modes(c, where, spec) &&
+                        (c.task_id.empty() ? encode_inline_subgoals(c, where, spec)
+                                           : resolve_stored_task(c, where, spec));
   if (!resolved) {
     // The sender got the refusal (error_t); the stream follows no task rather than the one
     // before, so nobody goes on receiving goals and rewards of a task that was not asked for.
@@ -462,6 +462,20 @@ void StreamProcessor::set_task(const ControlJob& job) {
   spdlog::info("stream {}: following {}", stream_,
                c.task_id.empty() ? fmt::format("{} inline subgoals", c.num_subgoal_images)
                                  : "task '" + c.task_id + "'");
+}
+
+bool StreamProcessor::ids_acceptable(const uvd::control_t& c, const ErrorContext& where) {
+  std::optional<std::string> problem;
+  if (!c.episode.empty()) {
+    if (auto bad = proto::task_id_problem(c.episode)) problem = "episode: " + *bad;
+  }
+  if (!problem && !c.task_id.empty()) {
+    if (auto bad = proto::task_id_problem(c.task_id)) problem = "task_id: " + *bad;
+  }
+  if (!problem) return true;
+  ++rejected_;
+  error(where, ErrorCode::kBadTaskId, *problem);
+  return false;
 }
 
 bool StreamProcessor::resolve_modes(const uvd::control_t& c, const ErrorContext& where,

@@ -120,6 +120,9 @@ class StreamProcessor {
   void end_demo(const ControlJob& job);
   void set_task(const ControlJob& job);
   // The parts of set_task(); each reports its own error and returns false on one.
+  /// SET_TASK's episode (empty or a task id) and task_id (empty for inline images, else a task
+  /// id) are acceptable; else reports bad_task_id.
+  bool ids_acceptable(const uvd::control_t& c, const ErrorContext& where);
   bool resolve_modes(const uvd::control_t& c, const ErrorContext& where, FollowSpec& spec);
   bool resolve_stored_task(const uvd::control_t& c, const ErrorContext& where, FollowSpec& spec);
   bool encode_inline_subgoals(const uvd::control_t& c, const ErrorContext& where, FollowSpec& spec);

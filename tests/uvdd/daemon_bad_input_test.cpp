@@ -2,7 +2,12 @@
 /// well-behaved stream is served completely meanwhile.
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
+#include <sstream>
+
+#include "daemon/uvdd/logging.h"
 #include "proto_lcm/image_codec.h"
 #include "tests/fixtures/daemon_harness.h"
 #include "tests/fixtures/test_media.h"
@@ -221,6 +226,93 @@ TEST(DaemonBadInput, EveryBadInputGetsAnErrorAndTheGoodStreamIsServed) {
   ASSERT_NE(bad1, nullptr) << "no status for stream bad1";
   EXPECT_EQ(bad1->rejected, 1);
   EXPECT_GE(status.errors, static_cast<std::int64_t>(cases.size()));
+}
+
+// Issue 23, finding 3: episode ids of live frames were never checked. Ten frames with 3 MB
+// episode ids made every heartbeat ~30 MB, and an episode "x\n<line>" forged a line in the
+// log. Every id on every message now follows the task-id rules (bad_task_id, naming the field),
+// the refused id is not echoed, and no log line holds a raw control character.
+TEST(DaemonBadInput, IdsOnEveryMessageFollowTheTaskIdRulesAndNoLogLineIsForged) {
+  std::ostringstream log;
+  const auto previous = spdlog::default_logger();
+  auto capture = std::make_shared<spdlog::logger>(
+      "capture", std::make_shared<spdlog::sinks::ostream_sink_mt>(log));
+  capture->set_formatter(log_formatter());
+  spdlog::set_default_logger(capture);
+  spdlog::set_level(spdlog::level::warn);
+  {
+    Harness h("ids");
+    h.client->begin_demo("cam0", "task");
+    for (int t = 0; t < 90; ++t)
+      h.client->send_frame("cam0", "task", t, client::Role::kDemo, scene(t),
+                           client::Encoding::kPng);
+    h.client->end_demo("cam0", "task", 90);
+    ASSERT_TRUE(h.client->wait_final_subgoals("cam0", "task").stored);
+    h.client->follow_task("good", "task");
+    h.client->follow_task("atk", "task");
+
+    const uvd::image_data_t jpeg = proto::encode(scene(5), uvd::image_data_t::ENCODING_JPEG);
+    const std::string huge(3'000'000, 'e');
+    for (int i = 0; i < 10; ++i) {
+      uvd::frame_t f = live_frame("atk", i, jpeg);
+      f.episode = huge;
+      h.client->send_frame(f);
+    }
+    uvd::frame_t forged = live_frame("atk2", 0, jpeg);
+    forged.episode = "x\n2026-01-01T00:00:00.000 info forged line";
+    h.client->send_frame(forged);
+    h.client->send_embedding("atk3", "e\x1b[2J", 0, client::Role::kLive, "fp",
+                             std::vector<float>(4, 1.0f));
+    EXPECT_THROW(h.client->follow_task("atk4", "t\x1b]0;x\x07"), client::ClientError);
+
+    const auto count = [&](const std::string& code, const std::string& mention) {
+      int n = 0;
+      for (const auto& e : h.errors)
+        if (e.code == code && e.text.find(mention) != std::string::npos) ++n;
+      return n;
+    };
+    ASSERT_TRUE(h.pump_until([&] {
+      return count("bad_task_id", "episode: is 3000000 characters long") >= 1 &&
+             count("bad_task_id", "episode: contains \"\\n\"") >= 1 &&
+             count("bad_task_id", "episode: contains \"\\x1b\"") >= 1 &&
+             count("bad_task_id", "task_id: contains \"\\x1b\"") >= 1;
+    })) <<
+        [&] {
+          std::string seen;
+          for (const auto& e : h.errors) seen += "\n  " + e.code + ": " + e.text;
+          return seen;
+        }();
+    for (const auto& e : h.errors) {
+      EXPECT_LT(e.episode.size(), 200u) << e.code;
+      EXPECT_EQ(e.episode.find('\n'), std::string::npos) << e.code;
+    }
+    // The good stream is served, and the heartbeat stays small.
+    for (int k = 0; k < 5; ++k) {
+      h.client->send_frame("good", "g", k, client::Role::kLive, scene(k));
+      h.client->wait_goal("good", "g", k);
+    }
+    h.daemon->publish_status();
+    const uvd::status_t status = h.client->wait_status();
+    EXPECT_LT(status.getEncodedSize(), 64 * 1024);
+    for (const auto& st : status.streams) EXPECT_LT(st.episode.size(), 200u) << st.stream;
+  }
+  spdlog::set_default_logger(previous);
+  const std::string text = log.str();
+  EXPECT_NE(text.find("rejected: stream 'atk'"), std::string::npos) << text.substr(0, 2000);
+  EXPECT_EQ(text.find("\n2026-01-01T00:00:00.000 info forged"), std::string::npos);
+  EXPECT_EQ(text.find('\x1b'), std::string::npos);
+  EXPECT_LT(text.size(), 100'000u) << "ids copied into the log";
+}
+
+// Whatever a message holds, uvdd's log formatter keeps one event on one line and sends no
+// control character to the terminal.
+TEST(DaemonBadInput, LogLinesNeverHoldRawControlCharacters) {
+  std::ostringstream log;
+  spdlog::logger logger("escape", std::make_shared<spdlog::sinks::ostream_sink_mt>(log));
+  logger.set_formatter(log_formatter("%l %v"));
+  logger.warn("stream '{}': {}", "x\n2026-01-01T00:00:00.000 info forged", "\x1b[2J\xff");
+  EXPECT_EQ(log.str(),
+            "warning stream 'x\\x0a2026-01-01T00:00:00.000 info forged': \\x1b[2J\\xff\n");
 }
 
 }  // namespace
