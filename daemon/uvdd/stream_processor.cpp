@@ -389,6 +389,11 @@ void StreamProcessor::end_demo(const ControlJob& job) {
       services_.tasks.put(demo.task(list, list.utime));
       list.stored = true;
       last_stored_demo_ = episode;
+    } catch (const TaskExistsError& e) {
+      // Another daemon sharing the data directory stored this id since BEGIN_DEMO: its task
+      // stays, this demo is refused.
+      error(where, ErrorCode::kTaskExists,
+            fmt::format("episode: task '{}' not stored: {}", episode, e.what()));
     } catch (const std::exception& e) {
       error(where, ErrorCode::kStorageFailed,
             fmt::format("task '{}' not stored: {}", episode, e.what()));
@@ -422,9 +427,9 @@ void StreamProcessor::set_task(const ControlJob& job) {
   const uvd::control_t& c = job.control;
   const ErrorContext where{stream_, c.episode, -1, job.channel};
   FollowSpec spec;
-  const bool resolved =
-      resolve_modes(c, where, spec) && (c.task_id.empty() ? encode_inline_subgoals(c, where, spec)
-                                                          : resolve_stored_task(c, where, spec));
+  const bool resolved = ids_acceptable(c, where) && resolve_modes(c, where, spec) &&
+                        (c.task_id.empty() ? encode_inline_subgoals(c, where, spec)
+                                           : resolve_stored_task(c, where, spec));
   if (!resolved) {
     // The sender got the refusal (error_t); the stream follows no task rather than the one
     // before, so nobody goes on receiving goals and rewards of a task that was not asked for.
@@ -457,6 +462,20 @@ void StreamProcessor::set_task(const ControlJob& job) {
   spdlog::info("stream {}: following {}", stream_,
                c.task_id.empty() ? fmt::format("{} inline subgoals", c.num_subgoal_images)
                                  : "task '" + c.task_id + "'");
+}
+
+bool StreamProcessor::ids_acceptable(const uvd::control_t& c, const ErrorContext& where) {
+  std::optional<std::string> problem;
+  if (!c.episode.empty()) {
+    if (auto bad = proto::task_id_problem(c.episode)) problem = "episode: " + *bad;
+  }
+  if (!problem && !c.task_id.empty()) {
+    if (auto bad = proto::task_id_problem(c.task_id)) problem = "task_id: " + *bad;
+  }
+  if (!problem) return true;
+  ++rejected_;
+  error(where, ErrorCode::kBadTaskId, *problem);
+  return false;
 }
 
 bool StreamProcessor::resolve_modes(const uvd::control_t& c, const ErrorContext& where,
