@@ -63,10 +63,9 @@ class WireReader {
   }
   // A byte array: its count, then the bytes.
   void bytes(std::string_view field) { skip(static_cast<std::size_t>(count(field, 1)), field); }
-
- private:
   std::size_t left() const { return size_ - pos_; }
 
+ private:
   const std::uint8_t* data_;
   std::size_t size_;
   std::size_t pos_ = 0;
@@ -109,7 +108,18 @@ WireProblem frame_embedding_wire_problem(const std::uint8_t* data, std::size_t s
     r.skip(4 + 1, "frame_index/role");
     r.string("encoder_name");
     r.string("encoder");
-    r.elements(r.count("dim", 4), 4, "values");
+    const std::int32_t dim = r.count("dim", 4);
+    r.elements(dim, 4, "values");
+    // decode() reads dim values and ignores what follows: values beyond dim were silently
+    // dropped (issue 23, finding 14). The count of values must equal dim.
+    if (r.left() % 4 == 0 && r.left() > 0)
+      throw Malformed(
+          fmt::format("dim: {} declared, but {} values follow; dim must equal the "
+                      "count of values",
+                      dim, static_cast<std::size_t>(dim) + r.left() / 4));
+    if (r.left() > 0)
+      throw Malformed(
+          fmt::format("dim: {} values declared, but {} byte(s) follow them", dim, r.left()));
   });
 }
 

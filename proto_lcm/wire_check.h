@@ -17,7 +17,7 @@ using WireProblem = std::optional<std::string>;
 
 /// uvd.frame_t (image.size).
 WireProblem frame_wire_problem(const std::uint8_t* data, std::size_t size);
-/// uvd.frame_embedding_t (dim).
+/// uvd.frame_embedding_t (dim; no bytes after its values: their count must equal dim).
 WireProblem frame_embedding_wire_problem(const std::uint8_t* data, std::size_t size);
 /// uvd.control_t (num_subgoal_images, subgoal_images[k].size).
 WireProblem control_wire_problem(const std::uint8_t* data, std::size_t size);

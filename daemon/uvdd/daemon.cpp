@@ -31,6 +31,11 @@ constexpr int kControlChannelQueue = 1000;
 constexpr int kBotCoreChannelQueue = 100;
 // Largest embedding a sender may send (frame_embedding_t.dim): beyond any encoder in use.
 constexpr int kMaxEmbeddingDim = 65536;
+// Largest |value| of an embedding a sender may send. A difference of two such embeddings has
+// components of at most 2e16, squares of at most 4e32, and its squared norm over 65536
+// dimensions is at most 2.6e37: below FLT_MAX (3.4e38) with a margin of 13 for rounding, so
+// every squared distance stays finite in float. Before, 3e38 was taken (issue 23, finding 14).
+constexpr float kMaxEmbeddingValue = 1e16F;
 
 using Problem = std::optional<std::pair<ErrorCode, std::string>>;
 
@@ -78,10 +83,16 @@ Problem embedding_problem(const uvd::frame_embedding_t& in) {
     return bad("encoder_name: " + *problem);
   if (in.dim < 1 || in.dim > kMaxEmbeddingDim)
     return bad(fmt::format("dim: {} is not in 1 .. {}", in.dim, kMaxEmbeddingDim));
-  for (std::size_t k = 0; k < in.values.size(); ++k)
+  for (std::size_t k = 0; k < in.values.size(); ++k) {
     if (!std::isfinite(in.values[k]))
       return std::pair(ErrorCode::kBadEmbedding,
                        fmt::format("values[{}]: {} is not finite", k, in.values[k]));
+    if (std::fabs(in.values[k]) > kMaxEmbeddingValue)
+      return std::pair(ErrorCode::kBadEmbedding,
+                       fmt::format("values[{}]: {} is too large: |value| must be at most {} for "
+                                   "squared distances to stay finite",
+                                   k, in.values[k], kMaxEmbeddingValue));
+  }
   return std::nullopt;
 }
 

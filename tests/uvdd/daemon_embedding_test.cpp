@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <string>
@@ -30,6 +31,17 @@ std::vector<float> embed(encode::Encoder& encoder, int t) {
       encoder.encode_one(proto::decode(proto::encode(scene(t), uvd::image_data_t::ENCODING_PNG)));
   return {e.data(), e.data() + e.size()};
 }
+
+// Bytes sent as they are, through Bus::publish() (which takes anything lcm-gen-like).
+struct RawBytes {
+  std::vector<std::uint8_t> bytes;
+  int getEncodedSize() const { return static_cast<int>(bytes.size()); }
+  int encode(void* buf, int offset, int maxlen) const {
+    if (offset + getEncodedSize() > maxlen) return -1;
+    std::memcpy(static_cast<std::uint8_t*>(buf) + offset, bytes.data(), bytes.size());
+    return getEncodedSize();
+  }
+};
 
 uvd::subgoals_t record_frames(Harness& h, const std::string& stream, const std::string& id) {
   h.client->begin_demo(stream, id);
@@ -137,6 +149,11 @@ TEST(DaemonEmbeddings, BadEmbeddingsAreRefusedNamingTheFieldAndOthersAreServed) 
   nan[17] = std::numeric_limits<float>::quiet_NaN();
   std::vector<float> inf = good;
   inf[3] = std::numeric_limits<float>::infinity();
+  // Issue 23, finding 14: finite, but squared distances overflow float (3e38 was stored).
+  std::vector<float> huge = good;
+  huge[9] = 3e38F;
+  std::vector<float> too_large = good;
+  too_large[2] = -2e16F;
   struct Case {
     std::string encoder;
     std::vector<float> values;
@@ -146,6 +163,9 @@ TEST(DaemonEmbeddings, BadEmbeddingsAreRefusedNamingTheFieldAndOthersAreServed) 
   const std::vector<Case> cases = {
       {fp, nan, uvd::frame_t::ROLE_LIVE, "bad_embedding", "values[17]: nan is not finite"},
       {fp, inf, uvd::frame_t::ROLE_LIVE, "bad_embedding", "values[3]: inf is not finite"},
+      {fp, huge, uvd::frame_t::ROLE_LIVE, "bad_embedding", "values[9]: 3e+38 is too large"},
+      {fp, too_large, uvd::frame_t::ROLE_LIVE, "bad_embedding",
+       "values[2]: -2e+16 is too large: |value| must be at most 1e+16"},
       {fp, {}, uvd::frame_t::ROLE_LIVE, "bad_field", "dim: 0 is not in 1 .. 65536"},
       {"", good, uvd::frame_t::ROLE_LIVE, "bad_field", "encoder: is empty"},
       {"my encoder", good, uvd::frame_t::ROLE_LIVE, "bad_field", "encoder: contains character"},
@@ -168,6 +188,49 @@ TEST(DaemonEmbeddings, BadEmbeddingsAreRefusedNamingTheFieldAndOthersAreServed) 
     }
     EXPECT_EQ(h.client->wait_goal("good", "g", static_cast<int>(k)).stream, "good");
   }
+}
+
+// Issue 23, finding 14: a frame_embedding_t whose dim says 10 but which carries 16 values was
+// decoded as its first 10 values, the rest silently dropped. lcm-gen's encode() writes dim
+// values, so the message is built here as a sender that writes its own bytes would: encoded
+// with dim 10, then the 6 other values after them. It is refused naming dim, and the stream
+// next to it is served.
+TEST(DaemonEmbeddings, ValuesBeyondDimAreRefusedNamingDim) {
+  Harness h("embeddings_dim");
+  record_frames(h, "cam0", "img");
+  h.client->follow_task("good", "img");
+  uvd::frame_embedding_t m{};
+  m.utime = 1;
+  m.stream = "bad";
+  m.episode = "r";
+  m.frame_index = 0;
+  m.role = uvd::frame_t::ROLE_LIVE;
+  m.encoder = h.encoder->fingerprint();
+  m.dim = 10;
+  m.values.assign(10, 0.5F);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  for (int k = 0; k < 6; ++k) bytes.insert(bytes.end(), {0x3f, 0x00, 0x00, 0x00});  // 0.5F
+  const std::size_t before = h.errors.size();
+  h.bus->publish(h.client->channels().frame_embedding, RawBytes{bytes});
+  h.client->send_frame("good", "g", 0, client::Role::kLive, scene(5), client::Encoding::kPng);
+  EXPECT_EQ(h.client->wait_goal("good", "g", 0).stream, "good");
+  const uvd::error_t* found = nullptr;
+  const bool answered = h.pump_until(
+      [&] {
+        for (std::size_t i = before; i < h.errors.size(); ++i)
+          if (h.errors[i].channel == h.client->channels().frame_embedding) found = &h.errors[i];
+        return found != nullptr;
+      },
+      5);
+  std::string seen;
+  for (std::size_t i = before; i < h.errors.size(); ++i)
+    seen += "\n  " + h.errors[i].code + ": " + h.errors[i].text;
+  ASSERT_TRUE(answered) << "no error on " << h.client->channels().frame_embedding
+                        << "; got:" << seen;
+  EXPECT_EQ(found->code, "malformed_message");
+  EXPECT_NE(found->text.find("dim: 10 declared, but 16 values follow"), std::string::npos)
+      << found->text;
 }
 
 }  // namespace
