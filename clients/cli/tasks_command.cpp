@@ -63,9 +63,8 @@ std::string dump(const nlohmann::json& json) {
 }
 
 uvd::task_list_t fetch(client::Client& client, const BusOptions& bus) {
-  client.request_tasks();
   try {
-    return client.wait_tasks(timeout_of(bus));
+    return client.fetch_tasks(timeout_of(bus), resend_every_of(bus));
   } catch (const client::ClientError& e) {
     throw InputError(e.what());
   }

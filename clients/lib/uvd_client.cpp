@@ -373,6 +373,24 @@ void Client::pump_until(Predicate done, std::chrono::milliseconds timeout,
   }
 }
 
+template <typename Predicate>
+void Client::pump_resending(Predicate done, const std::function<void()>& send,
+                            std::chrono::milliseconds timeout,
+                            std::chrono::milliseconds resend_every, const std::string& what) {
+  send();
+  auto next_send = std::chrono::steady_clock::now() + resend_every;
+  pump_until(
+      [&] {
+        if (done()) return true;
+        if (std::chrono::steady_clock::now() >= next_send) {
+          send();
+          next_send += resend_every;
+        }
+        return false;
+      },
+      timeout, what);
+}
+
 uvd::goal_t Client::wait_goal(const std::string& stream, const std::string& episode,
                               int frame_index, std::chrono::milliseconds timeout) {
   std::optional<uvd::goal_t> found;
@@ -492,21 +510,15 @@ uvd::subgoals_t Client::fetch_task_subgoals(const std::string& task_id,
   inbox_->finals.erase(key);
   while (inbox_->take_error(refuses_it)) {
   }
-  request_task_subgoals(task_id);
-  auto next_send = std::chrono::steady_clock::now() + resend_every;
   std::optional<uvd::error_t> failure;
-  pump_until(
+  pump_resending(
       [&] {
         if (inbox_->finals.count(key) != 0) return true;
         failure = inbox_->take_error(refuses_it);
-        if (failure) return true;
-        if (std::chrono::steady_clock::now() >= next_send) {
-          request_task_subgoals(task_id);
-          next_send += resend_every;
-        }
-        return false;
+        return failure.has_value();
       },
-      timeout, "the subgoals of task " + task_id);
+      [&] { request_task_subgoals(task_id); }, timeout, resend_every,
+      "the subgoals of task " + task_id);
   if (failure) throw ClientError(describe(*failure), failure);
   uvd::subgoals_t out = inbox_->finals[key];
   inbox_->finals.erase(key);
@@ -516,6 +528,14 @@ uvd::subgoals_t Client::fetch_task_subgoals(const std::string& task_id,
 uvd::task_list_t Client::wait_tasks(std::chrono::milliseconds timeout) {
   inbox_->tasks.reset();
   pump_until([&] { return inbox_->tasks.has_value(); }, timeout, "the task list");
+  return *inbox_->tasks;
+}
+
+uvd::task_list_t Client::fetch_tasks(std::chrono::milliseconds timeout,
+                                     std::chrono::milliseconds resend_every) {
+  inbox_->tasks.reset();
+  pump_resending([&] { return inbox_->tasks.has_value(); }, [&] { request_tasks(); }, timeout,
+                 resend_every, "the task list");
   return *inbox_->tasks;
 }
 

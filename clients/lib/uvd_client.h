@@ -207,6 +207,11 @@ class Client {
   uvd::subgoals_t fetch_task_subgoals(
       const std::string& task_id, std::chrono::milliseconds timeout = std::chrono::seconds(5),
       std::chrono::milliseconds resend_every = std::chrono::seconds(1));
+  /// The task library (sends LIST_TASKS): sends it again every `resend_every` until a whole
+  /// list arrives, as a lost request or a lost page would otherwise cost the answer. Throws
+  /// ClientError if nothing arrived within `timeout`.
+  uvd::task_list_t fetch_tasks(std::chrono::milliseconds timeout = std::chrono::seconds(5),
+                               std::chrono::milliseconds resend_every = std::chrono::seconds(1));
   /// The next task list (call request_tasks() first). Throws ClientError on timeout.
   uvd::task_list_t wait_tasks(std::chrono::milliseconds timeout = std::chrono::seconds(5));
   /// The next status heartbeat. Throws ClientError on timeout.
@@ -223,6 +228,11 @@ class Client {
                             std::chrono::milliseconds resend_every);
   template <typename Predicate>
   void pump_until(Predicate done, std::chrono::milliseconds timeout, const std::string& what);
+  // pump_until(done), calling send() first and again every `resend_every` until done().
+  template <typename Predicate>
+  void pump_resending(Predicate done, const std::function<void()>& send,
+                      std::chrono::milliseconds timeout, std::chrono::milliseconds resend_every,
+                      const std::string& what);
   uvd::subgoals_t await_final_subgoals(const std::string& stream, const std::string& episode,
                                        std::chrono::milliseconds timeout,
                                        const std::function<void()>& on_tick);

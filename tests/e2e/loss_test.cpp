@@ -348,5 +348,25 @@ TEST_F(Loss, LostSetTaskIsSentAgain) {
   EXPECT_EQ(counts.at("to_clients FOLLOWING").forwarded, 1);
 }
 
+// Issue 23, finding 14: `uvd tasks list` sent LIST_TASKS once and failed when it or its answer
+// was lost (2 of 5 runs at 20 % loss). Its first LIST_TASKS is lost here: it is sent again
+// within --timeout, and the list (the one task recorded directly) is printed.
+TEST_F(Loss, LostListTasksIsSentAgain) {
+  start_behind_relay(0, {}, {"CONTROL:0"});
+  const std::string demo = write_frames("demo", range(kDemoFrames));
+  ASSERT_EQ(
+      run(cli_direct("stream --frames " + demo + " --stream cam0 --demo t --fps 60 --wait")).first,
+      0);
+  const fs::path stderr_file = dir_ / "tasks_list.err";
+  const auto [rc, out] = run(cli("tasks list --json --timeout 3") + " 2>" + stderr_file.string());
+  ASSERT_EQ(rc, 0) << file_text(stderr_file);
+  const nlohmann::json list = nlohmann::json::parse(out);
+  ASSERT_EQ(list.size(), 1u) << out;
+  EXPECT_EQ(list.at(0).at("id"), "t");
+  const auto counts = stop_relay();
+  EXPECT_EQ(counts.at("to_daemon CONTROL").dropped, 1);
+  EXPECT_GE(counts.at("to_daemon CONTROL").forwarded, 1);  // LIST_TASKS again
+}
+
 }  // namespace
 }  // namespace uvd::e2e
