@@ -278,8 +278,9 @@ def write_sidecar(path: Path, input_size: int, dim: int, objective: str):
     path.with_suffix(".json").write_text(json.dumps(sidecar, indent=2) + "\n")
 
 
-def checkpoint(encoder, path: Path, input_size: int, dim: int, objective: str):
-    """An intermediate model (TorchScript and sidecar) for looking at while training goes on."""
+def save_torchscript(encoder, path: Path, input_size: int, dim: int, objective: str):
+    """The model as TorchScript (traced on a batch of two) and its sidecar: the final export and
+    the intermediate checkpoints to look at while training goes on."""
     torch = _torch()
     path.parent.mkdir(parents=True, exist_ok=True)
     encoder.eval()
@@ -288,23 +289,17 @@ def checkpoint(encoder, path: Path, input_size: int, dim: int, objective: str):
     write_sidecar(path, input_size, dim, objective)
 
 
-def export(encoder, out: Path, input_size: int, dim: int, card: dict):
-    """TorchScript model (traced on a batch of two, reloaded and checked on a batch of three),
-    its sidecar and its card."""
+def export(encoder, out: Path, input_size: int, dim: int, objective: str):
+    """The final model (save_torchscript), reloaded and checked against the eager model on a
+    batch of three."""
     torch = _torch()
-    encoder.eval()
-    example = torch.rand(2, 3, input_size, input_size)
-    with torch.no_grad():
-        traced = torch.jit.trace(encoder, example)
-    traced.save(str(out))
+    save_torchscript(encoder, out, input_size, dim, objective)
     reloaded = torch.jit.load(str(out))
     check = torch.rand(3, 3, input_size, input_size)
     with torch.no_grad():
         err = float((reloaded(check) - encoder(check)).abs().max())
     if err > 1e-5:
         raise TrainError(f"export: reloaded TorchScript differs from the model by {err}")
-    write_sidecar(out, input_size, dim, card["objective"])
-    out.with_suffix(".card.json").write_text(json.dumps(card, indent=2) + "\n")
 
 
 def parity(encoder, out: Path, clip_frames: Path, inputs, uvd: str) -> float:
@@ -407,8 +402,8 @@ def main(argv=None) -> int:
         optimizer.step()
         losses.append(float(loss))
         if args.checkpoint_every and step % args.checkpoint_every == 0 and step < args.steps:
-            checkpoint(encoder, out.with_suffix(".steps") / f"{step}.pt", args.input_size,
-                       args.dim, args.objective)
+            save_torchscript(encoder, out.with_suffix(".steps") / f"{step}.pt", args.input_size,
+                             args.dim, args.objective)
             encoder.train()
         if not args.quiet and (step % 20 == 0 or step == args.steps):
             rate = step / (time.time() - train_began)
@@ -437,7 +432,7 @@ def main(argv=None) -> int:
         "train_seconds": round(train_seconds, 1), "threads": args.threads,
         "torch": torch.__version__,
     }
-    export(encoder, out, args.input_size, args.dim, card)
+    export(encoder, out, args.input_size, args.dim, args.objective)
     rel = parity(encoder, out, clips[held_ids[0]], inputs[held_ids[0]], args.uvd)
     card["parity_max_rel_err"] = rel
     card["total_seconds"] = round(time.time() - began, 1)
