@@ -46,7 +46,9 @@ MeanStd mean_std(const std::vector<double>& values) {
   return m;
 }
 
-// Every order's demonstrations: demos[order][0..N-1] train, conditioning[order] conditions.
+// Every order's demonstrations: training[order] (trained on where the order is in-domain;
+// the authors' protocol starts rollouts from them) and conditioning[order] (never trained on;
+// new-initial-state rollouts follow it; recorded only when there are such rollouts).
 struct DemoSet {
   std::vector<std::vector<EmbeddedEpisode>> training;
   std::vector<EmbeddedEpisode> conditioning;
@@ -56,7 +58,8 @@ DemoSet record_demos(const SweepSpec& spec, const std::vector<std::vector<sim::S
                      encode::Encoder& encoder, SweepResult& result, const SweepProgress& progress) {
   sim::KitchenEnv env;
   sim::Renderer renderer(env.model(), spec.width, spec.height);
-  const int per_order = spec.demos_per_order + 1;
+  const bool conditions = spec.new_start_rollouts > 0;
+  const int per_order = spec.demos_per_order + (conditions ? 1 : 0);
   const int total = static_cast<int>(orders.size()) * per_order;
   DemoSet set;
   set.training.resize(orders.size());
@@ -74,6 +77,7 @@ DemoSet record_demos(const SweepSpec& spec, const std::vector<std::vector<sim::S
                                 : training_demo_seed(spec, static_cast<int>(o), n);
         episode_spec.max_steps = spec.demo_max_steps;
         episode_spec.expert = spec.expert;
+        episode_spec.dart_noise = conditioning ? 0.0 : spec.dart_noise;
         const sim::Episode episode = sim::run_expert_episode(env, renderer, episode_spec);
         ++result.demos;
         result.demo_frames += episode.size();
@@ -111,9 +115,15 @@ void validate(const SweepSpec& s) {
     throw std::invalid_argument("sweep.demos_per_order: must be in [1, " +
                                 std::to_string(kConditioningSeedOffset - 1) + "]");
   }
-  if (s.rollouts_per_order < 1) {
-    throw std::invalid_argument("sweep.rollouts_per_order: must be >= 1");
+  if (s.rollouts_per_order < 1 || s.rollouts_per_order > s.demos_per_order) {
+    throw std::invalid_argument("sweep.rollouts_per_order: must be in [1, demos_per_order = " +
+                                std::to_string(s.demos_per_order) +
+                                "] (each starts from one demonstration's state)");
   }
+  if (s.new_start_rollouts < 0) {
+    throw std::invalid_argument("sweep.new_start_rollouts: must be >= 0");
+  }
+  if (!(s.dart_noise >= 0)) throw std::invalid_argument("sweep.dart_noise: must be >= 0");
   if (s.methods.empty()) throw std::invalid_argument("sweep.methods: none given");
   if (s.rollout_max_steps < 1) throw std::invalid_argument("sweep.rollout_max_steps: must be >= 1");
   validate(s.train);
@@ -133,28 +143,49 @@ std::vector<int> training_order_indices(int num_orders, int held_out, std::uint6
 
 namespace {
 
-// Rolls out one trained policy on every order (evaluate_rollouts: own kitchen and renderer, as
-// it runs on its own thread while the next policy trains) and fills the cell's counts.
+// Rolls out one trained policy on every order under both protocols (evaluate_rollouts: own
+// kitchen and renderer, as it runs on its own thread while the next policy trains) and fills
+// the cell's counts.
 void evaluate_cell(const SweepSpec& spec, const std::vector<std::vector<sim::Subtask>>& orders,
                    const DemoSet& demos, const std::set<int>& in_domain, const LabelMethod& method,
                    std::uint64_t label_seed, Policy& policy, encode::Encoder& encoder,
                    SweepCell& cell, std::vector<double>& policy_ms) {
+  struct Tag {
+    int order;
+    bool new_start;
+  };
   std::vector<ConditionedRollouts> items;
-  for (std::size_t o = 0; o < orders.size(); ++o) {
-    const EmbeddedEpisode& condition = demos.conditioning[o];
+  std::vector<Tag> tags;
+  const auto add = [&](int o, const EmbeddedEpisode& demo, std::vector<std::uint64_t> seeds,
+                       bool new_start) {
     ConditionedRollouts item;
-    item.demo = &condition;
-    item.subgoals = demo_subgoals(condition, method, spec.decompose, label_seed);
+    item.demo = &demo;
+    item.subgoals = demo_subgoals(demo, method, spec.decompose, label_seed);
     item.order = orders[o];
-    for (int k = 0; k < spec.rollouts_per_order; ++k) {
-      item.seeds.push_back(rollout_seed(spec, static_cast<int>(o), k));
-    }
+    item.seeds = std::move(seeds);
     items.push_back(std::move(item));
+    tags.push_back({o, new_start});
+  };
+  for (int o = 0; o < static_cast<int>(orders.size()); ++o) {
+    // The authors' protocol: one rollout per demonstration, from its own initial state (fewer
+    // where the expert failed some of the order's demonstrations).
+    const std::vector<EmbeddedEpisode>& own = demos.training[o];
+    const int k_max = std::min<int>(spec.rollouts_per_order, static_cast<int>(own.size()));
+    for (int k = 0; k < k_max; ++k) add(o, own[k], {own[k].seed}, false);
+    if (spec.new_start_rollouts > 0) {
+      std::vector<std::uint64_t> seeds;
+      for (int k = 0; k < spec.new_start_rollouts; ++k) seeds.push_back(rollout_seed(spec, o, k));
+      add(o, demos.conditioning[o], std::move(seeds), true);
+    }
   }
   evaluate_rollouts(
       encoder, policy, items, spec.rollout_max_steps, spec.relay,
-      [&](std::size_t o, std::uint64_t, const RolloutResult& r) {
-        (in_domain.count(static_cast<int>(o)) ? cell.in_domain : cell.out_of_domain).add(r);
+      [&](std::size_t i, std::uint64_t seed, const RolloutResult& r) {
+        const bool id = in_domain.count(tags[i].order) > 0;
+        RolloutTally& tally = tags[i].new_start ? (id ? cell.in_domain_new : cell.out_of_domain_new)
+                                                : (id ? cell.in_domain : cell.out_of_domain);
+        tally.add(r);
+        cell.rollouts.push_back({tags[i].order, seed, tags[i].new_start, r.completed, r.steps});
         policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
       });
 }
@@ -162,18 +193,24 @@ void evaluate_cell(const SweepSpec& spec, const std::vector<std::vector<sim::Sub
 SweepRow summarize(const std::string& method, const std::vector<SweepCell>& cells) {
   SweepRow row;
   row.method = method;
-  std::vector<double> ids, idc, oods, oodc;
-  for (const SweepCell& c : cells) {
-    if (c.method != method) continue;
-    ids.push_back(c.in_domain.success());
-    idc.push_back(c.in_domain.completion());
-    oods.push_back(c.out_of_domain.success());
-    oodc.push_back(c.out_of_domain.completion());
-  }
-  row.id_success = mean_std(ids);
-  row.id_completion = mean_std(idc);
-  row.ood_success = mean_std(oods);
-  row.ood_completion = mean_std(oodc);
+  const auto over_cells = [&](auto metric) {
+    std::vector<double> values;
+    for (const SweepCell& c : cells) {
+      if (c.method == method) values.push_back(metric(c));
+    }
+    return mean_std(values);
+  };
+  row.id_success = over_cells([](const SweepCell& c) { return c.in_domain.success(); });
+  row.id_completion = over_cells([](const SweepCell& c) { return c.in_domain.completion(); });
+  row.ood_success = over_cells([](const SweepCell& c) { return c.out_of_domain.success(); });
+  row.ood_completion = over_cells([](const SweepCell& c) { return c.out_of_domain.completion(); });
+  row.id_new_success = over_cells([](const SweepCell& c) { return c.in_domain_new.success(); });
+  row.id_new_completion =
+      over_cells([](const SweepCell& c) { return c.in_domain_new.completion(); });
+  row.ood_new_success =
+      over_cells([](const SweepCell& c) { return c.out_of_domain_new.success(); });
+  row.ood_new_completion =
+      over_cells([](const SweepCell& c) { return c.out_of_domain_new.completion(); });
   return row;
 }
 
@@ -189,11 +226,15 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
   const DemoSet demos = record_demos(spec, orders, encoder, result, progress);
   result.demo_seconds = bus::seconds_since(start);
 
-  const EmbeddedEpisode& any = demos.conditioning.front();
+  const EmbeddedEpisode* any = nullptr;
+  for (const std::vector<EmbeddedEpisode>& of_order : demos.training) {
+    if (!of_order.empty()) any = &of_order.front();
+  }
+  if (!any) throw std::runtime_error("sweep: the expert failed every demonstration");
   PolicyDims dims;
-  dims.embedding_dim = static_cast<int>(any.embeddings.cols());
-  dims.proprio_dim = static_cast<int>(any.proprio.cols());
-  dims.action_dim = static_cast<int>(any.actions.cols());
+  dims.embedding_dim = static_cast<int>(any->embeddings.cols());
+  dims.proprio_dim = static_cast<int>(any->proprio.cols());
+  dims.action_dim = static_cast<int>(any->actions.cols());
   dims.input_dim = spec.train.input_dim;
 
   // One cell per (method, partition). While cell i's rollouts run on a second thread, cell i+1

@@ -4,12 +4,18 @@
 ///
 /// Protocol (paper section 4): every order of a task set (4 subtasks: 24 orders); per partition
 /// seed, `held_out` orders are out-of-domain and the rest train; `demos_per_order` scripted
-/// demonstrations of each training order are the training data. Every order also has one
-/// conditioning demonstration (never trained on). A rollout of order o starts from a new
-/// initial state and follows the conditioning demonstration of o: its subgoals under the
-/// method (final: its last frame; uvd: its UVD decomposition; ...), by goal relaying. In-domain
-/// = training orders, out-of-domain = held-out ones. The same rollout initial states serve
-/// every method and partition (a paired comparison).
+/// demonstrations of each order are recorded, and those of the training orders are the
+/// training data. In-domain = training orders, out-of-domain = held-out ones.
+///
+/// Rollouts, two protocols:
+/// - The authors' (zcczhang/UVD; the main columns): rollout k of order o starts from the initial
+///   state of demonstration k of o and follows that demonstration's subgoals under the method
+///   (final: its last frame; uvd: its UVD decomposition; ...) by goal relaying, so every subgoal
+///   image shows the scene the policy acts in. For in-domain orders these demonstrations are
+///   training data (as in the authors' rollout set); for held-out ones they were never trained on.
+/// - New initial states (the extra columns, harder): rollouts of order o start from states no
+///   demonstration started from and follow o's conditioning demonstration (never trained on).
+/// The same rollout initial states serve every method and partition (a paired comparison).
 
 #include <cstdint>
 #include <functional>
@@ -33,12 +39,14 @@ struct SweepSpec {
   int partitions = 3;                ///< Partition seeds (each trains every method once).
   int held_out = 8;                  ///< Out-of-domain orders per partition.
   int demos_per_order = 4;           ///< Training demonstrations per training order.
-  int rollouts_per_order = 1;        ///< Rollouts per order, model and partition.
+  int rollouts_per_order = 3;        ///< Authors' protocol: rollouts per order (<= demos).
+  int new_start_rollouts = 1;        ///< New initial states: rollouts per order (0 = none).
   std::vector<LabelMethod> methods;  ///< Rows of the table.
   TrainOptions train;                ///< Optimisation (its seed is offset per partition).
   DecomposeParams decompose;         ///< UVD labels and UVD subgoals (uvdd's defaults).
   RelayParams relay;                 ///< Goal relay (uvdd's defaults).
   sim::ExpertParams expert;          ///< The demonstrator's timing.
+  double dart_noise = 0;             ///< Training demonstrations' DART noise (EpisodeSpec).
   int width = 224;                   ///< Camera image size.
   int height = 224;                  ///< Camera image size.
   int demo_max_steps = 900;          ///< Step limit of a demonstration.
@@ -49,14 +57,26 @@ struct SweepSpec {
 /// Throws std::invalid_argument naming the field for an impossible spec.
 void validate(const SweepSpec& spec);
 
+/// One rollout of a cell.
+struct SweepRollout {
+  int order = 0;           ///< Index into all_orders(task_set).
+  std::uint64_t seed = 0;  ///< Initial state.
+  bool new_start = false;  ///< From a new initial state (else from its demonstration's).
+  int completed = 0;       ///< Subtasks completed.
+  int steps = 0;           ///< Control steps taken.
+};
+
 /// One method trained and evaluated on one partition.
 struct SweepCell {
   std::string method;                        ///< LabelMethod::name().
   int partition = 0;                         ///< Partition index.
   std::vector<std::string> training_orders;  ///< In-domain orders.
   std::vector<std::string> held_out_orders;  ///< Out-of-domain orders.
-  RolloutTally in_domain;                    ///< Rollouts of training orders.
-  RolloutTally out_of_domain;                ///< Rollouts of held-out orders.
+  RolloutTally in_domain;                    ///< Training orders, from their demos' starts.
+  RolloutTally out_of_domain;                ///< Held-out orders, from their demos' starts.
+  RolloutTally in_domain_new;                ///< Training orders, from new initial states.
+  RolloutTally out_of_domain_new;            ///< Held-out orders, from new initial states.
+  std::vector<SweepRollout> rollouts;        ///< Every rollout, in the order they ran.
   double final_loss = 0;                     ///< Training loss at the end.
   double train_seconds = 0;                  ///< Optimisation wall time.
 };
@@ -70,7 +90,9 @@ struct MeanStd {
 /// One row of the table: a method over all partitions.
 struct SweepRow {
   std::string method;
-  MeanStd id_success, id_completion, ood_success, ood_completion;
+  MeanStd id_success, id_completion, ood_success, ood_completion;  ///< Authors' protocol.
+  MeanStd id_new_success, id_new_completion;    ///< New initial states, in-domain.
+  MeanStd ood_new_success, ood_new_completion;  ///< New initial states, out-of-domain.
 };
 
 /// Everything a sweep measured.

@@ -46,11 +46,13 @@ diff -u "$dir/policy_run.toml" "$dir/policy_run_lean.toml" ||
 [[ $(toml_value "$dir/policy_evaluate.toml" seed) == 1000000 ]] ||
   { echo "evaluate: seed default"; exit 1; }
 # table's own defaults (the configuration of the README's Table I).
-[[ $(toml_value "$dir/policy_table.toml" steps) == 700 ]] || { echo "table: steps default"; exit 1; }
+[[ $(toml_value "$dir/policy_table.toml" steps) == 3000 ]] || { echo "table: steps default"; exit 1; }
 [[ $(toml_value "$dir/policy_table.toml" timing) == regular ]] ||
   { echo "table: timing default"; exit 1; }
-[[ $(toml_value "$dir/policy_train.toml" steps) != 700 ]] ||
-  { echo "train: steps took table's default"; exit 1; }
+[[ $(toml_value "$dir/policy_table.toml" input-dim) == 64 ]] ||
+  { echo "table: input-dim default"; exit 1; }
+[[ $(toml_value "$dir/policy_train.toml" input-dim) == 0 ]] ||
+  { echo "train: input-dim took table's default"; exit 1; }
 
 round_trip uvdd_quotes "$bin/uvdd" -- --prefix 'LAB"1\'
 [[ $(toml_value "$dir/uvdd_quotes.toml" prefix) == 'LAB"1\' ]] || { echo "uvdd: prefix changed"; exit 1; }

@@ -35,6 +35,11 @@ add_test(NAME policy_learns
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/policy_learns_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(policy_learns PROPERTIES TIMEOUT 1800)
 
+# `uvd-policy evaluate --start demo` starts from the demonstrations' own initial states.
+add_test(NAME policy_evaluate_start_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/evaluate_start_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(policy_evaluate_start_cli PROPERTIES TIMEOUT 300)
+
 # `uvd-policy train` drops demonstrations that failed their task and refuses a dataset of them.
 add_test(NAME policy_train_drops_failed_demos
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_drops_failed_cli_test.sh ${CMAKE_BINARY_DIR}/bin)

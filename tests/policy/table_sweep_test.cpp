@@ -44,22 +44,33 @@ TEST(TableSweep, RefusesImpossibleSpecsNamingTheField) {
   spec.held_out = 8;
   spec.demos_per_order = 900;  // would share seeds with the conditioning demonstrations
   EXPECT_THROW(validate(spec), std::invalid_argument);
+  spec.demos_per_order = 2;  // fewer demonstrations than rollouts that start from them
+  spec.rollouts_per_order = 3;
+  try {
+    validate(spec);
+    FAIL() << "3 rollouts from 2 demonstrations' states was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rollouts_per_order"), std::string::npos) << e.what();
+  }
   spec.demos_per_order = 4;
   spec.methods.clear();
   EXPECT_THROW(validate(spec), std::invalid_argument);
 }
 
-TEST(TableSweep, EveryOrderIsRolledOutOnceAsInDomainOrOutOfDomain) {
+TEST(TableSweep, EveryOrderIsRolledOutFromItsDemosStartsAndFromNewStates) {
   SweepSpec spec;
   spec.task_set = {sim::Subtask::kLightSwitch, sim::Subtask::kMicrowave};  // 2 orders
   spec.partitions = 2;
   spec.held_out = 1;
-  spec.demos_per_order = 1;
+  spec.demos_per_order = 2;
+  spec.rollouts_per_order = 2;
+  spec.new_start_rollouts = 1;
   spec.methods = {parse_label_method("final", "--methods"), parse_label_method("uvd", "--methods")};
   spec.train.steps = 2;
   spec.train.batch_size = 8;
   spec.width = spec.height = 48;
   spec.rollout_max_steps = 5;
+  spec.seed = 40;
   auto encoder = encode::make_encoder("pixel");
   int cells_done = 0;
   const SweepResult r = run_sweep(spec, *encoder, {}, [&](const SweepCell&) { ++cells_done; });
@@ -67,17 +78,49 @@ TEST(TableSweep, EveryOrderIsRolledOutOnceAsInDomainOrOutOfDomain) {
   EXPECT_EQ(cells_done, 4);
   ASSERT_EQ(r.rows.size(), 2u);
   EXPECT_EQ(r.rows[0].method, "final");
-  EXPECT_EQ(r.demos, 4);  // per order: 1 training + 1 conditioning demonstration
+  EXPECT_EQ(r.demos, 6);  // per order: 2 training + 1 conditioning demonstration
   for (const SweepCell& c : r.cells) {
-    EXPECT_EQ(c.in_domain.rollouts, 1) << c.method << " p" << c.partition;
-    EXPECT_EQ(c.out_of_domain.rollouts, 1) << c.method << " p" << c.partition;
+    EXPECT_EQ(c.in_domain.rollouts, 2) << c.method << " p" << c.partition;
+    EXPECT_EQ(c.out_of_domain.rollouts, 2) << c.method << " p" << c.partition;
+    EXPECT_EQ(c.in_domain_new.rollouts, 1) << c.method << " p" << c.partition;
+    EXPECT_EQ(c.out_of_domain_new.rollouts, 1) << c.method << " p" << c.partition;
     ASSERT_EQ(c.training_orders.size(), 1u);
     ASSERT_EQ(c.held_out_orders.size(), 1u);
     EXPECT_NE(c.training_orders[0], c.held_out_orders[0]);
-    EXPECT_EQ(c.in_domain.subtasks, 2);
+    EXPECT_EQ(c.in_domain.subtasks, 4);
+    // The authors' protocol starts rollout k of order o where demonstration k of o started
+    // (seed + 1000 o + k); new initial states are seeds no demonstration starts from.
+    std::set<std::uint64_t> own, fresh;
+    for (const SweepRollout& rollout : c.rollouts) {
+      (rollout.new_start ? fresh : own).insert(rollout.seed);
+    }
+    EXPECT_EQ(own, (std::set<std::uint64_t>{40, 41, 1040, 1041})) << c.method;
+    ASSERT_EQ(fresh.size(), 2u);
+    EXPECT_GE(*fresh.begin(), 40u + 1000000u);
   }
   EXPECT_EQ(r.cells[0].training_orders, r.cells[2].training_orders);  // same partition, 2 methods
   EXPECT_GT(r.policy_ms.size(), 0u);
+}
+
+TEST(TableSweep, WithoutNewStateRolloutsNoConditioningDemoIsRecorded) {
+  SweepSpec spec;
+  spec.task_set = {sim::Subtask::kLightSwitch, sim::Subtask::kMicrowave};
+  spec.partitions = 1;
+  spec.held_out = 1;
+  spec.demos_per_order = 1;
+  spec.rollouts_per_order = 1;
+  spec.new_start_rollouts = 0;
+  spec.methods = {parse_label_method("final", "--methods")};
+  spec.train.steps = 1;
+  spec.train.batch_size = 8;
+  spec.width = spec.height = 48;
+  spec.rollout_max_steps = 3;
+  auto encoder = encode::make_encoder("pixel");
+  const SweepResult r = run_sweep(spec, *encoder);
+  EXPECT_EQ(r.demos, 2);
+  ASSERT_EQ(r.cells.size(), 1u);
+  EXPECT_EQ(r.cells[0].in_domain_new.rollouts + r.cells[0].out_of_domain_new.rollouts, 0);
+  EXPECT_EQ(r.cells[0].rollouts.size(), 2u);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 /// @file `uvd-policy evaluate`: in-process rollouts of a trained policy in the kitchen, each
 /// conditioned on one demonstration of a dataset (its subgoals, followed by goal relaying),
-/// from initial states no demonstration started from. Prints success and completion.
+/// from initial states no demonstration started from (--start new) or from each
+/// demonstration's own (--start demo, the authors' protocol). Prints success and completion.
 
 #include <algorithm>
 #include <cstdio>
@@ -33,14 +34,19 @@ void run(const PolicyConfig& config) {
   const LabelMethod goals =
       parse_label_method(config.goals.empty() ? model.card.labels : config.goals, "--goals");
   validate(decompose);
+  const bool from_demo = config.start == "demo";
+  if (from_demo && config.rollouts != 1) {
+    throw std::invalid_argument(
+        "--rollouts: must be 1 with --start demo (rollouts from one state are the same)");
+  }
   const bool bars = !config.quiet && term::stderr_is_terminal();
   term::ProgressBar loading("embed", bars, "demos", "demos/s");
   const std::vector<EmbeddedEpisode> demos = load_dataset(
       config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
   loading.finish();
 
-  // Demonstration i's rollouts start from seeds seed + i * rollouts, ...; its labels draw from the
-  // first.
+  // Demonstration i's rollouts start from seeds seed + i * rollouts, ... (or from its own seed);
+  // its labels draw from the first.
   std::vector<ConditionedRollouts> items;
   std::uint64_t seed = config.seed;
   for (const EmbeddedEpisode& demo : demos) {
@@ -48,7 +54,10 @@ void run(const PolicyConfig& config) {
     item.demo = &demo;
     item.subgoals = demo_subgoals(demo, goals, decompose, seed);
     item.order = sim::parse_task_order(demo.order_text());
-    for (int k = 0; k < config.rollouts; ++k) item.seeds.push_back(seed++);
+    for (int k = 0; k < config.rollouts; ++k) {
+      item.seeds.push_back(from_demo ? demo.seed : seed);
+      ++seed;
+    }
     items.push_back(std::move(item));
   }
   std::map<std::string, RolloutTally> by_order;
@@ -77,10 +86,11 @@ void run(const PolicyConfig& config) {
   progress.finish();
 
   std::printf(
-      "evaluate: model %s (labels %s), goals %s, %d rollouts from new initial states, "
-      "max %d steps, %d threads\n",
+      "evaluate: model %s (labels %s), goals %s, %d rollouts from %s, max %d steps, %d "
+      "threads\n",
       config.model.c_str(), model.card.labels.c_str(), goals.name().c_str(), all.rollouts,
-      config.max_steps, threads);
+      from_demo ? "the demos' own initial states" : "new initial states", config.max_steps,
+      threads);
   std::printf("  %-48s %8s %8s %10s\n", "task order", "rollouts", "success", "completion");
   for (const auto& [order, t] : by_order) {
     std::printf("  %-48s %8d %8.3f %10.3f\n", order.c_str(), t.rollouts, t.success(),
@@ -96,6 +106,7 @@ void run(const PolicyConfig& config) {
     const nlohmann::json j = {{"model", config.model},
                               {"labels", model.card.labels},
                               {"goals", goals.name()},
+                              {"start", config.start},
                               {"encoder", encoder->name()},
                               {"success", all.success()},
                               {"completion", all.completion()},

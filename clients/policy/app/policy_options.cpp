@@ -59,6 +59,12 @@ options::OptionTable<PolicyConfig> build_table() {
       options::decompose_options(kDecomposeFields),
       {
           number("rollouts", &C::rollouts, 2, 1, 10000, "Rollouts per conditioning demo"),
+          options::choice("start", &C::start, "new", {"new", "demo"},
+                          "Rollouts start from new initial states (from --seed) or from the "
+                          "conditioning demo's own (the authors' protocol; --rollouts 1)"),
+          number("new-start-rollouts", &C::new_start_rollouts, 1, 0, 10000,
+                 "Extra columns: rollouts per order from new initial states, following a "
+                 "conditioning demo never trained on (0 = none)"),
           number("max-steps", &C::max_steps, 600, 1, 100000, "Step limit per rollout"),
           // Bounds as uvdd's --epsilon and --delta.
           number("epsilon", &C::epsilon, relay.epsilon, 1e-9, 10.0,
@@ -91,6 +97,9 @@ options::OptionTable<PolicyConfig> build_table() {
           number("height", &C::height, 224, 16, 1024, "Camera image height (pixels)"),
           options::choice("timing", &C::timing, "human", {"human", "regular"},
                           "Demonstrator timing: human (speed per movement, pauses) or regular"),
+          number("dart-noise", &C::dart_noise, 0.005, 0.0, 0.05,
+                 "Training demonstrations: DART noise added to the executed displacement (m, "
+                 "std; the expert's own action is recorded)"),
       },
   });
 }
@@ -111,38 +120,55 @@ std::vector<CommandOptions> build_commands() {
         "normalize", "threads", "quiet"},
        {}},
       {"evaluate",
-       {"model", "data", "goals", "encoder", "rollouts", "seed", "max-steps", "min-interval",
-        "gamma", "window", "normalize", "epsilon", "delta", "threads", "json", "quiet"},
+       {"model", "data", "goals", "encoder", "rollouts", "start", "seed", "max-steps",
+        "min-interval", "gamma", "window", "normalize", "epsilon", "delta", "threads", "json",
+        "quiet"},
        // Initial states far from the seeds `uvd-sim generate` starts demonstrations from.
        {number("seed", &C::seed, std::uint64_t{1000000}, 0, kMaxSeed,
                "Initial state of the first rollout (then +1 each)")}},
       {"table",
-       {"out",           "tasks",        "methods",
-        "partitions",    "held-out",     "demos-per-order",
-        "rollouts",      "encoder",      "width",
-        "height",        "timing",       "steps",
-        "batch-size",    "lr",           "weight-decay",
-        "max-grad-norm", "seed",         "drop-idle",
-        "input-dim",     "min-interval", "gamma",
-        "window",        "normalize",    "max-steps",
-        "epsilon",       "delta",        "threads",
-        "quiet"},
-       // The configuration of the README's table, measured at 61.7 min for all 15 models on 2
-       // cores (a step costs ~0.15 s alone, ~0.3 s beside the rollouts). lr 1e-3 (above the
-       // paper's 3e-4: our schedule is ~100x shorter) and regular timing were chosen on the
-       // light-switch task alone, never on the 24 orders: 12 regular demos x 500 steps gave
-       // 25% success there, human-timed ones 8%. 96 x 96 frames suffice for the 32 x 32 pixel
-       // encoder.
-       {number("rollouts", &C::rollouts, 1, 1, 10000, "Rollouts per order, method and partition"),
-        number("steps", &C::steps, 700, 1, 10000000, "Optimiser steps per model"),
+       {"out",          "tasks",
+        "methods",      "partitions",
+        "held-out",     "demos-per-order",
+        "rollouts",     "new-start-rollouts",
+        "encoder",      "width",
+        "height",       "timing",
+        "dart-noise",   "steps",
+        "batch-size",   "lr",
+        "weight-decay", "max-grad-norm",
+        "seed",         "drop-idle",
+        "input-dim",    "min-interval",
+        "gamma",        "window",
+        "normalize",    "max-steps",
+        "epsilon",      "delta",
+        "threads",      "quiet"},
+       // The configuration of the README's table. The policy's recipe is the one the ablation
+       // of docs/results.md found on one order's validation demos (never a held-out order):
+       // idle steps left out, a 64-d principal-component input (a step ~6x cheaper, so 3000
+       // steps fit), more demonstrations, DART. lr 1e-3 (above the paper's 3e-4: our schedule
+       // is ~50x shorter) and regular timing were chosen on the light-switch task alone.
+       // 96 x 96 frames suffice for the 32 x 32 pixel encoder; regular demos of 4 subtasks take
+       // ~190 steps, so 400 is twice that.
+       {number("rollouts", &C::rollouts, 3, 1, 899,
+               "Rollouts per order (authors' protocol: each from one of the order's first "
+               "demonstrations' initial state, following its subgoals; <= --demos-per-order)"),
+        number("demos-per-order", &C::demos_per_order, 10, 1, 899,
+               "Demonstrations recorded per order (those of training orders are trained on)"),
+        number("steps", &C::steps, 3000, 1, 10000000, "Optimiser steps per model"),
         number("batch-size", &C::batch_size, 256, 2, 65536, "Samples per step"),
         number("lr", &C::learning_rate, 1e-3, 1e-12, 10.0,
                "Initial AdamW learning rate (cosine decay to 0)"),
+        number("drop-idle", &C::drop_idle, 0.001, 0.0, 1.0,
+               "Leave out of training the idle steps: displacement under this (m), gripper "
+               "unchanged (0 = keep all)"),
+        number("input-dim", &C::input_dim, 64, 0, 65536,
+               "Project embeddings to this many principal components of the training frames "
+               "before the network (0 = none)"),
         number("width", &C::width, 96, 16, 1024, "Camera image width (pixels)"),
         number("height", &C::height, 96, 16, 1024, "Camera image height (pixels)"),
         options::choice("timing", &C::timing, "regular", {"human", "regular"},
                         "Demonstrator timing: human (speed per movement, pauses) or regular"),
-        number("max-steps", &C::max_steps, 500, 1, 100000,
+        number("max-steps", &C::max_steps, 400, 1, 100000,
                "Step limit per rollout (regular demos of 4 subtasks take ~190, human 260-530)")}},
       {"run",
        {"model", "stream", "encoder", "lcm-url", "prefix", "threads", "goal-timeout-ms",

@@ -42,10 +42,23 @@ nlohmann::json result_json(const SweepSpec& spec, const SweepResult& r, const Po
                     {"id_success", mean_std_json(row.id_success)},
                     {"id_completion", mean_std_json(row.id_completion)},
                     {"ood_success", mean_std_json(row.ood_success)},
-                    {"ood_completion", mean_std_json(row.ood_completion)}});
+                    {"ood_completion", mean_std_json(row.ood_completion)},
+                    {"id_new_success", mean_std_json(row.id_new_success)},
+                    {"id_new_completion", mean_std_json(row.id_new_completion)},
+                    {"ood_new_success", mean_std_json(row.ood_new_success)},
+                    {"ood_new_completion", mean_std_json(row.ood_new_completion)}});
   }
   nlohmann::json cells = nlohmann::json::array();
   for (const SweepCell& cell : r.cells) {
+    nlohmann::json rollouts = nlohmann::json::array();
+    for (const SweepRollout& rollout : cell.rollouts) {
+      rollouts.push_back(
+          {{"task_order", sim::format_task_order(sim::all_orders(spec.task_set)[rollout.order])},
+           {"seed", rollout.seed},
+           {"new_start", rollout.new_start},
+           {"completed", rollout.completed},
+           {"steps", rollout.steps}});
+    }
     cells.push_back({{"method", cell.method},
                      {"partition", cell.partition},
                      {"training_orders", cell.training_orders},
@@ -56,14 +69,26 @@ nlohmann::json result_json(const SweepSpec& spec, const SweepResult& r, const Po
                      {"ood_completion", cell.out_of_domain.completion()},
                      {"id_rollouts", cell.in_domain.rollouts},
                      {"ood_rollouts", cell.out_of_domain.rollouts},
+                     {"id_new_success", cell.in_domain_new.success()},
+                     {"id_new_completion", cell.in_domain_new.completion()},
+                     {"ood_new_success", cell.out_of_domain_new.success()},
+                     {"ood_new_completion", cell.out_of_domain_new.completion()},
+                     {"id_new_rollouts", cell.in_domain_new.rollouts},
+                     {"ood_new_rollouts", cell.out_of_domain_new.rollouts},
                      {"final_loss", cell.final_loss},
-                     {"train_seconds", cell.train_seconds}});
+                     {"train_seconds", cell.train_seconds},
+                     {"rollouts", rollouts}});
   }
   return {{"encoder", c.encoder},
           {"partitions", spec.partitions},
           {"held_out", spec.held_out},
           {"demos_per_order", spec.demos_per_order},
           {"rollouts_per_order", spec.rollouts_per_order},
+          {"new_start_rollouts", spec.new_start_rollouts},
+          {"dart_noise", spec.dart_noise},
+          {"drop_idle", spec.train.drop_idle},
+          {"input_dim", spec.train.input_dim},
+          {"learning_rate", spec.train.learning_rate},
           {"timing", c.timing},
           {"width", spec.width},
           {"height", spec.height},
@@ -90,6 +115,11 @@ void write_chart(const std::string& path, const SweepResult& r, const PolicyConf
   chart.y_label = "fraction";
   chart.groups = {"in-domain success", "in-domain completion", "out-of-domain success",
                   "out-of-domain completion"};
+  const bool new_starts = c.new_start_rollouts > 0;
+  if (new_starts) {
+    chart.groups.insert(chart.groups.end(), {"new states: in-domain completion",
+                                             "new states: out-of-domain completion"});
+  }
   int colour = 0;
   for (const SweepRow& row : r.rows) {
     report::BarSeries s;
@@ -99,6 +129,12 @@ void write_chart(const std::string& path, const SweepResult& r, const PolicyConf
          {&row.id_success, &row.id_completion, &row.ood_success, &row.ood_completion}) {
       s.values.push_back(m->mean);
       s.errors.push_back(m->std);
+    }
+    if (new_starts) {
+      for (const MeanStd* m : {&row.id_new_completion, &row.ood_new_completion}) {
+        s.values.push_back(m->mean);
+        s.errors.push_back(m->std);
+      }
     }
     chart.series.push_back(s);
   }
@@ -113,6 +149,8 @@ void run(const PolicyConfig& config) {
   spec.held_out = config.held_out;
   spec.demos_per_order = config.demos_per_order;
   spec.rollouts_per_order = config.rollouts;
+  spec.new_start_rollouts = config.new_start_rollouts;
+  spec.dart_noise = config.dart_noise;
   spec.methods = parse_methods(config.methods);
   spec.train = train_options(config);
   spec.decompose = decompose_params(config);
@@ -128,12 +166,14 @@ void run(const PolicyConfig& config) {
   std::filesystem::create_directories(config.out);
 
   std::printf(
-      "table: %d orders, %d held out per partition, %d partitions, %d demos per training order "
-      "(%s timing), %zu methods, %d steps x batch %d, %d rollout(s) per order, max %d steps, "
+      "table: %d orders, %d held out per partition, %d partitions, %d demos per order (%s "
+      "timing, DART %.3g m), %zu methods, %d steps x batch %d (input %d-d, idle < %.3g m left "
+      "out), %d rollout(s) per order from its demos' starts + %d from new states, max %d steps, "
       "encoder %s, %dx%d, %d threads\n",
       static_cast<int>(sim::all_orders(spec.task_set).size()), spec.held_out, spec.partitions,
-      spec.demos_per_order, config.timing.c_str(), spec.methods.size(), spec.train.steps,
-      spec.train.batch_size, spec.rollouts_per_order, spec.rollout_max_steps,
+      spec.demos_per_order, config.timing.c_str(), spec.dart_noise, spec.methods.size(),
+      spec.train.steps, spec.train.batch_size, spec.train.input_dim, spec.train.drop_idle,
+      spec.rollouts_per_order, spec.new_start_rollouts, spec.rollout_max_steps,
       encoder->name().c_str(), spec.width, spec.height, threads);
   std::fflush(stdout);
 
@@ -155,21 +195,33 @@ void run(const PolicyConfig& config) {
         if (bars) std::fprintf(stderr, "\r\033[K");
         std::printf(
             "table: %-10s partition %d: loss %.4f, trained in %.0f s; in-domain success %.3f "
-            "completion %.3f, out-of-domain success %.3f completion %.3f\n",
+            "completion %.3f, out-of-domain success %.3f completion %.3f; new initial states: "
+            "in-domain %.3f / %.3f, out-of-domain %.3f / %.3f\n",
             cell.method.c_str(), cell.partition, cell.final_loss, cell.train_seconds,
             cell.in_domain.success(), cell.in_domain.completion(), cell.out_of_domain.success(),
-            cell.out_of_domain.completion());
+            cell.out_of_domain.completion(), cell.in_domain_new.success(),
+            cell.in_domain_new.completion(), cell.out_of_domain_new.success(),
+            cell.out_of_domain_new.completion());
         std::fflush(stdout);
       });
   train_bar.finish();
 
-  std::printf("\n%-12s %-22s %-22s %-22s %-22s\n", "method", "in-domain success",
-              "in-domain completion", "out-of-domain success", "out-of-domain completion");
   const auto cell = [](const MeanStd& m) { return fmt::format("{:.3f} +- {:.3f}", m.mean, m.std); };
-  for (const SweepRow& row : r.rows) {
-    std::printf("%-12s %-22s %-22s %-22s %-22s\n", row.method.c_str(), cell(row.id_success).c_str(),
-                cell(row.id_completion).c_str(), cell(row.ood_success).c_str(),
-                cell(row.ood_completion).c_str());
+  const auto print_rows = [&](const char* title, auto... metrics) {
+    std::printf("\n%s\n%-12s %-22s %-22s %-22s %-22s\n", title, "method", "in-domain success",
+                "in-domain completion", "out-of-domain success", "out-of-domain completion");
+    for (const SweepRow& row : r.rows) {
+      std::printf("%-12s", row.method.c_str());
+      for (const auto metric : {metrics...}) std::printf(" %-22s", cell(row.*metric).c_str());
+      std::printf("\n");
+    }
+  };
+  print_rows("From the conditioning demonstrations' initial states (the authors' protocol):",
+             &SweepRow::id_success, &SweepRow::id_completion, &SweepRow::ood_success,
+             &SweepRow::ood_completion);
+  if (spec.new_start_rollouts > 0) {
+    print_rows("From new initial states:", &SweepRow::id_new_success, &SweepRow::id_new_completion,
+               &SweepRow::ood_new_success, &SweepRow::ood_new_completion);
   }
   std::printf(
       "table: %d demos recorded (%d failed, dropped), %d frames; demos %.0f s, training %.0f s, "
