@@ -47,6 +47,7 @@ add_executable(uvd-policy
   app/train_command.cpp
   app/evaluate_command.cpp
   app/table_command.cpp
+  app/table_report.cpp
 )
 target_link_libraries(uvd-policy PRIVATE uvd_policy_cli uvd_policy uvd_report uvd_term uvd_options uvd_proto CLI11::CLI11 fmt::fmt)
 

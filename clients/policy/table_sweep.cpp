@@ -102,6 +102,10 @@ DemoSet record_demos(const SweepSpec& spec, const std::vector<std::vector<sim::S
 
 }  // namespace
 
+int cell_count(const SweepSpec& spec) {
+  return static_cast<int>(spec.methods.size()) * spec.partitions;
+}
+
 void validate(const SweepSpec& s) {
   const int orders = static_cast<int>(sim::all_orders(s.task_set).size());
   if (s.task_set.empty()) throw std::invalid_argument("sweep.tasks: empty task set");
@@ -125,6 +129,10 @@ void validate(const SweepSpec& s) {
   }
   if (!(s.dart_noise >= 0)) throw std::invalid_argument("sweep.dart_noise: must be >= 0");
   if (s.methods.empty()) throw std::invalid_argument("sweep.methods: none given");
+  if (s.only_cell < -1 || s.only_cell >= cell_count(s)) {
+    throw std::invalid_argument("sweep.only_cell: must be -1 (all) or in [0, " +
+                                std::to_string(cell_count(s) - 1) + "] (methods x partitions)");
+  }
   if (s.rollout_max_steps < 1) throw std::invalid_argument("sweep.rollout_max_steps: must be >= 1");
   validate(s.train);
   validate(s.decompose);
@@ -190,7 +198,7 @@ void evaluate_cell(const SweepSpec& spec, const std::vector<std::vector<sim::Sub
       });
 }
 
-SweepRow summarize(const std::string& method, const std::vector<SweepCell>& cells) {
+SweepRow summarize_method(const std::string& method, const std::vector<SweepCell>& cells) {
   SweepRow row;
   row.method = method;
   const auto over_cells = [&](auto metric) {
@@ -216,6 +224,13 @@ SweepRow summarize(const std::string& method, const std::vector<SweepCell>& cell
 
 }  // namespace
 
+std::vector<SweepRow> summarize_cells(const std::vector<LabelMethod>& methods,
+                                      const std::vector<SweepCell>& cells) {
+  std::vector<SweepRow> rows;
+  for (const LabelMethod& method : methods) rows.push_back(summarize_method(method.name(), cells));
+  return rows;
+}
+
 SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
                       const SweepProgress& progress, const CellDone& cell_done) {
   validate(spec);
@@ -239,7 +254,11 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
 
   // One cell per (method, partition). While cell i's rollouts run on a second thread, cell i+1
   // trains on this one (the two use different cores; every result is the same as in sequence).
-  const int num_cells = static_cast<int>(spec.methods.size()) * spec.partitions;
+  const int num_cells = cell_count(spec);
+  std::vector<int> to_run;
+  for (int c = 0; c < num_cells; ++c) {
+    if (spec.only_cell < 0 || c == spec.only_cell) to_run.push_back(c);
+  }
   result.cells.resize(num_cells);
   std::vector<std::set<int>> in_domain(spec.partitions);
   for (int p = 0; p < spec.partitions; ++p) {
@@ -256,8 +275,9 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
     evaluating.reset();
     if (cell_done) cell_done(result.cells[pending_cell]);
   };
-  const int total_steps = num_cells * spec.train.steps;
-  for (int c = 0; c < num_cells; ++c) {
+  const int total_steps = static_cast<int>(to_run.size()) * spec.train.steps;
+  for (std::size_t run = 0; run < to_run.size(); ++run) {
+    const int c = to_run[run];
     const LabelMethod& method = spec.methods[c / spec.partitions];
     const int p = c % spec.partitions;
     SweepCell& cell = result.cells[c];
@@ -279,7 +299,7 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
     drop_idle_samples(data, training, train.drop_idle);
     auto policy = std::make_unique<Policy>(dims, train.seed);
     const TrainResult trained = train_policy(*policy, data, train, [&](int step, double) {
-      if (progress) progress("train", c * spec.train.steps + step, total_steps);
+      if (progress) progress("train", static_cast<int>(run) * spec.train.steps + step, total_steps);
     });
     cell.final_loss = final_loss(trained.losses);
     cell.train_seconds = trained.seconds;
@@ -297,12 +317,14 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
         });
   }
   finish_pending();
+  if (spec.only_cell >= 0) {
+    result.cells = {result.cells[spec.only_cell]};
+    policy_ms_of = {policy_ms_of[spec.only_cell]};
+  }
   for (const std::vector<double>& ms : policy_ms_of) {
     result.policy_ms.insert(result.policy_ms.end(), ms.begin(), ms.end());
   }
-  for (const LabelMethod& method : spec.methods) {
-    result.rows.push_back(summarize(method.name(), result.cells));
-  }
+  result.rows = summarize_cells(spec.methods, result.cells);
   result.wall_seconds = bus::seconds_since(start);
   return result;
 }

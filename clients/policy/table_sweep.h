@@ -52,7 +52,13 @@ struct SweepSpec {
   int demo_max_steps = 900;          ///< Step limit of a demonstration.
   int rollout_max_steps = 600;       ///< Step limit of a rollout.
   std::uint64_t seed = 0;            ///< Base of every seed (demos, partitions, rollouts).
+  /// Run only this cell (method-major index: method c / partitions, partition c % partitions;
+  /// -1 = all): one task of a job array. Its result equals the cell of a whole run.
+  int only_cell = -1;
 };
+
+/// Number of cells of a sweep: methods x partitions.
+int cell_count(const SweepSpec& spec);
 
 /// Throws std::invalid_argument naming the field for an impossible spec.
 void validate(const SweepSpec& spec);
@@ -108,6 +114,10 @@ struct SweepResult {
   double wall_seconds = 0;        ///< The whole sweep.
   std::vector<double> policy_ms;  ///< Per-action policy forward times (all rollouts).
 };
+
+/// The rows of the table: per method of `methods`, mean and std over its cells in `cells`.
+std::vector<SweepRow> summarize_cells(const std::vector<LabelMethod>& methods,
+                                      const std::vector<SweepCell>& cells);
 
 /// Reports progress: phase ("demos" or "train"), done and total units of that phase.
 using SweepProgress = std::function<void(const std::string& phase, int done, int total)>;

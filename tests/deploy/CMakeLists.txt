@@ -6,6 +6,14 @@ add_test(NAME slurm_array_equals_unsharded_run
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_array_equals_unsharded_run PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
+# deploy/slurm/submit-table.sh: Table I as a job array (one task per cell) and its summary
+# equal a local `uvd-policy table` of the same tiny configuration.
+add_test(NAME slurm_table_array_equals_local_table
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/e2e/netns_run.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/slurm_table_test.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_table_array_equals_local_table PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
 # deploy/k8s without a cluster: the Jobs parse as Indexed Jobs, and their commands run here as
 # the pods would (one per index), giving a complete summary.
 add_test(NAME k8s_jobs_parse_and_their_commands_cover_the_dataset

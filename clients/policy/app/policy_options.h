@@ -57,6 +57,9 @@ struct PolicyConfig {
   int width = 0;                 ///< table: camera image width.
   int height = 0;                ///< table: camera image height.
   std::string timing;            ///< table: the demonstrator's timing (human|regular).
+  int cell = -1;                 ///< table: run only this cell (-1 = all).
+  bool summarize = false;        ///< table: make the table of the cells' files.
+  bool list_cells = false;       ///< table: list the cells and exit.
 };
 
 /// Every option, in --help order (a subcommand may give an option its own default: see

@@ -1,6 +1,8 @@
 /// @file `uvd-policy table`: the paper's Table I in our kitchen (in-domain and out-of-domain
 /// success and completion per goal-label method, mean and std over partition seeds). Prints the
-/// table, writes OUT/table.json and OUT/table.png, and its wall time.
+/// table, writes OUT/table.json and OUT/table.png, and its wall time. As a job array: `--cell I`
+/// runs one (method, partition) cell into OUT/cells/cell-I.json, `--summarize` makes the table
+/// of all of them, `--list-cells` lists them (deploy/slurm/submit-table.sh).
 
 #include <fmt/format.h>
 
@@ -13,11 +15,10 @@
 
 #include "clients/policy/app/commands.h"
 #include "clients/policy/app/policy_options.h"
+#include "clients/policy/app/table_report.h"
 #include "clients/policy/policy.h"
 #include "clients/policy/table_sweep.h"
 #include "clients/term/progress_bar.h"
-#include "daemon/report/bar_chart.h"
-#include "daemon/report/plot.h"
 #include "sim/expert.h"
 #include "sim/subtask.h"
 
@@ -33,116 +34,70 @@ std::vector<LabelMethod> parse_methods(const std::string& text) {
   return methods;
 }
 
-nlohmann::json mean_std_json(const MeanStd& m) { return {{"mean", m.mean}, {"std", m.std}}; }
-
-nlohmann::json result_json(const SweepSpec& spec, const SweepResult& r, const PolicyConfig& c) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (const SweepRow& row : r.rows) {
-    rows.push_back({{"method", row.method},
-                    {"id_success", mean_std_json(row.id_success)},
-                    {"id_completion", mean_std_json(row.id_completion)},
-                    {"ood_success", mean_std_json(row.ood_success)},
-                    {"ood_completion", mean_std_json(row.ood_completion)},
-                    {"id_new_success", mean_std_json(row.id_new_success)},
-                    {"id_new_completion", mean_std_json(row.id_new_completion)},
-                    {"ood_new_success", mean_std_json(row.ood_new_success)},
-                    {"ood_new_completion", mean_std_json(row.ood_new_completion)}});
-  }
-  nlohmann::json cells = nlohmann::json::array();
-  for (const SweepCell& cell : r.cells) {
-    nlohmann::json rollouts = nlohmann::json::array();
-    for (const SweepRollout& rollout : cell.rollouts) {
-      rollouts.push_back(
-          {{"task_order", sim::format_task_order(sim::all_orders(spec.task_set)[rollout.order])},
-           {"seed", rollout.seed},
-           {"new_start", rollout.new_start},
-           {"completed", rollout.completed},
-           {"steps", rollout.steps}});
-    }
-    cells.push_back({{"method", cell.method},
-                     {"partition", cell.partition},
-                     {"training_orders", cell.training_orders},
-                     {"held_out_orders", cell.held_out_orders},
-                     {"id_success", cell.in_domain.success()},
-                     {"id_completion", cell.in_domain.completion()},
-                     {"ood_success", cell.out_of_domain.success()},
-                     {"ood_completion", cell.out_of_domain.completion()},
-                     {"id_rollouts", cell.in_domain.rollouts},
-                     {"ood_rollouts", cell.out_of_domain.rollouts},
-                     {"id_new_success", cell.in_domain_new.success()},
-                     {"id_new_completion", cell.in_domain_new.completion()},
-                     {"ood_new_success", cell.out_of_domain_new.success()},
-                     {"ood_new_completion", cell.out_of_domain_new.completion()},
-                     {"id_new_rollouts", cell.in_domain_new.rollouts},
-                     {"ood_new_rollouts", cell.out_of_domain_new.rollouts},
-                     {"final_loss", cell.final_loss},
-                     {"train_seconds", cell.train_seconds},
-                     {"rollouts", rollouts}});
-  }
-  return {{"encoder", c.encoder},
-          {"partitions", spec.partitions},
-          {"held_out", spec.held_out},
-          {"demos_per_order", spec.demos_per_order},
-          {"rollouts_per_order", spec.rollouts_per_order},
-          {"new_start_rollouts", spec.new_start_rollouts},
-          {"dart_noise", spec.dart_noise},
-          {"drop_idle", spec.train.drop_idle},
-          {"input_dim", spec.train.input_dim},
-          {"learning_rate", spec.train.learning_rate},
-          {"timing", c.timing},
-          {"width", spec.width},
-          {"height", spec.height},
-          {"steps", spec.train.steps},
-          {"batch_size", spec.train.batch_size},
-          {"rollout_max_steps", spec.rollout_max_steps},
-          {"demos", r.demos},
-          {"failed_demos", r.failed_demos},
-          {"demo_frames", r.demo_frames},
-          {"demo_seconds", r.demo_seconds},
-          {"train_seconds", r.train_seconds},
-          {"rollout_seconds", r.rollout_seconds},
-          {"wall_seconds", r.wall_seconds},
-          {"rows", rows},
-          {"cells", cells}};
+std::filesystem::path cell_file(const std::string& out, int cell) {
+  return std::filesystem::path(out) / "cells" / ("cell-" + std::to_string(cell) + ".json");
 }
 
-void write_chart(const std::string& path, const SweepResult& r, const PolicyConfig& c) {
-  report::BarChart chart;
-  chart.title = fmt::format(
-      "GCBC in the kitchen: success and completion ({} encoder, mean +- std "
-      "over {} partitions)",
-      c.encoder, c.partitions);
-  chart.y_label = "fraction";
-  chart.groups = {"in-domain success", "in-domain completion", "out-of-domain success",
-                  "out-of-domain completion"};
-  const bool new_starts = c.new_start_rollouts > 0;
-  if (new_starts) {
-    chart.groups.insert(chart.groups.end(), {"new states: in-domain completion",
-                                             "new states: out-of-domain completion"});
-  }
-  int colour = 0;
-  for (const SweepRow& row : r.rows) {
-    report::BarSeries s;
-    s.label = row.method;
-    s.colour = report::palette(colour++);
-    for (const MeanStd* m :
-         {&row.id_success, &row.id_completion, &row.ood_success, &row.ood_completion}) {
-      s.values.push_back(m->mean);
-      s.errors.push_back(m->std);
-    }
-    if (new_starts) {
-      for (const MeanStd* m : {&row.id_new_completion, &row.ood_new_completion}) {
-        s.values.push_back(m->mean);
-        s.errors.push_back(m->std);
-      }
-    }
-    chart.series.push_back(s);
-  }
-  report::write_png(path, report::render_bar_chart(chart));
+void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
+  std::ofstream file(path);
+  file << j.dump(2) << "\n";
+  if (!file) throw std::runtime_error("cannot write " + path.string());
 }
 
-void run(const PolicyConfig& config) {
-  require(config.out, "out");
+// The job array's summary: every cell's file (a one-cell table) read back into one result.
+SweepResult read_cells(const SweepSpec& spec, const std::string& out) {
+  SweepResult r;
+  for (int c = 0; c < cell_count(spec); ++c) {
+    const std::filesystem::path path = cell_file(out, c);
+    std::ifstream file(path);
+    if (!file) {
+      throw std::invalid_argument(path.string() + ": cannot open (has cell " + std::to_string(c) +
+                                  " of " + std::to_string(cell_count(spec)) + " run?)");
+    }
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(file);
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument(path.string() + ": not JSON (" + e.what() + ")");
+    }
+    const nlohmann::json cells = j.value("cells", nlohmann::json::array());
+    if (cells.size() != 1) throw std::invalid_argument(path.string() + ": field 'cells': not one");
+    SweepCell cell = cell_from_json(cells[0], path.string());
+    const std::string method = spec.methods[c / spec.partitions].name();
+    if (cell.method != method || cell.partition != c % spec.partitions) {
+      throw std::invalid_argument(path.string() + ": holds " + cell.method + " partition " +
+                                  std::to_string(cell.partition) + ", expected " + method +
+                                  " partition " + std::to_string(c % spec.partitions) +
+                                  " (another table's options?)");
+    }
+    r.cells.push_back(std::move(cell));
+    // Every cell records the same demonstrations; the cells run side by side.
+    r.demos = j.value("demos", 0);
+    r.failed_demos = j.value("failed_demos", 0);
+    r.demo_frames = j.value("demo_frames", 0);
+    r.demo_seconds = std::max(r.demo_seconds, j.value("demo_seconds", 0.0));
+    r.train_seconds += j.value("train_seconds", 0.0);
+    r.rollout_seconds += j.value("rollout_seconds", 0.0);
+    r.wall_seconds = std::max(r.wall_seconds, j.value("wall_seconds", 0.0));
+  }
+  r.rows = summarize_cells(spec.methods, r.cells);
+  return r;
+}
+
+void print_cell(const SweepCell& cell) {
+  std::printf(
+      "table: %-10s partition %d: loss %.4f, trained in %.0f s; in-domain success %.3f "
+      "completion %.3f, out-of-domain success %.3f completion %.3f; new initial states: "
+      "in-domain %.3f / %.3f, out-of-domain %.3f / %.3f\n",
+      cell.method.c_str(), cell.partition, cell.final_loss, cell.train_seconds,
+      cell.in_domain.success(), cell.in_domain.completion(), cell.out_of_domain.success(),
+      cell.out_of_domain.completion(), cell.in_domain_new.success(),
+      cell.in_domain_new.completion(), cell.out_of_domain_new.success(),
+      cell.out_of_domain_new.completion());
+  std::fflush(stdout);
+}
+
+SweepSpec sweep_spec(const PolicyConfig& config) {
   SweepSpec spec;
   spec.task_set = sim::parse_task_order(config.tasks);
   spec.partitions = config.partitions;
@@ -160,7 +115,42 @@ void run(const PolicyConfig& config) {
   spec.height = config.height;
   spec.rollout_max_steps = config.max_steps;
   spec.seed = config.seed;
+  spec.only_cell = config.cell;
   validate(spec);
+  return spec;
+}
+
+// Prints both tables and the totals, writes table.json and table.png.
+void write_table(const SweepSpec& spec, const SweepResult& r, const TableLabels& labels,
+                 const std::string& out_dir) {
+  print_tables(spec, r.rows);
+  std::printf(
+      "table: %d demos recorded (%d failed, dropped), %d frames; demos %.0f s, training %.0f s, "
+      "rollouts %.0f s; wall time %.1f min\n",
+      r.demos, r.failed_demos, r.demo_frames, r.demo_seconds, r.train_seconds, r.rollout_seconds,
+      r.wall_seconds / 60.0);
+  const std::filesystem::path out(out_dir);
+  write_json(out / "table.json", table_json(spec, r, labels));
+  write_table_chart((out / "table.png").string(), spec, r.rows, labels);
+  std::printf("table: wrote %s and %s\n", (out / "table.json").c_str(),
+              (out / "table.png").c_str());
+}
+
+void run(const PolicyConfig& config) {
+  require(config.out, "out");
+  const SweepSpec spec = sweep_spec(config);
+  const TableLabels labels{config.encoder, config.timing};
+  if (config.list_cells) {
+    for (int c = 0; c < cell_count(spec); ++c) {
+      std::printf("%d %s %d\n", c, spec.methods[c / spec.partitions].name().c_str(),
+                  c % spec.partitions);
+    }
+    return;
+  }
+  if (config.summarize) {
+    write_table(spec, read_cells(spec, config.out), labels, config.out);
+    return;
+  }
   const int threads = set_torch_threads(config.threads);
   auto encoder = encode::make_encoder(config.encoder);
   std::filesystem::create_directories(config.out);
@@ -169,12 +159,13 @@ void run(const PolicyConfig& config) {
       "table: %d orders, %d held out per partition, %d partitions, %d demos per order (%s "
       "timing, DART %.3g m), %zu methods, %d steps x batch %d (input %d-d, idle < %.3g m left "
       "out), %d rollout(s) per order from its demos' starts + %d from new states, max %d steps, "
-      "encoder %s, %dx%d, %d threads\n",
+      "encoder %s, %dx%d, %d threads%s\n",
       static_cast<int>(sim::all_orders(spec.task_set).size()), spec.held_out, spec.partitions,
       spec.demos_per_order, config.timing.c_str(), spec.dart_noise, spec.methods.size(),
       spec.train.steps, spec.train.batch_size, spec.train.input_dim, spec.train.drop_idle,
       spec.rollouts_per_order, spec.new_start_rollouts, spec.rollout_max_steps,
-      encoder->name().c_str(), spec.width, spec.height, threads);
+      encoder->name().c_str(), spec.width, spec.height, threads,
+      spec.only_cell < 0 ? "" : fmt::format("; cell {} only", spec.only_cell).c_str());
   std::fflush(stdout);
 
   const bool bars = !config.quiet && term::stderr_is_terminal();
@@ -193,48 +184,20 @@ void run(const PolicyConfig& config) {
       [&](const SweepCell& cell) {
         if (config.quiet) return;
         if (bars) std::fprintf(stderr, "\r\033[K");
-        std::printf(
-            "table: %-10s partition %d: loss %.4f, trained in %.0f s; in-domain success %.3f "
-            "completion %.3f, out-of-domain success %.3f completion %.3f; new initial states: "
-            "in-domain %.3f / %.3f, out-of-domain %.3f / %.3f\n",
-            cell.method.c_str(), cell.partition, cell.final_loss, cell.train_seconds,
-            cell.in_domain.success(), cell.in_domain.completion(), cell.out_of_domain.success(),
-            cell.out_of_domain.completion(), cell.in_domain_new.success(),
-            cell.in_domain_new.completion(), cell.out_of_domain_new.success(),
-            cell.out_of_domain_new.completion());
-        std::fflush(stdout);
+        print_cell(cell);
       });
   train_bar.finish();
-
-  const auto cell = [](const MeanStd& m) { return fmt::format("{:.3f} +- {:.3f}", m.mean, m.std); };
-  const auto print_rows = [&](const char* title, auto... metrics) {
-    std::printf("\n%s\n%-12s %-22s %-22s %-22s %-22s\n", title, "method", "in-domain success",
-                "in-domain completion", "out-of-domain success", "out-of-domain completion");
-    for (const SweepRow& row : r.rows) {
-      std::printf("%-12s", row.method.c_str());
-      for (const auto metric : {metrics...}) std::printf(" %-22s", cell(row.*metric).c_str());
-      std::printf("\n");
-    }
-  };
-  print_rows("From the conditioning demonstrations' initial states (the authors' protocol):",
-             &SweepRow::id_success, &SweepRow::id_completion, &SweepRow::ood_success,
-             &SweepRow::ood_completion);
-  if (spec.new_start_rollouts > 0) {
-    print_rows("From new initial states:", &SweepRow::id_new_success, &SweepRow::id_new_completion,
-               &SweepRow::ood_new_success, &SweepRow::ood_new_completion);
+  if (spec.only_cell < 0) {
+    write_table(spec, r, labels, config.out);
+    return;
   }
-  std::printf(
-      "table: %d demos recorded (%d failed, dropped), %d frames; demos %.0f s, training %.0f s, "
-      "rollouts %.0f s; wall time %.1f min\n",
-      r.demos, r.failed_demos, r.demo_frames, r.demo_seconds, r.train_seconds, r.rollout_seconds,
-      r.wall_seconds / 60.0);
-  const std::filesystem::path out(config.out);
-  std::ofstream json(out / "table.json");
-  json << result_json(spec, r, config).dump(2) << "\n";
-  if (!json) throw std::runtime_error("cannot write " + (out / "table.json").string());
-  write_chart((out / "table.png").string(), r, config);
-  std::printf("table: wrote %s and %s\n", (out / "table.json").c_str(),
-              (out / "table.png").c_str());
+  // One task of a job array: its cell, as a one-cell table, for --summarize.
+  const std::filesystem::path path = cell_file(config.out, spec.only_cell);
+  std::filesystem::create_directories(path.parent_path());
+  write_json(path, table_json(spec, r, labels));
+  if (config.quiet) print_cell(r.cells.front());
+  std::printf("table: cell %d done in %.1f min; wrote %s\n", spec.only_cell, r.wall_seconds / 60.0,
+              path.c_str());
 }
 
 }  // namespace
