@@ -4,6 +4,7 @@ add_library(uvd_core
   distance.cpp
   goal_relay.cpp
   retrieval.cpp
+  subgoal_method.cpp
   reward.cpp
   synthetic.cpp
 )
