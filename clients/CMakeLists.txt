@@ -6,3 +6,5 @@ add_subdirectory(lib)
 add_subdirectory(cli)
 # policy: the learned goal-conditioned policy (libtorch) and `uvd-policy`.
 add_subdirectory(policy)
+# python: the Python package uvdpy (pybind11 over the core and the client library).
+add_subdirectory(python)

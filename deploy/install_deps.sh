@@ -21,6 +21,9 @@ packages=(
   # encoder export and parity tests, the k8s manifest test (Python only here, never in the
   # serving path)
   python3 python3-numpy python3-torch python3-torchvision python3-onnx python3-yaml
+  # the Python package uvdpy (clients/python): pybind11 and Python's headers to build it, NumPy
+  # to run it
+  pybind11-dev python3-pybind11 python3-dev
 )
 
 missing=()

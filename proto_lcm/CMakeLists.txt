@@ -1,8 +1,9 @@
 # LCM message types: generated at build time into the build tree.
 #   uvd_lcm_types  INTERFACE target with the generated C++ headers (#include "uvd/frame_t.hpp").
 #   uvd_lcm_jar    build/share/java/uvd_lcm_types.jar, the Java classes lcm-spy needs.
-#   uvd_lcm_python build/python/{uvd,bot_core}/, the Python classes (lcm-gen -p): they encode
-#                  and decode without the `lcm` module; installed as packages.
+#   uvd_lcm_python build/python/uvdpy/msg/{uvd,bot_core}/, the Python classes (lcm-gen -p) as
+#                  part of the Python package uvdpy (clients/python): they encode and decode
+#                  without the `lcm` module; installed with it.
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_program(JAVAC javac)
 find_program(JAR jar)
@@ -18,7 +19,11 @@ set(LCM_GEN_DIR ${CMAKE_BINARY_DIR}/lcm_gen)
 set(LCM_CPP_DIR ${LCM_GEN_DIR}/cpp)
 set(LCM_JAVA_DIR ${LCM_GEN_DIR}/java)
 
-set(UVD_LCM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "Generated Python message types")
+# The folder holding the Python package uvdpy (PYTHONPATH=build/python): its message types,
+# generated here as uvdpy.msg.uvd and uvdpy.msg.bot_core, and its extension (clients/python).
+set(UVD_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "Root of the Python package uvdpy")
+set(UVD_LCM_PYTHON_PARENT uvdpy.msg CACHE INTERNAL "The Python package of the message types")
+set(UVD_LCM_PYTHON_DIR ${UVD_PYTHON_DIR}/uvdpy/msg)
 
 set(cpp_headers "")
 set(java_sources "")
@@ -42,17 +47,16 @@ add_custom_target(uvd_lcm_cpp DEPENDS ${cpp_headers})
 
 add_custom_command(
   OUTPUT ${python_modules}
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lcm_gen_python.sh ${LCM_GEN} ${UVD_LCM_PYTHON_DIR} ${LCM_FILES}
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lcm_gen_python.sh ${LCM_GEN} ${UVD_PYTHON_DIR}
+          ${UVD_LCM_PYTHON_PARENT} ${LCM_FILES}
   DEPENDS ${LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_gen_python.sh
   COMMENT "lcm-gen: Python message types"
   VERBATIM)
 add_custom_target(uvd_lcm_python ALL DEPENDS ${python_modules})
-# Installed: the generated C++ headers beside the client's (P/include/uvd/uvd/*.hpp), the
-# Python packages into dist-packages.
+# Installed: the generated C++ headers beside the client's (P/include/uvd/uvd/*.hpp); the
+# Python types with the package uvdpy (clients/python).
 install(DIRECTORY ${LCM_CPP_DIR}/uvd ${LCM_CPP_DIR}/bot_core
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/uvd)
-install(DIRECTORY ${UVD_LCM_PYTHON_DIR}/uvd ${UVD_LCM_PYTHON_DIR}/bot_core
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
 
 add_library(uvd_lcm_types INTERFACE)
 add_dependencies(uvd_lcm_types uvd_lcm_cpp)

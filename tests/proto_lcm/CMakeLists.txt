@@ -25,11 +25,14 @@ gtest_discover_tests(image_codec_test DISCOVERY_TIMEOUT 30)
 add_executable(lcm_roundtrip lcm_roundtrip.cpp)
 target_link_libraries(lcm_roundtrip PRIVATE uvd_lcm_types)
 target_compile_options(lcm_roundtrip PRIVATE -Wno-maybe-uninitialized)  # as lcm_types_test
-add_dependencies(lcm_roundtrip uvd_lcm_python)
+# The types are uvdpy.msg.<package>.<type>; importing them imports uvdpy, its extension too.
+add_dependencies(lcm_roundtrip uvd_lcm_python uvdpy)
 add_test(NAME python_bindings_roundtrip
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_roundtrip.py
-                 ${PROJECT_SOURCE_DIR}/proto_lcm ${UVD_LCM_PYTHON_DIR} $<TARGET_FILE:lcm_roundtrip>
-                 ${CMAKE_CURRENT_BINARY_DIR}/python_roundtrip)
+                 ${PROJECT_SOURCE_DIR}/proto_lcm ${UVD_PYTHON_DIR} ${UVD_LCM_PYTHON_PARENT}
+                 $<TARGET_FILE:lcm_roundtrip> ${CMAKE_CURRENT_BINARY_DIR}/python_roundtrip)
+# Label python: it imports uvdpy, whose extension the sanitizer step cannot load (tests/python).
+set_tests_properties(python_bindings_roundtrip PROPERTIES LABELS python)
 
 if(UVD_LCM_JAR)
   # The jar holds every type, and Java computes the same bot_core.image_t fingerprint.

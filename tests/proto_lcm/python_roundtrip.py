@@ -4,7 +4,8 @@ every type in proto_lcm: a sample of each type with every field set (strings non
 of 2 or 3, nested types) is encoded by Python, decoded and encoded again by C++
 (lcm_roundtrip), and the C++ bytes must equal Python's and decode in Python to the sample.
 
-Usage: python_roundtrip.py PROTO_LCM_DIR PYTHON_DIR LCM_ROUNDTRIP_BIN WORK_DIR
+Usage: python_roundtrip.py PROTO_LCM_DIR PYTHON_DIR PARENT LCM_ROUNDTRIP_BIN WORK_DIR
+(PARENT: the package the types are generated under, uvdpy.msg: uvd.goal_t is uvdpy.msg.uvd.goal_t)
 """
 import importlib
 import itertools
@@ -68,7 +69,7 @@ def value(kind, package):
 
 def sample(full_name):
     package, name = full_name.split(".")
-    cls = getattr(importlib.import_module(f"{package}.{name}"), name)
+    cls = getattr(importlib.import_module(f"{PARENT}.{package}.{name}"), name)
     msg = cls()
     fields = TYPES[full_name]
     lengths = {d for _, _, dims in fields for d in dims if not d.isdigit()}
@@ -106,8 +107,8 @@ def same(a, b, path):
 
 
 def main():
-    global TYPES
-    proto_dir, python_dir, tool, work = sys.argv[1:5]
+    global TYPES, PARENT
+    proto_dir, python_dir, PARENT, tool, work = sys.argv[1:6]
     sys.path.insert(0, python_dir)
     TYPES = parse(proto_dir)
     os.makedirs(work, exist_ok=True)
