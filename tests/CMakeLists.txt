@@ -13,7 +13,8 @@ include(GoogleTest)
 #   e2e     real processes on real LCM in a network namespace
 #   policy  the learned policy (libtorch): tests/policy, and e2e tests of it carry it as well
 #   docs    README.md and docs/: links, and the option reference against the programs
-# Tests that need Debian's torch add the label `python` (tests/encode).
+# Tests run by Debian's Python add the label `python`: those that need its torch (tests/encode)
+# and those of the package uvdpy (tests/python), which the sanitizer step cannot load.
 # The tests include their own headers as "tests/<folder>/x.h" (uvd_layer_headers in the top
 # CMakeLists.txt); every other header through the libraries they link.
 uvd_layer_root(tests tests_root)
@@ -35,6 +36,7 @@ add_test_folder(report unit)
 add_test_folder(options unit)
 add_test_folder(proto_lcm unit)
 add_test_folder(cli unit)
+add_test_folder(python unit)
 add_test_folder(fuzz unit)
 add_test_folder(bus daemon)
 add_test_folder(uvdd daemon)

@@ -75,3 +75,16 @@ add_executable(bench_streams bench_streams.cpp)
 target_link_libraries(bench_streams PRIVATE uvd_client uvd_bus uvd_test_media benchmark::benchmark)
 target_compile_definitions(bench_streams PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>")
 add_dependencies(bench_streams uvdd)
+
+# The Python package uvdpy (clients/python) from one Python process against a live uvdd, beside
+# a module named `uvd`; and the README's PyTorch example as written, on the CPU. Label python: Debian's
+# Python and torch, and an extension the sanitizer step cannot load.
+add_test(NAME python_decomposes_streams_and_follows
+         COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/python_live_test.sh ${CMAKE_BINARY_DIR}/bin
+                 ${UVD_PYTHON_DIR} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_live_test.py)
+add_test(NAME python_example_embeds_follows_and_trains
+         COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/python_live_test.sh ${CMAKE_BINARY_DIR}/bin
+                 ${UVD_PYTHON_DIR} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_example_test.py
+                 ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(python_decomposes_streams_and_follows python_example_embeds_follows_and_trains
+                     PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS python)

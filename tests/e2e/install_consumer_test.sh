@@ -57,4 +57,20 @@ pids+=($!)
 "$dir/consumer_pc" "$url" task-pkgconfig | tee "$dir/pc_run.log"
 [[ -f "$dir/data/tasks/task-cmake.task" && -f "$dir/data/tasks/task-pkgconfig.task" ]] ||
   { echo "uvdd did not store both tasks"; ls -R "$dir/data"; cat "$dir/uvdd.log"; exit 1; }
+# The Python package from the prefix alone (not the build tree), beside nothing named uvd or
+# bot_core, reads the task the consumer stored through the installed uvdd.
+python_site=$(echo "$prefix"/lib/python3.*/dist-packages)
+for top in uvd bot_core; do
+  [[ ! -e "$python_site/$top" ]] || { echo "install: $python_site/$top would shadow another $top"; exit 1; }
+done
+PYTHONPATH=$python_site /usr/bin/python3 - "$prefix" "$dir/data" <<'PY'
+import sys
+import numpy as np
+import uvdpy
+assert uvdpy.__file__.startswith(sys.argv[1]), f"uvdpy imported from {uvdpy.__file__}"
+task = uvdpy.read_task("task-cmake", sys.argv[2])
+assert list(task.subgoals) == uvdpy.decompose(task.embeddings).subgoals.tolist()
+print(f"installed uvdpy ({uvdpy.__file__}): task-cmake's {len(task.embeddings)} stored "
+      f"embeddings decompose to its stored subgoals {task.subgoals.tolist()}")
+PY
 echo "install_consumer_test: ok"
