@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """uvdpy.Client without a daemon (LCM memq://, in process): its waits release the GIL (another
-Python thread runs meanwhile), a timeout raises ClientError with code None, bad arguments raise
+Python thread runs meanwhile about as much as during a time.sleep), a timeout raises ClientError with code None, bad arguments raise
 ValueError naming them.
 
 Usage: client_test.py PYTHON_DIR
@@ -37,6 +37,9 @@ def count():
 thread = threading.Thread(target=count)
 thread.start()
 time.sleep(0.05)
+begin = ticks
+time.sleep(1.0)  # releases the GIL: what the other thread counts in 1 s when it may run
+free = ticks - begin
 start, begin = time.monotonic(), ticks
 try:
     client.wait_goal("cam0", "run-1", 0, timeout=1.0)
@@ -47,9 +50,11 @@ except uvdpy.ClientError as error:
 waited, during = time.monotonic() - start, ticks - begin
 stop.set()
 thread.join()
-print(f"wait_goal waited {waited:.2f} s; another thread counted {during} meanwhile")
+print(f"wait_goal waited {waited:.2f} s; another thread counted {during} meanwhile "
+      f"({free} during a 1 s time.sleep)")
 check(0.9 < waited < 3, f"wait_goal waited {waited:.2f} s for a 1 s timeout")
-check(during > 10000, f"another thread counted only {during} during a 1 s wait: GIL held?")
+check(during > free / 5, f"another thread counted only {during} during a 1 s wait, {free} during "
+      "a 1 s sleep: wait_goal holds the GIL")
 
 for call, field in [(lambda: client.wait_goal("s", "e", 0, timeout=-1), "timeout"),
                     (lambda: client.follow_task("s", "t", resend_every=0), "resend_every"),
