@@ -98,6 +98,10 @@ options::OptionTable<Config> build_table() {
                  "stream-idle-timeout)"),
           number("stream-idle-timeout", &C::stream_idle_timeout, 600.0, 1.0, 1e7,
                  "seconds without input after which a stream is forgotten (its task too)"),
+          number("unbound-stream-idle-timeout", &C::unbound_stream_idle_timeout, 10.0, 0.1, 1e7,
+                 "seconds without input after which a stream that never followed a task or "
+                 "began a demo is forgotten; when max-streams are active, such a stream (the "
+                 "longest idle) makes room for a new one at once"),
           number("max-demo-frames", &C::max_demo_frames, 18000, 1, 10'000'000,
                  "longest demo recorded, frames (18000 = 10 min at 30 Hz); later frames are "
                  "refused"),
@@ -216,6 +220,9 @@ void validate(const Config& config) {
   }
   if (config.data_dir.empty()) throw std::invalid_argument("data-dir: is empty");
   if (config.encoder.empty()) throw std::invalid_argument("encoder: is empty");
+  if (config.unbound_stream_idle_timeout > config.stream_idle_timeout)
+    throw std::invalid_argument(
+        "unbound-stream-idle-timeout: must not be longer than stream-idle-timeout");
   if (config.stream_idle_timeout <= config.demo_idle_timeout)
     throw std::invalid_argument(
         "stream-idle-timeout: must be longer than demo-idle-timeout (an idle demo is closed "

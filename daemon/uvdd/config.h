@@ -37,6 +37,9 @@ struct Config {
   std::int64_t max_output_bytes = 0;       ///< Largest subgoal or task list page published.
   int max_streams = 0;                     ///< Active streams tracked at once.
   double stream_idle_timeout = 0;   ///< Seconds without input after which a stream is evicted.
+  /// The same for a stream that never followed a task or began a demo (evicted first when the
+  /// streams are full).
+  double unbound_stream_idle_timeout = 0;
   int max_demo_frames = 0;          ///< Longest demo recorded, frames (indices 0 .. n - 1).
   double max_missing_fraction = 0;  ///< Above it a finished demo is refused.
   double demo_idle_timeout = 0;     ///< Seconds without input after which a demo is closed.

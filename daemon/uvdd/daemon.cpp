@@ -239,10 +239,11 @@ StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorCon
   const std::int64_t now = steady_ns();
   auto it = streams_.find(stream);
   if (it == streams_.end()) {
-    if (static_cast<int>(streams_.size()) >= config_.max_streams) {
+    if (static_cast<int>(streams_.size()) >= config_.max_streams && !make_room(now)) {
       outputs_.error(where, ErrorCode::kTooManyStreams,
-                     fmt::format("stream: '{}' would exceed max-streams = {} active streams (a "
-                                 "stream is forgotten after {} s without input)",
+                     fmt::format("stream: '{}' would exceed max-streams = {} active streams, "
+                                 "each following a task or recording a demo (a stream is "
+                                 "forgotten after {} s without input)",
                                  stream, config_.max_streams, config_.stream_idle_timeout));
       return nullptr;
     }
@@ -474,21 +475,46 @@ void Daemon::close_idle_demos() {
   }
 }
 
+void Daemon::evict(std::map<std::string, std::unique_ptr<StreamProcessor>>::iterator it,
+                   const std::string& why) {
+  it->second->abandon_demo("stream evicted: " + why);
+  queue_.forget(it->second->lane());
+  spdlog::info("stream '{}' evicted: {}", it->first, why);
+  streams_.erase(it);
+  ++streams_evicted_;
+}
+
+bool Daemon::make_room(std::int64_t now) {
+  // The unbound stream idle the longest whose lane is idle (no job waiting or running; only
+  // this thread queues jobs).
+  auto oldest = streams_.end();
+  for (auto it = streams_.begin(); it != streams_.end(); ++it) {
+    const StreamProcessor& p = *it->second;
+    if (p.bound() || !queue_.idle(it->second->lane())) continue;
+    if (oldest == streams_.end() || p.idle_ns(now) > oldest->second->idle_ns(now)) oldest = it;
+  }
+  if (oldest == streams_.end()) return false;
+  evict(oldest, "max-streams reached; it never followed a task or began a demo");
+  return true;
+}
+
 void Daemon::evict_idle_streams() {
   const std::int64_t now = steady_ns();
-  const auto timeout_ns = static_cast<std::int64_t>(config_.stream_idle_timeout * 1e9);
+  const auto bound_ns = static_cast<std::int64_t>(config_.stream_idle_timeout * 1e9);
+  const auto unbound_ns = static_cast<std::int64_t>(config_.unbound_stream_idle_timeout * 1e9);
   for (auto it = streams_.begin(); it != streams_.end();) {
     StreamProcessor& processor = *it->second;
-    // An idle lane has no job waiting or running, and only this thread queues jobs.
-    if (processor.idle_ns(now) < timeout_ns || !queue_.idle(processor.lane())) {
+    const bool bound = processor.bound();
+    if (processor.idle_ns(now) < (bound ? bound_ns : unbound_ns) ||
+        !queue_.idle(processor.lane())) {
       ++it;
       continue;
     }
-    processor.abandon_demo("stream evicted after stream-idle-timeout");
-    queue_.forget(processor.lane());
-    spdlog::info("stream '{}' evicted: no input for {} s", it->first, config_.stream_idle_timeout);
-    it = streams_.erase(it);
-    ++streams_evicted_;
+    const auto next = std::next(it);
+    evict(it, fmt::format("no input for {} s ({})",
+                          bound ? config_.stream_idle_timeout : config_.unbound_stream_idle_timeout,
+                          bound ? "stream-idle-timeout" : "unbound-stream-idle-timeout"));
+    it = next;
   }
 }
 

@@ -64,8 +64,15 @@ class Daemon {
   void publish_tasks();
   // Queues an END_DEMO for every demo idle for demo-idle-timeout.
   void close_idle_demos();
-  // Forgets streams without input for stream-idle-timeout and no job queued or running.
+  // Forgets streams without input for stream-idle-timeout (unbound-stream-idle-timeout for
+  // streams that never followed a task or began a demo) and no job queued or running.
   void evict_idle_streams();
+  // With max-streams active: forgets the longest-idle stream that never followed a task or
+  // began a demo and has no job, so that a new stream gets its slot. False if there is none.
+  bool make_room(std::int64_t now);
+  // Forgets one stream (its demo abandoned, its lane dropped) and logs why.
+  void evict(std::map<std::string, std::unique_ptr<StreamProcessor>>::iterator it,
+             const std::string& why);
   // GET_TASK: the stored task's final subgoal list, or an error naming task_id.
   void publish_task_subgoals(const uvd::control_t& control, const bus::Received& where);
   void worker_loop();

@@ -321,6 +321,7 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
     services_.demos.release(demo_->episode());
   }
   demo_.emplace(episode, services_.decompose, services_.max_demo_frames);
+  bound_.store(true, std::memory_order_relaxed);
   set_open_demo(episode);
   take_dropped_demo_frames();
   last_provisional_ns_ = steady_ns();
@@ -444,6 +445,7 @@ void StreamProcessor::set_task(const ControlJob& job) {
     return;
   }
   follower_.emplace(std::move(spec), services_.relay, services_.reward);
+  bound_.store(true, std::memory_order_relaxed);
   uvd::following_t ack{};
   ack.utime = bus::now_utime();
   ack.request_utime = c.utime;

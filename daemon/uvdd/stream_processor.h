@@ -80,6 +80,9 @@ class StreamProcessor {
   }
   /// Nanoseconds since the last input, at steady time `now_ns`.
   std::int64_t idle_ns(std::int64_t now_ns) const { return now_ns - last_input_ns_; }
+  /// Whether the stream ever followed a task or began a demo (else it only sent frames or was
+  /// refused: the first to make room). Any thread.
+  bool bound() const { return bound_.load(std::memory_order_relaxed); }
   /// The episode of the open demo if it has been idle for demo_idle_timeout_s at `now_ns` and
   /// was not returned before (the caller queues its idle close); else nullopt.
   std::optional<std::string> demo_to_close(std::int64_t now_ns);
@@ -159,7 +162,8 @@ class StreamProcessor {
   int auto_demo_index_ = 0;
   int auto_live_index_ = 0;
   std::atomic<std::int64_t> last_input_ns_;
-  TokenBucket admission_;  // bus thread only
+  std::atomic<bool> bound_{false};  // set by a worker: followed a task or began a demo
+  TokenBucket admission_;           // bus thread only
 
   // Worker state: used only by run() (one worker at a time per stream) and by abandon_demo()
   // once the workers have stopped, so the slow work on it (decomposing, storing, publishing)

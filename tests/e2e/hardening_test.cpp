@@ -277,33 +277,56 @@ TEST_F(Hardening, ExpensiveImagesOnFourStreamsLeaveAGoodStreamItsFullRate) {
       << errors_with("decode_failed");
 }
 
-// Finding 6: once max-streams ids were seen (junk ids create streams too), every new camera
-// was refused until restart.
-TEST_F(Hardening, ANewCameraIsServedOnceAFloodOfJunkStreamIdsHasGoneIdle) {
-  start_daemon({"--max-streams", "30", "--stream-idle-timeout", "2", "--demo-idle-timeout", "1"});
+// Finding 6 of the first round: once max-streams ids were seen (junk ids create streams too),
+// every new camera was refused until restart; then (finding 11 of the second round) for the
+// full stream-idle-timeout, 600 s by default, renewable with a frame per id. Streams that never
+// followed a task or began a demo now make room at once and are forgotten after
+// unbound-stream-idle-timeout.
+TEST_F(Hardening, ANewCameraIsServedAtOnceWhileJunkStreamIdsHoldEverySlot) {
+  start_daemon({"--max-streams", "30", "--unbound-stream-idle-timeout", "2", "--demo-idle-timeout",
+                "1"});  // stream-idle-timeout: the default 600 s
   client::Client client({kUrl, prefix_});
-  record_task_and_follow(client);  // cam0 and good are two streams
+  record_task_and_follow(client);  // cam0 (a demo) and good (a task): two bound streams
   for (int k = 0; k < 40; ++k)
     client.send_frame("junk" + std::to_string(k), "x", 0, client::Role::kEmbedOnly, scene(0));
-  ASSERT_TRUE(wait_error(client, "too_many_streams", "junk39", "max-streams = 30"))
-      << errors_with("too_many_streams");
-  EXPECT_THROW(client.follow_task("newcam", "t"), client::ClientError);
-  ASSERT_TRUE(wait_error(client, "too_many_streams", "newcam", "max-streams"));
+  const auto settle = Clock::now() + std::chrono::milliseconds(500);
+  while (Clock::now() < settle) client.handle(10);
 
-  // Once idle for stream-idle-timeout, they are forgotten, and the heartbeat says so.
+  const auto asked = Clock::now();
+  client.follow_task("newcam", "t");  // throws too_many_streams on today's main
+  client.send_frame("newcam", "r", 0, client::Role::kLive, scene(0));
+  const uvd::goal_t goal = client.wait_goal("newcam", "r", 0);
+  const double served_ms = std::chrono::duration<double, std::milli>(Clock::now() - asked).count();
+  std::cout << "new camera followed and got its first goal in " << served_ms << " ms\n";
+  EXPECT_EQ(goal.task_id, "t");
+  EXPECT_LT(served_ms, 2000.0);
+  // (Junk that arrived while the first junk streams' frames were still queued was refused:
+  // a stream with a job is never evicted.)
+  EXPECT_EQ(errors_with("too_many_streams").find("'newcam'"), std::string::npos);
+
+  // The junk is forgotten after unbound-stream-idle-timeout, the bound streams are kept.
   const auto deadline = Clock::now() + std::chrono::seconds(10);
   uvd::status_t status{};
   do {
     status = client.wait_status();
-  } while (status.streams_evicted < 30 && Clock::now() < deadline);
-  EXPECT_GE(status.streams_evicted, 30);
-  EXPECT_LE(status.num_streams, 2);
-  errors_.clear();
-  client.follow_task("newcam", "t");
-  client.send_frame("newcam", "r", 0, client::Role::kLive, scene(0));
-  const uvd::goal_t goal = client.wait_goal("newcam", "r", 0);
-  EXPECT_EQ(goal.task_id, "t");
-  EXPECT_EQ(errors_with("too_many_streams"), "");
+  } while (status.num_streams > 3 && Clock::now() < deadline);
+  EXPECT_EQ(status.num_streams, 3);       // cam0, good, newcam
+  EXPECT_GE(status.streams_evicted, 28);  // every junk stream that got a slot
+  client.send_frame("good", "g", 1, client::Role::kLive, scene(1));
+  EXPECT_EQ(client.wait_goal("good", "g", 1).task_id, "t");
+}
+
+// Streams that follow a task or record a demo are never evicted to make room: with every slot
+// bound, a new stream is refused (too_many_streams), naming the limit.
+TEST_F(Hardening, BoundStreamsKeepTheirSlots) {
+  start_daemon({"--max-streams", "2"});
+  client::Client client({kUrl, prefix_});
+  record_task_and_follow(client);  // cam0 and good
+  EXPECT_THROW(client.follow_task("newcam", "t"), client::ClientError);
+  ASSERT_TRUE(wait_error(client, "too_many_streams", "newcam", "max-streams = 2"))
+      << errors_with("too_many_streams");
+  client.send_frame("good", "g", 0, client::Role::kLive, scene(0));
+  EXPECT_EQ(client.wait_goal("good", "g", 0).task_id, "t");
 }
 
 // Finding 7: demos without bounds: no length cap, a demo missing 37 % of its frames was

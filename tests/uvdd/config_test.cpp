@@ -105,6 +105,12 @@ TEST(Config, FlagsAreParsedAndOutOfBoundsValuesNameTheOption) {
   EXPECT_EQ(parse({"--bot-core", "UVD_FRAME=x"}, nullptr, &err).exit_code, 2);
   EXPECT_NE(err.find("prefix"), std::string::npos) << err;
   EXPECT_EQ(parse({"--no-such-option"}, nullptr, &err).exit_code, 2);
+  EXPECT_EQ(parse({"--unbound-stream-idle-timeout", "700"}, nullptr, &err).exit_code, 2);
+  EXPECT_NE(err.find("unbound-stream-idle-timeout: must not be longer than stream-idle-timeout"),
+            std::string::npos)
+      << err;
+  EXPECT_TRUE(
+      parse({"--unbound-stream-idle-timeout", "700", "--stream-idle-timeout", "700"}).config);
 }
 
 TEST(Config, ShardsNameTheirProblemAndShardZeroAnswersTheLibrary) {
