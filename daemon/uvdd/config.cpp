@@ -114,6 +114,13 @@ options::OptionTable<Config> build_table() {
           number("error-rate", &C::error_rate, 1.0, 0.0, 1e6,
                  "errors per second of one code on one stream beyond the burst (the rest are "
                  "counted as suppressed)"),
+          number("error-total-burst", &C::error_total_burst, 200, 1, 1'000'000,
+                 "errors of all streams and codes together published back to back before the "
+                 "total rate applies"),
+          number("error-total-rate", &C::error_total_rate, 50.0, 0.0, 1e6,
+                 "errors per second of all streams and codes together beyond that burst (a "
+                 "flood with a new stream id per message is held to it; the rest are counted "
+                 "as suppressed)"),
           // Short: a sender learns from no_task that its SET_TASK was lost (uvd stream sends it
           // again), so a second loss in a row costs at most this long.
           number("no-task-reminder", &C::no_task_reminder, 1.0, 0.1, 1e6,

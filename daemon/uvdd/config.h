@@ -36,7 +36,7 @@ struct Config {
   std::int64_t max_frame_bytes = 0;        ///< Largest accepted image data of one frame.
   std::int64_t max_output_bytes = 0;       ///< Largest subgoal or task list page published.
   int max_streams = 0;                     ///< Active streams tracked at once.
-  double stream_idle_timeout = 0;   ///< Seconds without input after which a stream is evicted.
+  double stream_idle_timeout = 0;  ///< Seconds without input after which a stream is evicted.
   /// The same for a stream that never followed a task or began a demo (evicted first when the
   /// streams are full).
   double unbound_stream_idle_timeout = 0;
@@ -45,6 +45,8 @@ struct Config {
   double demo_idle_timeout = 0;     ///< Seconds without input after which a demo is closed.
   int error_burst = 0;              ///< Errors per stream and code published back to back.
   double error_rate = 0;            ///< Errors per second per stream and code beyond the burst.
+  int error_total_burst = 0;        ///< Errors of all streams and codes back to back.
+  double error_total_rate = 0;      ///< Errors per second of all streams and codes beyond it.
   double no_task_reminder = 0;      ///< Seconds between no_task reminders of one stream.
   std::int64_t max_pixels = 0;      ///< Largest accepted image, width * height.
   std::vector<std::string> stream_max_pixels;  ///< Per-stream caps, STREAM=PIXELS each.

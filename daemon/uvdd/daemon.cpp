@@ -42,6 +42,7 @@ using Problem = std::optional<std::pair<ErrorCode, std::string>>;
 OutputLimits output_limits(const Config& config) {
   OutputLimits limits;
   limits.errors = {config.error_burst, config.error_rate};
+  limits.errors_total = ErrorRateLimit{config.error_total_burst, config.error_total_rate};
   // A live stream without a task: told once, then reminded (not once per frame).
   limits.errors_per_code[ErrorCode::kNoTask] = {1, 1.0 / config.no_task_reminder};
   limits.max_page_bytes = static_cast<std::size_t>(config.max_output_bytes);

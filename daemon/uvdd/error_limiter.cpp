@@ -37,7 +37,13 @@ std::optional<std::int64_t> ErrorLimiter::admit(const std::string& stream, proto
   auto [it, inserted] = buckets_.try_emplace({stream.substr(0, kKeyLength), code});
   Bucket& bucket = it->second;
   if (inserted) bucket.tokens = TokenBucket::full(limit.burst, now_ns);
-  if (!bucket.tokens.take(limit.per_second, limit.burst, now_ns)) {
+  if (total_ && !total_started_) {
+    total_tokens_ = TokenBucket::full(total_->burst, now_ns);
+    total_started_ = true;
+  }
+  // The pair's budget first (its token is spent even when the total then refuses).
+  if (!bucket.tokens.take(limit.per_second, limit.burst, now_ns) ||
+      (total_ && !total_tokens_.take(total_->per_second, total_->burst, now_ns))) {
     ++bucket.suppressed;
     ++suppressed_;
     return std::nullopt;

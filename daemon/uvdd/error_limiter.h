@@ -23,10 +23,13 @@ struct ErrorRateLimit {
 /// Decides which errors are published. Thread-safe; memory stays bounded whatever the ids.
 class ErrorLimiter {
  public:
-  /// Limits every (stream, code) pair to `limit`, or to the limit `per_code` gives its code.
+  /// Limits every (stream, code) pair to `limit`, or to the limit `per_code` gives its code,
+  /// and all errors together to `total` (a flood with a new stream id per message passes every
+  /// pair's budget, not this one).
   explicit ErrorLimiter(ErrorRateLimit limit,
-                        std::map<proto::ErrorCode, ErrorRateLimit> per_code = {})
-      : limit_(limit), per_code_(std::move(per_code)) {}
+                        std::map<proto::ErrorCode, ErrorRateLimit> per_code = {},
+                        std::optional<ErrorRateLimit> total = std::nullopt)
+      : limit_(limit), per_code_(std::move(per_code)), total_(total) {}
 
   /// Called for each error at steady time `now_ns`: nullopt if it is to be suppressed, else
   /// how many errors of the same stream and code were suppressed since the last published one.
@@ -48,6 +51,9 @@ class ErrorLimiter {
 
   ErrorRateLimit limit_;
   std::map<proto::ErrorCode, ErrorRateLimit> per_code_;
+  std::optional<ErrorRateLimit> total_;
+  TokenBucket total_tokens_;
+  bool total_started_ = false;
   mutable std::mutex mutex_;
   std::map<std::pair<std::string, proto::ErrorCode>, Bucket> buckets_;
   std::int64_t suppressed_ = 0;

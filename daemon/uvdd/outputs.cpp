@@ -31,7 +31,7 @@ Outputs::Outputs(bus::Bus& bus, proto::Channels channels, OutputLimits limits)
     : bus_(bus),
       channels_(std::move(channels)),
       max_page_bytes_(limits.max_page_bytes),
-      limiter_(limits.errors, std::move(limits.errors_per_code)) {}
+      limiter_(limits.errors, std::move(limits.errors_per_code), limits.errors_total) {}
 
 template <typename Message>
 void Outputs::send(const std::string& channel, const Message& message) {

@@ -36,6 +36,7 @@ struct ErrorContext {
 struct OutputLimits {
   ErrorRateLimit errors;                                       ///< Errors per stream and code.
   std::map<proto::ErrorCode, ErrorRateLimit> errors_per_code;  ///< Codes limited otherwise.
+  std::optional<ErrorRateLimit> errors_total;                  ///< All errors together.
   std::size_t max_page_bytes = proto::kMaxMessageBytes;        ///< Largest list page.
 };
 

@@ -492,6 +492,43 @@ TEST_F(Hardening, RepeatedErrorsAreRateLimitedAndCounted) {
             badrole.rejected + notask.rejected);
 }
 
+// Finding 10 of the second round: a flood with a new invalid stream id per message passed every
+// per-id budget (3,000 errors/s at 3,000 msg/s). All errors together are held to
+// --error-total-burst and --error-total-rate, and a good stream's own error still goes out.
+TEST_F(Hardening, AFloodOfNewInvalidStreamIdsIsHeldToTheTotalErrorBudget) {
+  start_daemon({"--error-total-burst", "50", "--error-total-rate", "20"});
+  client::Client client({kUrl, prefix_});
+  int published = 0;
+  client.on_error([&](const uvd::error_t& e) {
+    if (e.code == "bad_stream") ++published;
+  });
+  const cv::Mat small = scene(0)(cv::Rect(0, 0, 16, 16)).clone();
+  const int messages = 2000;
+  const auto start = Clock::now();
+  for (int i = 0; i < messages; ++i) {  // 1,000 per second, each from a new bad id
+    while (Clock::now() < start + std::chrono::microseconds(1000) * i) client.handle(0);
+    client.send_frame("bad id " + std::to_string(i), "r", 0, client::Role::kLive, small,
+                      client::Encoding::kRgb8);
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  while (client.handle(300) > 0) {
+  }
+  std::printf("in %.1f s, %d messages with new bad stream ids: %d errors published (%.0f/s)\n",
+              seconds, messages, published, published / seconds);
+  EXPECT_GE(published, 50);
+  EXPECT_LE(published, 50 + static_cast<int>(20 * (seconds + 1)) + 5);
+  const uvd::status_t status = client.wait_status();
+  EXPECT_GE(status.errors_suppressed, messages - published - 5);
+  // The budget refills: a lone error a second later is published.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  bool told = false;
+  client.on_error([&](const uvd::error_t& e) { told = told || e.stream == "late one"; });
+  client.send_frame("late one", "r", 0, client::Role::kLive, small, client::Encoding::kRgb8);
+  const auto deadline = Clock::now() + std::chrono::seconds(3);
+  while (!told && Clock::now() < deadline) client.handle(50);
+  EXPECT_TRUE(told);
+}
+
 // Isolation: an allow-list of stream ids, and per-stream message rate and frame size limits.
 TEST_F(Hardening, AllowListRateAndSizeLimitsLeaveOtherStreamsServed) {
   start_daemon({"--allow-streams", "good", "--allow-streams", "cam*", "--max-stream-rate", "100",

@@ -39,6 +39,28 @@ TEST(ErrorLimiter, BurstThenRateWithTheSuppressedCountOnTheNextOne) {
   EXPECT_EQ(limiter.admit("s", ErrorCode::kNoTask, 100 * kSecond), std::nullopt);
 }
 
+TEST(ErrorLimiter, AFloodWithANewIdPerErrorIsHeldToTheTotalBudget) {
+  ErrorLimiter limiter({5, 1.0}, {}, ErrorRateLimit{10, 20.0});
+  // 1000 errors in one second, each from a new stream id: every pair's budget lets its one
+  // error through, the total lets 10 + 20 through.
+  int published = 0;
+  for (int k = 0; k < 1000; ++k) {
+    if (limiter.admit("junk" + std::to_string(k), ErrorCode::kBadStream, k * (kSecond / 1000)))
+      ++published;
+  }
+  EXPECT_LE(published, 31);
+  EXPECT_GE(published, 29);
+  EXPECT_EQ(limiter.suppressed(), 1000 - published);
+  // A quiet second later a good stream's error goes out again.
+  EXPECT_EQ(limiter.admit("good", ErrorCode::kNoTask, 3 * kSecond), 0);
+  // Without a total the same flood passes entirely (the finding).
+  ErrorLimiter per_pair({5, 1.0});
+  int passed = 0;
+  for (int k = 0; k < 1000; ++k)
+    passed += per_pair.admit("junk" + std::to_string(k), ErrorCode::kBadStream, 0) ? 1 : 0;
+  EXPECT_EQ(passed, 1000);
+}
+
 TEST(ErrorLimiter, MemoryStaysBoundedUnderAFloodOfIds) {
   ErrorLimiter limiter({1, 1.0});
   // Distinct ids, each quiet afterwards: forgotten once their bucket is full again.
