@@ -2,11 +2,16 @@ add_library(uvd_cli_commands
   batch_command.cpp
   batch_manifest.cpp
   decompose_command.cpp
+  decompose_stats.cpp
   embed_command.cpp
   frame_input.cpp
+  frame_selection.cpp
+  lcm_log_input.cpp
   preprocess_command.cpp
+  segment_files.cpp
   subgoal_method.cpp
   synth_command.cpp
+  timecode.cpp
   bus_options.cpp
   control_commands.cpp
   monitor_command.cpp

@@ -20,7 +20,10 @@ void add_frame_input_options(CLI::App* command, FrameInputOptions& options) {
                                   "Folder of .png/.jpg frames, read in natural order")
                      ->check(CLI::ExistingDirectory);
   video->excludes(frames);
-  command->add_option("--fps", options.fps, "Frame rate of --frames (for times in reports)")
+  command
+      ->add_option("--fps", options.fps,
+                   "Frame rate of --frames, or of --embeddings / --lcm-log without one (times, "
+                   "timecodes, clips)")
       ->check(CLI::PositiveNumber);
   command->add_option("--max-pixels", options.max_pixels, "Refuse frames larger than this")
       ->capture_default_str()
@@ -45,7 +48,9 @@ std::unique_ptr<encode::FrameSource> open_frame_input(const FrameInputOptions& o
 }
 
 void add_encoder_options(CLI::App* command, EncoderChoice& choice) {
-  command->add_option("--encoder", choice.spec, "pixel | kitchen | onnx:PATH | torchscript:PATH (sidecar PATH.json next to it)")
+  command
+      ->add_option("--encoder", choice.spec,
+                   "pixel | kitchen | onnx:PATH | torchscript:PATH (sidecar PATH.json next to it)")
       ->capture_default_str();
   command->add_option("--threads", choice.options.threads, "Inference threads (0: all cores)")
       ->capture_default_str()

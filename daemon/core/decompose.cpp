@@ -291,7 +291,8 @@ std::vector<int> decompose(const EmbeddingsDRef& embeddings, const DecomposePara
 
 std::vector<DecompositionCurve> decomposition_curves(const EmbeddingsRef& embeddings,
                                                      const DecomposeParams& params,
-                                                     const std::vector<int>& subgoals) {
+                                                     const std::vector<int>& subgoals,
+                                                     bool every_subgoal) {
   validate(params);
   std::vector<DecompositionCurve> curves;
   if (subgoals.empty() || embeddings.rows() == 0) return curves;
@@ -304,7 +305,7 @@ std::vector<DecompositionCurve> decomposition_curves(const EmbeddingsRef& embedd
   for (int k = static_cast<int>(subgoals.size()) - 1; k >= 0; --k) {
     const int cur = subgoals[k];
     if (cur < 0 || cur >= num_frames) throw std::invalid_argument("subgoals: index out of range");
-    if (k == 0 && !keep_going(params, cur)) break;
+    if (k == 0 && !every_subgoal && !keep_going(params, cur)) break;
     DecompositionCurve curve;
     curve.goal = cur;
     curve.lo = segment_start(params, cur);

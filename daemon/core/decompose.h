@@ -60,10 +60,13 @@ struct DecompositionCurve {
   std::optional<int> chosen;     ///< The maximum accepted as the next subgoal, if any.
 };
 
-/// The full smoothed curve of every iteration that produced `subgoals` (O(L*radius) each).
+/// The full smoothed curve of every iteration that produced `subgoals` (O(L*radius) each),
+/// latest goal first. `every_subgoal`: also the curve to the earliest subgoal, whose iteration
+/// ends the decomposition without computing it (per-frame statistics need it).
 std::vector<DecompositionCurve> decomposition_curves(const EmbeddingsRef& embeddings,
                                                      const DecomposeParams& params,
-                                                     const std::vector<int>& subgoals);
+                                                     const std::vector<int>& subgoals,
+                                                     bool every_subgoal = false);
 
 /// Subgoal budgets B_k = g_k - g_{k-1}, with g_{-1} = -1.
 std::vector<int> budgets(const std::vector<int>& subgoals);

@@ -25,6 +25,7 @@ double ms_since(Clock::time_point start) {
 struct Batch {
   std::vector<cv::Mat> inputs;
   std::vector<std::optional<double>> times;
+  std::vector<int> indices;
   std::vector<cv::Mat> thumbnails;
 };
 
@@ -112,6 +113,7 @@ EncodedFrames encode_source(FrameSource& source, Encoder& encoder, const Pipelin
           }
           batch.inputs.push_back(encoder.preprocess(frame->rgb));
           batch.times.push_back(frame->time_s);
+          batch.indices.push_back(frame->index);
           if (options.thumbnail_side > 0)
             batch.thumbnails.push_back(make_thumbnail(frame->rgb, options.thumbnail_side));
         }
@@ -134,6 +136,7 @@ EncodedFrames encode_source(FrameSource& source, Encoder& encoder, const Pipelin
       result.encode_ms += ms_since(start);
       done += static_cast<int>(batch->inputs.size());
       for (auto& t : batch->times) result.times.push_back(t);
+      for (const int i : batch->indices) result.indices.push_back(i);
       for (auto& t : batch->thumbnails) result.thumbnails.push_back(std::move(t));
       if (options.progress) options.progress(done, source.frame_count());
     }

@@ -16,6 +16,7 @@ namespace uvd::encode {
 struct EncodedFrames {
   Embeddings embeddings;                     ///< L x D, one row per frame.
   std::vector<std::optional<double>> times;  ///< Per-frame time in seconds, when known.
+  std::vector<int> indices;                  ///< Per-frame Frame::index (position in the source).
   std::vector<cv::Mat> thumbnails;           ///< RGB thumbnails if requested, else empty.
   double load_ms = 0;    ///< Time the reader thread spent decoding and preprocessing.
   double encode_ms = 0;  ///< Time spent in inference.

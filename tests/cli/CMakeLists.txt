@@ -17,3 +17,10 @@ target_link_libraries(batch_command_test PRIVATE uvd_test_media nlohmann_json::n
 target_compile_definitions(batch_command_test PRIVATE UVD_CLI="$<TARGET_FILE:uvd>")
 add_dependencies(batch_command_test uvd)
 gtest_discover_tests(batch_command_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+add_executable(decompose_outputs_test decompose_outputs_test.cpp)
+target_link_libraries(decompose_outputs_test PRIVATE uvd_core uvd_io uvd_test_media
+                                                     nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(decompose_outputs_test PRIVATE UVD_CLI="$<TARGET_FILE:uvd>")
+add_dependencies(decompose_outputs_test uvd)
+gtest_discover_tests(decompose_outputs_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

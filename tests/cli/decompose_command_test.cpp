@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "daemon/core/decompose.h"
@@ -77,6 +78,15 @@ std::vector<std::vector<std::string>> read_csv(const std::string& file) {
   return rows;
 }
 
+// HH:MM:SS.mmm, computed here independently of the CLI.
+std::string timecode_of(double seconds) {
+  const long ms = std::lround(seconds * 1000);
+  char text[32];
+  std::snprintf(text, sizeof text, "%02ld:%02ld:%02ld.%03ld", ms / 3600000, ms / 60000 % 60,
+                ms / 1000 % 60, ms % 1000);
+  return text;
+}
+
 TEST_F(DecomposeCommandTest, CsvListsEverySegmentWithItsFramesTimesAndBudget) {
   ASSERT_EQ(uvd("synth --out " + path("e.npy") + " --subtasks 5 --seed 3").exit_code, 0);
   const auto embeddings = std::get<Embeddings>(io::read_embeddings_npy(path("e.npy")));
@@ -88,14 +98,15 @@ TEST_F(DecomposeCommandTest, CsvListsEverySegmentWithItsFramesTimesAndBudget) {
             0);
   auto rows = read_csv(path("a.csv"));
   ASSERT_EQ(rows.size(), expected.size() + 1);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"segment", "start_frame", "end_frame",
-                                               "start_time_s", "end_time_s", "budget"}));
+  EXPECT_EQ(rows[0],
+            (std::vector<std::string>{"segment", "start_frame", "end_frame", "start_time_s",
+                                      "end_time_s", "budget", "start_timecode", "end_timecode"}));
   const std::vector<int> b = budgets(expected);
   int start = 0;
   for (std::size_t k = 0; k < expected.size(); ++k) {
-    EXPECT_EQ(rows[k + 1],
-              (std::vector<std::string>{std::to_string(k), std::to_string(start),
-                                        std::to_string(expected[k]), "", "", std::to_string(b[k])}))
+    EXPECT_EQ(rows[k + 1], (std::vector<std::string>{std::to_string(k), std::to_string(start),
+                                                     std::to_string(expected[k]), "", "",
+                                                     std::to_string(b[k]), "", ""}))
         << k;
     EXPECT_EQ(expected[k] - start + 1, b[k]);
     start = expected[k] + 1;
@@ -113,6 +124,15 @@ TEST_F(DecomposeCommandTest, CsvListsEverySegmentWithItsFramesTimesAndBudget) {
   EXPECT_EQ(rows[1][3], "0.000000");  // frame 0 has no time: 0 / 25
   EXPECT_NEAR(std::stod(rows[1][4]), 0.5 + expected[0] * 0.04, 1e-9);
   EXPECT_NEAR(std::stod(rows[2][3]), 0.5 + (expected[0] + 1) * 0.04, 1e-9);
+  EXPECT_EQ(rows[1][6], "00:00:00.000");
+  EXPECT_EQ(rows[1][7], timecode_of(0.5 + expected[0] * 0.04));
+
+  // '-': the same CSV on standard output, and nothing else there.
+  const Result r = uvd("decompose --embeddings " + path("e.npy") + " --csv -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream b_csv(path("b.csv"));
+  EXPECT_EQ(r.out, std::string(std::istreambuf_iterator<char>(b_csv), {}));
+  EXPECT_EQ(uvd("decompose --embeddings " + path("e.npy") + " --csv - --json -").exit_code, 2);
 
   EXPECT_EQ(uvd("decompose --embeddings " + path("e.npy") + " --csv /no/such/dir/x.csv").exit_code,
             2);

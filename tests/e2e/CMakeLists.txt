@@ -75,3 +75,12 @@ add_executable(bench_streams bench_streams.cpp)
 target_link_libraries(bench_streams PRIVATE uvd_client uvd_bus uvd_test_media benchmark::benchmark)
 target_compile_definitions(bench_streams PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>")
 add_dependencies(bench_streams uvdd)
+
+# `uvd decompose --lcm-log`: a logged live session (frames, embeddings, bot_core images)
+# decomposed from the log gives the subgoals uvdd published live.
+add_executable(lcm_log_tool lcm_log_tool.cpp)
+target_link_libraries(lcm_log_tool PRIVATE uvd_proto uvd_lcm_types uvd_encode)  # uvd_encode for its OpenCV
+add_dependencies(lcm_log_tool uvdd uvd make_test_media)
+add_test(NAME decompose_lcm_log_gives_uvdd_live_subgoals
+         COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/decompose_lcm_log_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(decompose_lcm_log_gives_uvdd_live_subgoals PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
