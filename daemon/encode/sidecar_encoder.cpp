@@ -17,7 +17,10 @@ SidecarEncoder::SidecarEncoder(const std::string& kind, const std::string& model
                                const EncoderOptions& options)
     : Encoder(options.batch_size), name_(kind + ":" + model_path) {
   if (!std::filesystem::is_regular_file(model_path))
-    throw std::invalid_argument(fmt::format("encoder {}: model file not found", name_));
+    throw std::invalid_argument(fmt::format(
+        "encoder {}: model file not found (deploy/export_encoder.py exports one, with its "
+        "sidecar {}.json; see docs/encoders.md)",
+        name_, model_path));
   sidecar_ = read_sidecar(sidecar_path(model_path));
   fingerprint_ = fingerprint_of(
       {kind, sha256_file_hex(model_path), preset_identity(sidecar_.preset), sidecar_.output});

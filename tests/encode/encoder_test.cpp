@@ -81,6 +81,8 @@ TEST(EncoderFactory, ErrorsNameTheSpecAndTheReason) {
   EXPECT_NE(factory_error("onnx:").find("missing the model path"), std::string::npos);
   EXPECT_NE(factory_error("onnx:/nonexistent/model.onnx").find("model file not found"),
             std::string::npos);
+  // Where a model comes from (issue 22, part 6).
+  EXPECT_NE(factory_error("onnx:vip.onnx").find("deploy/export_encoder.py"), std::string::npos);
   EXPECT_NE(factory_error("pixel", {0, 0}).find("batch_size"), std::string::npos);
   EXPECT_NE(factory_error("pixel", {-1, 4}).find("threads"), std::string::npos);
 }
