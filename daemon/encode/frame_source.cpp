@@ -21,6 +21,14 @@ class VideoSource : public FrameSource {
   VideoSource(const std::string& path, const proto::DecodeLimits& limits) : description_(path) {
     if (!std::filesystem::is_regular_file(path))
       throw proto::DecodeError(fmt::format("video {}: file not found", path));
+    // FFmpeg reads a still image as a one-frame video: nothing to decompose.
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    for (const char* image : {".png", ".jpg", ".jpeg", ".bmp", ".webp", ".tif", ".tiff"})
+      if (ext == image)
+        throw proto::DecodeError(fmt::format(
+            "video {}: is an image, not a video (a folder of frames: --frames DIR)", path));
     if (!capture_.open(path, cv::CAP_FFMPEG))
       throw proto::DecodeError(
           fmt::format("video {}: not a video the FFmpeg backend can read", path));

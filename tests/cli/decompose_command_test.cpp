@@ -209,6 +209,9 @@ TEST_F(DecomposeCommandTest, BadInputExitsTwoWithAClearMessage) {
   bad(31, 1) = std::nanf("");
   io::write_embeddings_npy(path("nan.npy"), bad);
   expect_rejected("decompose --embeddings " + path("nan.npy"), "frame 31");
+  // A still image is not a one-frame video (issue 22, part 6).
+  std::ofstream(path("kitchen.png")) << "\x89PNG";
+  expect_rejected("decompose --video " + path("kitchen.png"), "is an image, not a video");
   io::write_embeddings_npy(path("empty.npy"), Embeddings(0, 4));
   expect_rejected("decompose --embeddings " + path("empty.npy"), "L = 0");
 }
