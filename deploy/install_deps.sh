@@ -10,12 +10,16 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libjpeg62-turbo-dev ffmpeg libssl-dev fonts-dejavu-core
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
+  # uvd view's HTTP server (header plus a compiled library, built with OpenSSL, zlib, Brotli)
+  libcpp-httplib-dev
   libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   # the learned policy: libtorch's C++ frontend; its matrix products go through the system
   # BLAS, so OpenBLAS (pthreads) instead of the several times slower reference BLAS
   libtorch-dev libopenblas0-pthread
   # tests and tools: network namespaces, lcm-spy, headless X
   iproute2 util-linux default-jdk-headless libjchart2d-java xvfb
+  # uvd view's test: its page in a headless browser, its JSON over HTTP
+  chromium-headless-shell curl
   # the Slurm recipe's test: a one-node Slurm on localhost (deploy/slurm, tests/deploy)
   slurm-wlm munge
   # encoder export and parity tests, the k8s manifest test (Python only here, never in the

@@ -23,6 +23,8 @@ void add_synth_command(CLI::App& app);
 void add_stream_command(CLI::App& app);
 /// `uvd monitor`: live view of every stream of uvdd.
 void add_monitor_command(CLI::App& app);
+/// `uvd view`: live view of uvdd's streams in the browser.
+void add_view_command(CLI::App& app);
 /// `uvd tasks list|show|delete|export`: the task library of uvdd.
 void add_tasks_command(CLI::App& app);
 /// `uvd batch manifest|run|summary`: a whole dataset, in shards.

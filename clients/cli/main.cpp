@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     uvd::cli::add_synth_command(app);
     uvd::cli::add_stream_command(app);
     uvd::cli::add_monitor_command(app);
+    uvd::cli::add_view_command(app);
     uvd::cli::add_tasks_command(app);
     uvd::cli::add_batch_command(app);
     uvd::cli::add_control_commands(app);

@@ -41,6 +41,16 @@ add_test(NAME lcm_spy_decodes_live_traffic
 set_tests_properties(lcm_spy_decodes_live_traffic PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 add_dependencies(e2e_test xwd_to_png make_test_media uvd_lcm_jar)
 
+# uvd view in headless Chromium: the page shows the frame, the subgoal and the curves of a live
+# stream (and view_check fails on a viewer whose feed is cut); screenshots in the build directory.
+add_executable(view_check view_check.cpp)
+target_link_libraries(view_check PRIVATE uvd_encode uvd_options)  # uvd_encode for its OpenCV
+add_dependencies(view_check uvdd uvd make_test_media)
+add_test(NAME view_shows_live_stream_in_browser
+         COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/view_test.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(view_shows_live_stream_in_browser PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+
 # The learned policy: `uvd-policy run` on the bus and the in-process evaluator take the same
 # actions (real uvdd, uvd-sim and uvd-policy processes; policy_parity_check reruns in-process).
 add_executable(policy_parity_check policy_parity_check.cpp)
