@@ -8,6 +8,9 @@
 #include <arpa/inet.h>
 #include <fmt/format.h>
 #include <httplib.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 
 #include <cerrno>
 #include <chrono>
@@ -60,6 +63,27 @@ std::string host_of(const std::string& header) {
     return end == std::string::npos ? header : header.substr(1, end - 1);
   }
   return header.substr(0, header.find(':'));
+}
+
+// --bind must be an address or a name this machine resolves (httplib would only say "no").
+void check_bind(const std::string& bind) {
+  addrinfo hints{};
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE;
+  addrinfo* result = nullptr;
+  const int rc = ::getaddrinfo(bind.c_str(), "0", &hints, &result);
+  if (rc != 0)
+    throw InputError("--bind: '" + bind +
+                     "' is not an address of this machine or a name it resolves (" +
+                     ::gai_strerror(rc) + ")");
+  ::freeaddrinfo(result);
+}
+
+// httplib's default sets SO_REUSEPORT, which lets a second viewer listen on the same port and
+// get half the browsers' connections; SO_REUSEADDR alone makes it fail to start instead.
+void socket_options(int sock) {
+  int yes = 1;
+  ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
 }
 
 const char* content_type_of(std::int8_t encoding) {
@@ -138,30 +162,14 @@ void add_routes(httplib::Server& server, const ViewState& state, const ViewOptio
 
 void run(const ViewOptions& o) {
   options::install_stop_handlers();
-  std::unique_ptr<bus::Bus> bus;
-  try {
-    bus = bus::make_lcm_bus(o.bus.client.lcm_url);
-  } catch (const std::runtime_error& e) {
-    throw InputError(std::string("--lcm-url: ") + e.what());
-  }
   ViewLimits limits;
   limits.history = o.history;
   ViewState state(limits);
-  bus->set_fault_handler([&state](const bus::Received& where, const std::string& what) {
-    state.add_fault(where.channel, what);
-  });
-  client::Client client(*bus, o.bus.client.prefix);
-  client.on_goal([&state](const uvd::goal_t& g) { state.add_goal(g); });
-  client.on_status([&state](const uvd::status_t& s) { state.add_status(s); });
-  client.on_error([&state](const uvd::error_t& e) { state.add_error(e); });
-  client.on_subgoals([&state](const uvd::subgoals_t& s) { state.add_subgoals(s); });
-  // The camera frames, as uvdd gets them; only the newest matters, so the queue is short.
-  const bus::Subscription frames = bus->subscribe<uvd::frame_t>(
-      client.channels().frame,
-      [&state](const uvd::frame_t& f, const bus::Received&) { state.add_frame(f); }, 8,
-      proto::frame_wire_problem);
 
+  // The port first: a port in use or a bad --bind fails before anything else starts.
+  check_bind(o.bind);
   httplib::Server server;
+  server.set_socket_options(socket_options);
   const int threads = o.http_threads;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server.set_read_timeout(kSocketTimeoutS, 0);
@@ -179,8 +187,29 @@ void run(const ViewOptions& o) {
           fmt::format("--bind: cannot listen on {}: {}", o.bind, std::strerror(errno)));
   } else if (!server.bind_to_port(o.bind, port)) {
     throw InputError(fmt::format("--bind/--port: cannot listen on {} port {}: {}", o.bind, port,
-                                 std::strerror(errno)));
+                                 std::strerror(errno)));  // EADDRINUSE: another program has it
   }
+
+  std::unique_ptr<bus::Bus> bus;
+  try {
+    bus = bus::make_lcm_bus(o.bus.client.lcm_url);
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("--lcm-url: ") + e.what());
+  }
+  bus->set_fault_handler([&state](const bus::Received& where, const std::string& what) {
+    state.add_fault(where.channel, what);
+  });
+  client::Client client(*bus, o.bus.client.prefix);
+  client.on_goal([&state](const uvd::goal_t& g) { state.add_goal(g); });
+  client.on_status([&state](const uvd::status_t& s) { state.add_status(s); });
+  client.on_error([&state](const uvd::error_t& e) { state.add_error(e); });
+  client.on_subgoals([&state](const uvd::subgoals_t& s) { state.add_subgoals(s); });
+  // The camera frames, as uvdd gets them; only the newest matters, so the queue is short.
+  const bus::Subscription frames = bus->subscribe<uvd::frame_t>(
+      client.channels().frame,
+      [&state](const uvd::frame_t& f, const bus::Received&) { state.add_frame(f); }, 8,
+      proto::frame_wire_problem);
+
   std::thread http([&server] { server.listen_after_bind(); });
   const std::string host = o.bind.find(':') != std::string::npos ? "[" + o.bind + "]" : o.bind;
   std::cout << fmt::format("uvd view: http://{}:{}/ (prefix {}, Ctrl-C to stop)\n", host, port,

@@ -31,6 +31,12 @@ for port in $fed $cut; do
   state $port >/dev/null || { cat "$dir"/*.log; echo "FAIL: the viewer on port $port does not answer"; exit 1; }
 done
 
+# A second viewer on a port in use fails to start (it never shares the port with the first).
+rc=0
+timeout 30 "$bin/uvd" view --lcm-url "$url" --port $fed >"$dir/second.log" 2>&1 || rc=$?
+grep -q "port $fed: Address already in use" "$dir/second.log" && [[ $rc == 2 ]] ||
+  { cat "$dir/second.log"; fail "a second viewer on port $fed exited $rc"; }
+
 # The page is the binary's own: no external asset, and the browser is told to load none.
 curl -sf "http://127.0.0.1:$fed/" >"$dir/page.html"
 if grep -E -i '(src|href)=["'"'"']?(https?:)?//|url\((https?:)?//|@import' "$dir/page.html"; then
@@ -65,9 +71,10 @@ stallers=$!
 pids+=($stallers)
 # At least two rounds of stalls, and the page opened while most of the stream is still to come.
 sleep 5
-for _ in $(seq 100); do (($(wc -l <"$dir/live.jsonl") >= 20)) && break; sleep 0.2; done
+goals_now() { [[ -f "$dir/live.jsonl" ]] && wc -l <"$dir/live.jsonl" || echo 0; }
+for _ in $(seq 100); do (($(goals_now) >= 20)) && break; sleep 0.2; done
 kill "$stallers"
-echo "live stream: $(wc -l <"$dir/live.jsonl") goals when the browser looks"
+echo "live stream: $(goals_now) goals when the browser looks"
 
 # shoot PORT PNG DOM: one Chromium run renders the page, dumps its DOM and takes a screenshot.
 shoot() {
@@ -79,7 +86,7 @@ shoot() {
 started=$SECONDS
 shoot $fed "$build/uvd-view.png" "$dir/dom.html"
 echo "screenshot: $build/uvd-view.png (chromium: $((SECONDS - started)) s;" \
-  "$(wc -l <"$dir/live.jsonl") goals by then)"
+  "$(goals_now) goals by then)"
 
 wait "$live" || fail "uvd stream --live failed"
 sleep 1
