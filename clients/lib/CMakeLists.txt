@@ -50,6 +50,7 @@ foreach(header ${UVD_PROTO_HEADERS})
 endforeach()
 target_include_directories(uvd_client PUBLIC $<BUILD_INTERFACE:${UVD_PUBLIC_INCLUDE_DIR}>)
 target_include_directories(uvd_image_codec PUBLIC $<BUILD_INTERFACE:${UVD_PUBLIC_INCLUDE_DIR}>)
+target_include_directories(uvd_bus PUBLIC $<BUILD_INTERFACE:${UVD_PUBLIC_INCLUDE_DIR}>)
 
 include(CMakePackageConfigHelpers)
 set(UVD_CMAKE_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/uvd)

@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+// An installed header: it includes the others by their public names (clients/lib/CMakeLists.txt).
+#include "uvd/proto/wire_check.h"
+
 namespace uvd::bus {
 
 /// Where and when a message arrived.
@@ -46,10 +49,6 @@ class [[nodiscard]] Subscription {
   std::uint64_t id_ = 0;     // the transport's id of the registration
 };
 
-/// Looks at a message's raw bytes before they are decoded: what is wrong with them (the field
-/// and the reason), or nullopt to decode them. For types whose decoding trusts length fields.
-using WireCheck = std::optional<std::string> (*)(const std::uint8_t* data, std::size_t size);
-
 /// Reports a message that could not be decoded or a handler that threw. Never throws itself.
 using FaultHandler = std::function<void(const Received& where, const std::string& what)>;
 
@@ -74,22 +73,23 @@ class Bus {
 
   /// Calls `handler` with every `Message` arriving on `channel` (exact name, no pattern) until
   /// the returned handle is dropped. At most `queue_capacity` messages wait for handle(); the
-  /// transport drops newer ones beyond that. If `check` is given, bytes it finds a problem
-  /// with are reported as a fault and never decoded.
+  /// transport drops newer ones beyond that. The bytes are checked first by the type's wire
+  /// check (proto::WireCheckOf, every declared count against the bytes that follow, as decode()
+  /// allocates what they declare): bytes it finds a problem with are reported as a fault,
+  /// naming the field, and never decoded.
   template <typename Message>
   Subscription subscribe(const std::string& channel,
                          std::function<void(const Message&, const Received&)> handler,
-                         int queue_capacity = 30, WireCheck check = nullptr) {
+                         int queue_capacity = 30) {
     const std::uint64_t id = subscribe_bytes(
         channel,
-        [this, check, handler = std::move(handler)](const std::uint8_t* data, std::size_t size,
-                                                    const Received& where) {
-          if (check != nullptr) {
-            if (std::optional<std::string> problem = check(data, size)) {
-              report_fault(where, "cannot decode a " + std::string(Message::getTypeName()) + ": " +
-                                      *problem);
-              return;
-            }
+        [this, handler = std::move(handler)](const std::uint8_t* data, std::size_t size,
+                                             const Received& where) {
+          if (std::optional<std::string> problem =
+                  proto::WireCheckOf<Message>::problem(data, size)) {
+            report_fault(
+                where, "cannot decode a " + std::string(Message::getTypeName()) + ": " + *problem);
+            return;
           }
           Message message;
           if (message.decode(data, 0, static_cast<int>(size)) < 0) {
@@ -107,10 +107,10 @@ class Bus {
   template <typename Message, typename Object>
   Subscription subscribe(const std::string& channel,
                          void (Object::*method)(const Message&, const Received&), Object* object,
-                         int queue_capacity = 30, WireCheck check = nullptr) {
+                         int queue_capacity = 30) {
     return subscribe<Message>(
         channel, [object, method](const Message& m, const Received& r) { (object->*method)(m, r); },
-        queue_capacity, check);
+        queue_capacity);
   }
 
   /// Dispatches waiting messages to handlers, waiting up to `timeout_ms` for the first one.

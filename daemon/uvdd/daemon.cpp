@@ -18,7 +18,6 @@
 #include "proto_lcm/ids.h"
 #include "proto_lcm/image_codec.h"
 #include "proto_lcm/modes.h"
-#include "proto_lcm/wire_check.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -157,13 +156,13 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
       started_(std::chrono::steady_clock::now()),
       last_status_(started_) {
   const proto::Channels& ch = outputs_.channels();
-  // Input bytes are checked before decoding: decode() allocates what length fields declare.
-  subscriptions_.push_back(bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue,
-                                          proto::frame_wire_problem));
-  subscriptions_.push_back(bus_.subscribe(ch.frame_embedding, &Daemon::on_frame_embedding, this,
-                                          kFrameChannelQueue, proto::frame_embedding_wire_problem));
-  subscriptions_.push_back(bus_.subscribe(ch.control, &Daemon::on_control, this,
-                                          kControlChannelQueue, proto::control_wire_problem));
+  // The bus checks input bytes before decoding (proto_lcm/wire_check.h): decode() allocates
+  // what length fields declare.
+  subscriptions_.push_back(bus_.subscribe(ch.frame, &Daemon::on_frame, this, kFrameChannelQueue));
+  subscriptions_.push_back(
+      bus_.subscribe(ch.frame_embedding, &Daemon::on_frame_embedding, this, kFrameChannelQueue));
+  subscriptions_.push_back(
+      bus_.subscribe(ch.control, &Daemon::on_control, this, kControlChannelQueue));
   for (const auto& entry : config_.bot_core) {
     const BotCoreMapping mapping = parse_bot_core_mapping(entry);
     if (!serves(mapping.stream)) {  // one fleet config for every daemon: another serves it
@@ -176,7 +175,7 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
         [this, stream = mapping.stream](const bot_core::image_t& image, const bus::Received& w) {
           on_bot_core(stream, image, w);
         },
-        kBotCoreChannelQueue, proto::bot_core_image_wire_problem));
+        kBotCoreChannelQueue));
     spdlog::info("serving bot_core.image_t on {} as stream '{}'", mapping.channel, mapping.stream);
   }
   // After the last check of the config, so that a refused config leaves no handler behind.

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <iterator>
 #include <lcm/lcm-cpp.hpp>
 #include <limits>
 #include <map>
@@ -23,6 +24,7 @@
 #include "bot_core/image_t.hpp"
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
+#include "proto_lcm/channels.h"
 #include "proto_lcm/image_codec.h"
 #include "proto_lcm/task_file.h"
 #include "tests/e2e/e2e_fixture.h"
@@ -594,6 +596,82 @@ TEST_F(Hardening, TaskNamesFromTheBusArePrintedEscaped) {
   EXPECT_NE(text.second.find("e\\xff"), std::string::npos) << text.second;
   EXPECT_EQ(json.first, 0) << json.second;
   EXPECT_NE(json.second.find("\"e\xef\xbf\xbd\""), std::string::npos) << json.second;  // U+FFFD
+}
+
+// Second round, finding 12: clients decoded uvdd's outputs without the daemon's length checks.
+// 40-byte status_t / subgoals_t / task_list_t messages declaring 1e7-5e8 elements took `uvd
+// monitor` to 2.0 GB. Every client decodes through the bus, which now checks every type.
+TEST_F(Hardening, AClientRefusesOutputsDeclaringMoreThanTheirBytes) {
+  start_daemon();
+  const fs::path log = dir_ / "monitor.log";
+  Process monitor({UVD_BIN, "monitor", "--lcm-url", kUrl, "--prefix", prefix_, "--timeout", "30"},
+                  log.string());
+  const auto peak_mib = [&] {
+    std::ifstream status("/proc/" + std::to_string(monitor.pid()) + "/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+    return -1.0;
+  };
+  const auto shown = [&] {
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return text;
+  };
+  // Up once it shows the daemon's first heartbeat (seconds on a loaded machine).
+  for (int i = 0; i < 150 && shown().find("every stream") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_NE(shown().find("every stream"), std::string::npos) << shown();
+  const double peak_before = peak_mib();
+
+  // The messages: 40-odd bytes each.
+  uvd::status_t status{};
+  std::vector<std::uint8_t> many_streams = encoded(status);
+  put_int32(many_streams, many_streams.size() - 4 - 8 - 8, 10'000'000);  // num_streams
+  uvd::subgoals_t subgoals{};
+  subgoals.num_pages = 1;
+  std::vector<std::uint8_t> many_subgoals = encoded(subgoals);
+  put_int32(many_subgoals, many_subgoals.size() - 4 - 4 - 4 - 8, 500'000'000);  // num_subgoals
+  uvd::task_list_t tasks{};
+  tasks.num_pages = 1;
+  std::vector<std::uint8_t> many_tasks = encoded(tasks);
+  put_int32(many_tasks, many_tasks.size() - 4, 10'000'000);  // num_tasks
+  EXPECT_LE(std::max({many_streams.size(), many_subgoals.size(), many_tasks.size()}), 100u);
+  lcm::LCM raw(kUrl);
+  ASSERT_TRUE(raw.good());
+  const proto::Channels ch(prefix_);
+  for (int i = 0; i < 3; ++i) {
+    raw.publish(ch.status, many_streams.data(), static_cast<unsigned>(many_streams.size()));
+    raw.publish(ch.subgoals, many_subgoals.data(), static_cast<unsigned>(many_subgoals.size()));
+    raw.publish(ch.tasks, many_tasks.data(), static_cast<unsigned>(many_tasks.size()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  // Then the daemon's heartbeats are shown again: two more after the attack.
+  const std::size_t before = shown().size();
+  const auto deadline = Clock::now() + std::chrono::seconds(20);
+  while (Clock::now() < deadline) {
+    const std::string text = shown();
+    std::size_t heartbeats = 0;
+    for (std::size_t at = text.find("every stream", before); at != std::string::npos;
+         at = text.find("every stream", at + 1))
+      ++heartbeats;
+    if (heartbeats >= 2) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const double peak_after = peak_mib();
+  std::printf("uvd monitor peak RSS %.1f MiB before the hostile messages, %.1f MiB after\n",
+              peak_before, peak_after);
+  EXPECT_LT(peak_after - peak_before, 50.0);
+  const std::string text = shown();
+  EXPECT_NE(text.find("every stream", before), std::string::npos) << text;
+  EXPECT_NE(text.find("cannot decode a status_t: num_streams: declares 10000000"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("cannot decode a subgoals_t: num_subgoals: declares 500000000"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("cannot decode a task_list_t: num_tasks: declares 10000000"),
+            std::string::npos)
+      << text;
 }
 
 }  // namespace

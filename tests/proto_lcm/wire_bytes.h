@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
@@ -27,5 +28,17 @@ inline void put_int32(std::vector<std::uint8_t>& bytes, std::size_t at, std::int
       static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v)};
   std::copy(big_endian, big_endian + 4, bytes.begin() + static_cast<std::ptrdiff_t>(at));
 }
+
+/// Raw bytes in the shape of an lcm-gen message, so that Bus::publish() sends them unchanged
+/// (what a hostile or broken sender would publish).
+struct RawBytes {
+  const std::vector<std::uint8_t>& bytes;
+  std::int64_t getEncodedSize() const { return static_cast<std::int64_t>(bytes.size()); }
+  int encode(void* buffer, int offset, int) const {
+    if (!bytes.empty())
+      std::memcpy(static_cast<char*>(buffer) + offset, bytes.data(), bytes.size());
+    return static_cast<int>(bytes.size());
+  }
+};
 
 }  // namespace uvd::proto::testing
