@@ -18,7 +18,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 all_targets=(frame_message frame_embedding_message control_message bot_core_image_message
-             image_decode npy_reader config_parser task_file)
+             image_decode npy_reader config_parser task_file client_outputs)
 targets=("${@:-${all_targets[@]}}")
 work=${UVD_FUZZ_WORK:-build-fuzz/work}
 niceness=${UVD_FUZZ_NICE:-15}

@@ -12,8 +12,17 @@
 #include "daemon/io/npy.h"
 #include "daemon/uvdd/config.h"
 #include "proto_lcm/image_codec.h"
+#include "proto_lcm/paging.h"
+#include "tests/fuzz/client_records.h"
 #include "tests/fuzz/fuzz_inputs.h"
+#include "uvd/embedding_t.hpp"
+#include "uvd/error_t.hpp"
+#include "uvd/following_t.hpp"
 #include "uvd/frame_embedding_t.hpp"
+#include "uvd/goal_t.hpp"
+#include "uvd/status_t.hpp"
+#include "uvd/subgoals_t.hpp"
+#include "uvd/task_list_t.hpp"
 
 namespace {
 
@@ -195,6 +204,128 @@ void task_corpus(uvd::encode::Encoder& encoder) {
   write("task_file", "small_task", encoded(small));
 }
 
+// uvdd's outputs as a client receives them (client_records.h): a final list in pages (in order,
+// out of order, with a repeat and with one missing), a task list in pages, a heartbeat, a goal,
+// an error, a following_t and an embedding of stream cam0, episode fuzz_task.
+void client_outputs_corpus() {
+  using uvd::fuzz::Output;
+  using uvd::fuzz::Record;
+  const std::string stream = "cam0", episode = "fuzz_task";
+  uvd::subgoals_t list{};
+  list.stream = stream;
+  list.episode = episode;
+  list.is_final = true;
+  list.stored = true;
+  list.encoder = "pixel";
+  list.num_frames = 30;
+  list.dim = 4;
+  list.min_interval = 5;
+  list.gamma = 0.08;
+  for (int k = 0; k < 3; ++k) {
+    list.subgoals.push_back(10 * k + 9);
+    list.subgoal_frames.push_back(10 * k + 9);
+    list.budgets.push_back(10);
+    list.embeddings.push_back({0.1f * k, 0.2f, 0.3f, 0.4f});
+    list.thumbnails.push_back(
+        uvd::proto::encode(test_image(16, 12, k), image_data_t::ENCODING_JPEG));
+  }
+  list.num_subgoals = 3;
+  list.missing_frames = {4};
+  list.num_missing = 1;
+  // max_bytes 1: one subgoal (or missing frame) per page.
+  std::vector<Record> pages;
+  for (const auto& page : uvd::proto::split_pages(list, 1))
+    pages.push_back({Output::kSubgoals, encoded(page)});
+  write("client_outputs", "final_list_one_page",
+        uvd::fuzz::format_records(
+            {{Output::kSubgoals, encoded(uvd::proto::split_pages(list, 1 << 20).front())}}));
+  write("client_outputs", "final_list_pages", uvd::fuzz::format_records(pages));
+  std::vector<Record> shuffled = {pages[3], pages[1], pages[1], pages[0], pages[2]};
+  write("client_outputs", "final_list_pages_shuffled", uvd::fuzz::format_records(shuffled));
+  write("client_outputs", "final_list_page_missing",
+        uvd::fuzz::format_records({pages[0], pages[2], pages[3]}));
+  uvd::subgoals_t provisional = list;
+  provisional.is_final = false;
+  provisional.stored = false;
+  provisional.utime = 123;
+  std::vector<Record> provisional_pages;
+  for (const auto& page : uvd::proto::split_pages(provisional, 1))
+    provisional_pages.push_back({Output::kSubgoals, encoded(page)});
+  write("client_outputs", "provisional_list_pages", uvd::fuzz::format_records(provisional_pages));
+
+  uvd::task_list_t tasks{};
+  tasks.utime = 77;
+  for (int k = 0; k < 3; ++k) {
+    uvd::task_info_t t{};
+    t.id = "task" + std::to_string(k);
+    t.encoder = "pixel";
+    t.dim = 4;
+    t.num_frames = 30;
+    t.subgoals = {9, 19};
+    t.budgets = {10, 10};
+    t.num_subgoals = 2;
+    tasks.tasks.push_back(t);
+  }
+  tasks.num_tasks = 3;
+  std::vector<Record> task_pages;
+  for (const auto& page : uvd::proto::split_pages(tasks, 1))
+    task_pages.push_back({Output::kTasks, encoded(page)});
+  write("client_outputs", "task_list_pages", uvd::fuzz::format_records(task_pages));
+
+  uvd::status_t status{};
+  status.daemon_id = "host:1";
+  status.shard_count = 1;
+  status.encoder = "pixel";
+  status.dim = 4;
+  status.workers = 2;
+  uvd::stream_status_t st{};
+  st.stream = stream;
+  st.episode = "r";
+  st.task_id = episode;
+  st.goal_index = 1;
+  st.num_goals = 3;
+  status.streams = {st};
+  status.num_streams = 1;
+  uvd::goal_t goal{};
+  goal.stream = stream;
+  goal.episode = episode;
+  goal.task_id = episode;
+  goal.num_goals = 3;
+  goal.next_goal_index = 1;
+  uvd::error_t error{};
+  error.stream = stream;
+  error.episode = episode;
+  error.frame_index = -1;
+  error.code = "unknown_task";
+  error.text = "task_id: no such task";
+  uvd::following_t following{};
+  following.stream = stream;
+  following.task_id = episode;
+  following.num_goals = 3;
+  uvd::embedding_t embedding{};
+  embedding.stream = stream;
+  embedding.episode = episode;
+  embedding.encoder = "pixel";
+  embedding.dim = 4;
+  embedding.values = {1, 2, 3, 4};
+  write("client_outputs", "status",
+        uvd::fuzz::format_records({{Output::kStatus, encoded(status)}}));
+  write("client_outputs", "goal", uvd::fuzz::format_records({{Output::kGoal, encoded(goal)}}));
+  write("client_outputs", "error", uvd::fuzz::format_records({{Output::kError, encoded(error)}}));
+  write("client_outputs", "following",
+        uvd::fuzz::format_records({{Output::kFollowing, encoded(following)}}));
+  write("client_outputs", "embedding",
+        uvd::fuzz::format_records({{Output::kEmbedding, encoded(embedding)}}));
+  std::vector<Record> everything = pages;
+  everything.insert(everything.end(), task_pages.begin(), task_pages.end());
+  everything.push_back({Output::kStatus, encoded(status)});
+  everything.push_back({Output::kGoal, encoded(goal)});
+  everything.push_back({Output::kError, encoded(error)});
+  everything.push_back({Output::kFollowing, encoded(following)});
+  everything.push_back({Output::kEmbedding, encoded(embedding)});
+  write("client_outputs", "everything", uvd::fuzz::format_records(everything));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -212,6 +343,7 @@ int main(int argc, char** argv) {
   npy_corpus();
   config_corpus();
   task_corpus(encoder);
+  client_outputs_corpus();
   std::cout << "corpus written to " << root.string() << "\n";
   return 0;
 }
