@@ -1,12 +1,19 @@
 #pragma once
 /// @file The channel names of one uvd deployment, all sharing one configurable prefix.
 
+#include <cstddef>
 #include <string>
 
 namespace uvd::proto {
 
 /// The channel prefix used by default.
 inline constexpr const char* kDefaultPrefix = "UVD_";
+
+/// The longest channel name LCM sends or subscribes to (LCM_MAX_CHANNEL_NAME_LENGTH): it
+/// refuses longer ones, so a daemon on such channels hears nothing.
+inline constexpr std::size_t kMaxChannelLength = 63;
+/// The longest prefix: the longest channel, prefix + "FRAME_EMBEDDING", is then kMaxChannelLength.
+inline constexpr std::size_t kMaxPrefixLength = kMaxChannelLength - 15;
 
 /// Every channel of one deployment: uvdd's and the simulator's.
 struct Channels {

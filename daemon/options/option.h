@@ -21,6 +21,10 @@
 
 namespace uvd::options {
 
+/// The longest value of a text option (and of one entry of a list option) unless the option
+/// declares its own: a path's (PATH_MAX). A longer one is refused without being echoed.
+inline constexpr std::size_t kMaxTextLength = 4096;
+
 /// One option of a program's Config: declared once, used by every place that needs it.
 template <typename Config>
 struct Option {
@@ -73,6 +77,16 @@ inline CLI::Validator refuse_nan() {
       "");
 }
 
+// Refuses a value longer than `max_length` characters, naming its length, not the value.
+inline CLI::Validator max_length_check(std::size_t max_length) {
+  return CLI::Validator(
+      [max_length](std::string& input) {
+        if (input.size() <= max_length) return std::string();
+        return fmt::format("{} characters, over the {} allowed", input.size(), max_length);
+      },
+      "");
+}
+
 }  // namespace detail
 
 /// A number in [lo, hi]: int, std::int64_t, std::uint64_t or double (never NaN). Throws
@@ -96,16 +110,22 @@ Option<Config> number(std::string name, T Config::*field, detail::NonDeducedT<T>
   return o;
 }
 
-/// Free text; `bounds` says what it is for --help and --print-config ("path", "any text").
+/// Free text of at most `max_length` characters; `bounds` says what it is for --help and
+/// --print-config ("path", "any text"). Throws std::logic_error if the default is longer.
 template <typename Config>
 Option<Config> text(std::string name, std::string Config::*field, std::string def,
-                    std::string bounds, std::string doc) {
+                    std::string bounds, std::string doc, std::size_t max_length = kMaxTextLength) {
+  if (def.size() > max_length)
+    throw std::logic_error(
+        fmt::format("option --{}: default longer than {} characters", name, max_length));
   Option<Config> o = detail::make_option(std::move(name), field, std::move(def), std::move(bounds),
                                          std::move(doc), &toml_string);
   // Numbers and choices show their bounds through CLI11's checks; text says what it is here.
-  o.add_to = [name = o.name, help = fmt::format("{} ({})", o.doc, o.bounds), field](CLI::App& app,
-                                                                                    Config& c) {
-    app.add_option("--" + name, c.*field, help)->capture_default_str();
+  o.add_to = [name = o.name, help = fmt::format("{} ({})", o.doc, o.bounds), field, max_length](
+                 CLI::App& app, Config& c) {
+    app.add_option("--" + name, c.*field, help)
+        ->check(detail::max_length_check(max_length))
+        ->capture_default_str();
   };
   return o;
 }
@@ -139,8 +159,9 @@ Option<Config> flag(std::string name, bool Config::*field, bool def, std::string
 }
 
 /// A repeatable text option, empty by default (a config file cannot tell "empty" from "not
-/// given"). `check` throws std::invalid_argument naming what is wrong with one entry; `bounds`
-/// describes an entry ("CHANNEL=STREAM").
+/// given"). Each entry has at most kMaxTextLength characters; `check` throws
+/// std::invalid_argument naming what else is wrong with one; `bounds` describes an entry
+/// ("CHANNEL=STREAM").
 template <typename Config>
 Option<Config> list(std::string name, std::vector<std::string> Config::*field,
                     std::function<void(const std::string&)> check, std::string bounds,
@@ -161,7 +182,9 @@ Option<Config> list(std::string name, std::vector<std::string> Config::*field,
         return std::string(e.what());
       }
     };
-    app.add_option("--" + name, c.*field, doc)->check(validator, bounds);
+    app.add_option("--" + name, c.*field, doc)
+        ->check(detail::max_length_check(kMaxTextLength))
+        ->check(validator, bounds);
   };
   return o;
 }

@@ -46,10 +46,19 @@ options::OptionTable<Config> build_table() {
   using options::text;
   return options::join_tables<Config>({
       {
-          text("lcm-url", &C::lcm_url, proto::default_lcm_url(), "LCM URL",
+          text("lcm-url", &C::lcm_url, proto::default_lcm_url(), "udpm:// or memq:// URL",
                "LCM provider URL (ttl=0 keeps traffic on this host)"),
-          text("prefix", &C::prefix, proto::kDefaultPrefix, "printable ASCII, no spaces",
-               "prefix of every channel name, so deployments can share a network"),
+          // file:// reads or writes a log file (mode=w overwrites it) and tcpq:// connects to a
+          // server: never what a daemon means by accident.
+          options::flag("any-lcm-provider", &C::any_lcm_provider, false,
+                        "accept an lcm-url of any LCM provider (file://, tcpq://, mpudpm://), "
+                        "not only udpm:// and memq://"),
+          // LCM refuses channels over 63 characters: the prefix leaves room for the longest.
+          text("prefix", &C::prefix, proto::kDefaultPrefix,
+               fmt::format("printable ASCII, no spaces, at most {} characters",
+                           proto::kMaxPrefixLength),
+               "prefix of every channel name, so deployments can share a network",
+               proto::kMaxPrefixLength),
           text("data-dir", &C::data_dir, proto::default_data_dir(), "path",
                "task library root; tasks live in DATA_DIR/tasks and survive restarts (default: "
                "$XDG_DATA_HOME/uvd, else ~/.local/share/uvd)"),
@@ -118,7 +127,7 @@ options::OptionTable<Config> build_table() {
           // Decoding costs about the same per pixel whatever the file size, so this bounds
           // what one small hostile JPEG can cost. 2560 x 1600: 1080p, 1440p and ZED 2K
           // cameras fit; give 4K cameras their own cap with stream-max-pixels.
-          number("max-pixels", &C::max_pixels, 4'096'000, 1, 1'000'000'000,
+          number("max-pixels", &C::max_pixels, 4'096'000, 1, kMaxPixelsBound,
                  "largest accepted image, width * height (checked in the header before "
                  "decoding)"),
           list(
@@ -174,6 +183,10 @@ BotCoreMapping parse_bot_core_mapping(const std::string& text) {
   if (eq == std::string::npos || eq == 0)
     throw std::invalid_argument(fmt::format("bot-core: '{}' is not CHANNEL=STREAM", text));
   BotCoreMapping mapping{text.substr(0, eq), text.substr(eq + 1)};
+  if (mapping.channel.size() > proto::kMaxChannelLength)
+    throw std::invalid_argument(
+        fmt::format("bot-core: channel of {} characters, over the {} LCM allows",
+                    mapping.channel.size(), proto::kMaxChannelLength));
   if (auto problem = proto::stream_id_problem(mapping.stream))
     throw std::invalid_argument(fmt::format("bot-core: stream of '{}' {}", text, *problem));
   return mapping;
@@ -194,9 +207,10 @@ StreamPixelCap parse_stream_pixel_cap(const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != value.size() || value.empty() || cap.max_pixels < 1)
-    throw std::invalid_argument(
-        fmt::format("stream-max-pixels: '{}' is not a pixel count >= 1", value));
+  if (used != value.size() || value.empty() || cap.max_pixels < 1 ||
+      cap.max_pixels > kMaxPixelsBound)
+    throw std::invalid_argument(fmt::format(
+        "stream-max-pixels: '{}' is not a pixel count in [1, {}]", value, kMaxPixelsBound));
   return cap;
 }
 
@@ -209,6 +223,17 @@ bool answers_library(const Config& config) {
 
 void validate(const Config& config) {
   if (config.lcm_url.empty()) throw std::invalid_argument("lcm-url: is empty");
+  if (!config.any_lcm_provider) {
+    const auto provider_end = config.lcm_url.find("://");
+    const std::string provider = provider_end == std::string::npos || provider_end > 16
+                                     ? std::string()
+                                     : config.lcm_url.substr(0, provider_end + 3);
+    if (provider != "udpm://" && provider != "memq://")
+      throw std::invalid_argument(fmt::format(
+          "lcm-url: provider '{}' is refused: uvdd serves on udpm:// (memq:// in tests); give "
+          "--any-lcm-provider for another (file:// writes or replays a log file)",
+          provider.empty() ? "(none)" : proto::escape_unprintable(provider)));
+  }
   try {
     shard(config);
   } catch (const std::invalid_argument& e) {

@@ -21,6 +21,7 @@ namespace uvd::uvdd {
 /// The effective configuration of the daemon. Defaults, bounds and docs live in option_table().
 struct Config {
   std::string lcm_url;               ///< LCM provider URL.
+  bool any_lcm_provider = false;     ///< Accept an lcm_url of any provider, not only udpm/memq.
   std::string prefix;                ///< Prefix of every channel name.
   std::string data_dir;              ///< Task library root.
   std::string encoder;               ///< Encoder spec: pixel | onnx:PATH | torchscript:PATH.
@@ -103,6 +104,9 @@ struct BotCoreMapping {
 
 /// Parses one --bot-core entry; throws std::invalid_argument naming the reason.
 BotCoreMapping parse_bot_core_mapping(const std::string& text);
+
+/// The largest max-pixels and stream-max-pixels (OpenCV's own decoding cap is 2^30).
+inline constexpr std::int64_t kMaxPixelsBound = 1'000'000'000;
 
 /// A parsed "STREAM=PIXELS" entry of --stream-max-pixels.
 struct StreamPixelCap {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,6 +33,14 @@ TEST(Channels, EveryChannelCarriesThePrefix) {
     EXPECT_EQ(with[i], "LAB2.arm+" + without[i].substr(std::string(kDefaultPrefix).size()));
   EXPECT_EQ(std::set<std::string>(with.begin(), with.end()).size(), with.size());
   EXPECT_EQ(Channels("").frame, "FRAME");
+}
+
+// The longest prefix still gives channels LCM takes, and its longest channel is LCM's limit.
+TEST(Channels, TheLongestPrefixGivesChannelsLcmTakes) {
+  std::size_t longest = 0;
+  for (const std::string& channel : all(Channels(std::string(kMaxPrefixLength, 'P'))))
+    longest = std::max(longest, channel.size());
+  EXPECT_EQ(longest, kMaxChannelLength);
 }
 
 }  // namespace

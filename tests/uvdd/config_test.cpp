@@ -200,5 +200,76 @@ TEST(Config, StringsWithQuotesAndBackslashesReadBack) {
   EXPECT_EQ(back.bot_core[0], R"(CAM"\=cam0)");
 }
 
+// Issue 23, finding 13: hostile --config values. Each is refused with exit code 2 and a short
+// message naming the option and the reason (never the value itself when it is long).
+struct Refusal {
+  std::string toml;    // the config file
+  std::string option;  // the option the message names
+  std::string reason;  // and what it says
+};
+
+std::pair<ParseOutcome, std::string> parse_file(const std::string& toml,
+                                                std::vector<std::string> args = {}) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("uvdd_config_test_" + std::to_string(::getpid()) + "_hostile.toml");
+  std::ofstream(path) << toml;
+  args.insert(args.begin(), {"--config", path.string()});
+  std::string err;
+  ParseOutcome outcome = parse(args, nullptr, &err);
+  std::filesystem::remove(path);
+  return {std::move(outcome), err};
+}
+
+TEST(Config, HostileConfigValuesAreRefusedNamingTheOption) {
+  const std::string ten_mb(10'000'000, 'A');
+  const std::vector<Refusal> refusals = {
+      // A 10 MB prefix segfaulted at start (LCM compiling a 10 MB channel pattern); a 1,000-
+      // character one started a daemon whose channels LCM refused ("channel name too long").
+      {"prefix = \"" + ten_mb + "\"\n", "--prefix", "10000000 characters, over the 48"},
+      {"prefix = \"" + std::string(1000, 'P') + "\"\n", "--prefix", "over the 48"},
+      {"prefix = \"" + std::string(49, 'P') + "\"\n", "--prefix", "49 characters"},
+      // 1e11 was accepted (OpenCV then tried to allocate 10.8 GB).
+      {"stream-max-pixels = [\"cam0=100000000000\"]\n", "stream-max-pixels",
+       "not a pixel count in [1, 1000000000]"},
+      // file://X?mode=w overwrote file X with an LCM log.
+      {"lcm-url = \"file:///tmp/x?mode=w\"\n", "lcm-url", "provider 'file://' is refused"},
+      {"lcm-url = \"tcpq://127.0.0.1:7700\"\n", "lcm-url", "provider 'tcpq://' is refused"},
+      {"lcm-url = \"" + ten_mb + "\"\n", "--lcm-url", "over the 4096"},
+      {"data-dir = \"/" + std::string(5000, 'd') + "\"\n", "--data-dir", "5001 characters"},
+      {"encoder = \"onnx:" + ten_mb + "\"\n", "--encoder", "over the 4096"},
+      {"shard = \"" + ten_mb + "\"\n", "--shard", "over the 4096"},
+      {"streams = [\"" + ten_mb + "\"]\n", "--streams", "over the 4096"},
+      {"bot-core = [\"" + std::string(64, 'C') + "=cam0\"]\n", "bot-core",
+       "channel of 64 characters, over the 63"},
+  };
+  for (const Refusal& r : refusals) {
+    const auto [outcome, err] = parse_file(r.toml);
+    EXPECT_EQ(outcome.exit_code, 2) << r.option;
+    EXPECT_FALSE(outcome.config) << r.option;
+    EXPECT_NE(err.find(r.option), std::string::npos) << err.substr(0, 300);
+    EXPECT_NE(err.find(r.reason), std::string::npos) << err.substr(0, 300);
+    EXPECT_LT(err.size(), 600u) << r.option << ": " << err.substr(0, 300);
+  }
+}
+
+TEST(Config, WhatWorksIsAccepted) {
+  const std::vector<std::string> accepted = {
+      "prefix = \"" + std::string(48, 'P') + "\"\n",
+      "stream-max-pixels = [\"cam0=1000000000\"]\n",
+      "lcm-url = \"memq://\"\n",
+      "lcm-url = \"udpm://239.255.76.67:7667?ttl=0\"\n",
+      "bot-core = [\"" + std::string(63, 'C') + "=cam0\"]\n",
+  };
+  for (const std::string& toml : accepted) {
+    const auto [outcome, err] = parse_file(toml);
+    EXPECT_TRUE(outcome.config) << toml.substr(0, 100) << err;
+  }
+  // Another provider only when asked for.
+  const auto [file, err] =
+      parse_file("lcm-url = \"file:///tmp/x?mode=r\"\n", {"--any-lcm-provider"});
+  ASSERT_TRUE(file.config) << err;
+  EXPECT_EQ(file.config->lcm_url, "file:///tmp/x?mode=r");
+}
+
 }  // namespace
 }  // namespace uvd::uvdd
