@@ -23,3 +23,14 @@ add_test(NAME progress_encoder_learns_goal_distance
 set_tests_properties(progress_encoder_learns_goal_distance PROPERTIES TIMEOUT 900 LABELS python)
 
 # The 1 -> 2 shard scaling of `uvd batch` (not a ctest): bench_batch.sh BIN_DIR [EPISODES]
+
+# deploy/import_mobilenet.py: nsfwjs's MobileNetV2 rebuilt in PyTorch equals nsfwjs's own forward
+# pass on TensorFlow.js, and uvd's TorchScript encoder equals torch; weights mapped wrong fail.
+# Writes build/models/mobilenet.pt (the quality table's MobileNetV2 row). The npm packages are
+# deploy/install_deps.sh's (UVD_NPM_PREFIX); without them the test fails.
+set(UVD_NPM_PREFIX "/opt/uvd-npm" CACHE PATH
+    "Where deploy/install_deps.sh installed the npm packages (nsfwjs, @tensorflow/tfjs)")
+add_test(NAME import_mobilenet_matches_tfjs_reference
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/import_mobilenet_test.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${UVD_NPM_PREFIX})
+set_tests_properties(import_mobilenet_matches_tfjs_reference PROPERTIES TIMEOUT 900 LABELS python)
