@@ -207,8 +207,7 @@ void run(const ViewOptions& o) {
   // The camera frames, as uvdd gets them; only the newest matters, so the queue is short.
   const bus::Subscription frames = bus->subscribe<uvd::frame_t>(
       client.channels().frame,
-      [&state](const uvd::frame_t& f, const bus::Received&) { state.add_frame(f); }, 8,
-      proto::frame_wire_problem);
+      [&state](const uvd::frame_t& f, const bus::Received&) { state.add_frame(f); }, 8);
 
   std::thread http([&server] { server.listen_after_bind(); });
   const std::string host = o.bind.find(':') != std::string::npos ? "[" + o.bind + "]" : o.bind;
