@@ -2,10 +2,11 @@
 #   uvd_policy_runtime  what a robot runs (`uvd-policy-run`): the policy and its model on disk,
 #                       the step (wire image -> embedding -> action) and the process on the bus.
 #                       No simulator: it links neither MuJoCo nor EGL.
-#   uvd_policy          learning and in-process evaluation: demonstrations, goal labels, the
-#                       training set, training, rollouts in the kitchen and the table sweep.
+#   uvd_policy          learning and in-process evaluation: the dataset format (reading,
+#                       checking, importing `uvd batch` outputs), demonstrations, goal labels,
+#                       the training set, training, rollouts in the kitchen and the table sweep.
 #                       Links uvd_sim.
-# Programs: uvd-policy (train, evaluate, run, table) and uvd-policy-run (the same `run` alone,
+# Programs: uvd-policy (train, evaluate, run, table, dataset) and uvd-policy-run (the same `run` alone,
 # for the robot side: its direct dependencies are checked by the test policy_run_links_no_sim).
 # Only policy.cpp and trainer.cpp include torch; every other file sees the torch-free policy.h.
 find_package(Torch REQUIRED)
@@ -24,6 +25,9 @@ target_link_libraries(uvd_policy_runtime
   PRIVATE uvd_report fmt::fmt ${TORCH_LIBRARIES})
 
 add_library(uvd_policy
+  dataset_folder.cpp
+  dataset_check.cpp
+  dataset_import.cpp
   demo_dataset.cpp
   goal_labels.cpp
   training_set.cpp
@@ -35,7 +39,7 @@ uvd_layer_headers(uvd_policy PUBLIC clients/policy)  # the same root: one folder
 target_link_libraries(uvd_policy
   PUBLIC uvd_policy_runtime uvd_core uvd_encode uvd_sim uvd_image_codec Eigen3::Eigen
          nlohmann_json::nlohmann_json
-  PRIVATE uvd_io uvd_report ${TORCH_LIBRARIES})
+  PRIVATE uvd_io uvd_report fmt::fmt ${TORCH_LIBRARIES})
 
 # The option table and `run`, shared by both programs.
 add_library(uvd_policy_cli STATIC app/policy_options.cpp app/run_command.cpp)
@@ -48,6 +52,7 @@ add_executable(uvd-policy
   app/evaluate_command.cpp
   app/table_command.cpp
   app/table_report.cpp
+  app/dataset_command.cpp
 )
 target_link_libraries(uvd-policy PRIVATE uvd_policy_cli uvd_policy uvd_report uvd_term uvd_options uvd_proto CLI11::CLI11 fmt::fmt)
 

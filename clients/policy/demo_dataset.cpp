@@ -1,15 +1,14 @@
 #include "clients/policy/demo_dataset.h"
 
-#include <filesystem>
+#include <fmt/format.h>
+
 #include <stdexcept>
 
+#include "clients/policy/dataset_folder.h"
 #include "proto_lcm/image_codec.h"
 #include "sim/episode.h"
-#include "sim/episode_folder.h"
 
 namespace uvd::policy {
-namespace fs = std::filesystem;
-
 std::string EmbeddedEpisode::order_text() const {
   std::string text;
   for (const std::string& s : order) text += (text.empty() ? "" : ",") + s;
@@ -30,10 +29,6 @@ Embeddings embed_as_on_the_wire(const std::vector<cv::Mat>& frames, encode::Enco
 
 }  // namespace
 
-EmbeddedEpisode load_episode(const std::string& folder, encode::Encoder& encoder) {
-  return embed_episode(sim::read_episode(folder), folder, encoder);
-}
-
 EmbeddedEpisode embed_episode(const sim::Episode& episode, const std::string& name,
                               encode::Encoder& encoder) {
   if (episode.size() == 0) throw std::invalid_argument(name + ": empty episode");
@@ -52,12 +47,62 @@ EmbeddedEpisode embed_episode(const sim::Episode& episode, const std::string& na
 
 std::vector<EmbeddedEpisode> load_dataset(const std::string& dir, encode::Encoder& encoder,
                                           const LoadProgress& progress) {
-  const std::vector<sim::DatasetEntry> index = sim::read_dataset_index(dir);
+  std::vector<DatasetProblem> problems;
+  const std::vector<std::string> folders = list_episodes(dir, problems);
+  throw_if_problems("--data", dir, problems);
   std::vector<EmbeddedEpisode> demos;
-  for (const sim::DatasetEntry& entry : index) {
-    demos.push_back(load_episode((fs::path(dir) / entry.folder).string(), encoder));
-    if (progress) progress(static_cast<int>(demos.size()), static_cast<int>(index.size()));
+  std::optional<DatasetEpisode> reference;  // the first episode, without its frames
+  for (const std::string& folder : folders) {
+    // After a problem, the rest are still read (to name every problem), not embedded.
+    DatasetEpisode ep =
+        read_dataset_episode(dir, folder, FrameReading::kKeep, problems, encoder.fingerprint());
+    if (reference) {
+      compare_episodes(*reference, ep, problems);
+    } else if (ep.actions.size() > 0 && ep.proprio.size() > 0) {
+      reference = ep;
+      reference->frames.clear();
+    }
+    EmbeddedEpisode demo;
+    demo.folder = ep.path;
+    demo.order = ep.order;
+    demo.seed = ep.seed;
+    demo.has_ground_truth = ep.completion_steps.has_value();
+    if (ep.completion_steps) {
+      for (const auto& c : *ep.completion_steps) {
+        if (c) demo.completions.push_back(*c);
+      }
+    }
+    demo.width = ep.width;
+    demo.height = ep.height;
+    if (ep.embeddings && ep.embeddings->fingerprint == encoder.fingerprint()) {
+      if (ep.embeddings->values.cols() != encoder.dim()) {
+        problems.push_back(
+            {folder, dataset_files::kEmbeddings,
+             fmt::format("{} columns, but encoder '{}' makes {}", ep.embeddings->values.cols(),
+                         encoder.name(), encoder.dim())});
+      }
+      demo.embeddings = std::move(ep.embeddings->values);
+      demo.embedded_from = dataset_files::kEmbeddings;
+    } else if (ep.embeddings && ep.frames_source.empty()) {
+      problems.push_back(
+          {folder, dataset_files::kEmbeddingsMeta,
+           fmt::format("embeddings.npy is of encoder '{}' (fingerprint {}), but --encoder '{}' "
+                       "has fingerprint {}: train with that encoder, or add the frames (frames/ "
+                       "or video.mp4) to embed them with this one",
+                       ep.embeddings->encoder, ep.embeddings->fingerprint, encoder.name(),
+                       encoder.fingerprint())});
+    }
+    if (!problems.empty()) continue;
+    if (demo.embedded_from.empty()) {
+      demo.embeddings = embed_as_on_the_wire(ep.frames, encoder);
+      demo.embedded_from = ep.frames_source;
+    }
+    demo.actions = std::move(ep.actions);
+    demo.proprio = std::move(ep.proprio);
+    demos.push_back(std::move(demo));
+    if (progress) progress(static_cast<int>(demos.size()), static_cast<int>(folders.size()));
   }
+  throw_if_problems("--data", dir, problems);
   return demos;
 }
 

@@ -66,6 +66,11 @@ std::vector<int> demo_subgoals(const EmbeddedEpisode& demo, const LabelMethod& m
       return random_subgoals(frames, count + 1, rng());  // N in all: count + the last
     }
     case LabelKind::kOracle:
+      if (!demo.has_ground_truth) {
+        throw std::invalid_argument(demo.folder +
+                                    ": oracle labels need the ground-truth completion steps "
+                                    "(meta.json completion_steps: only the sim has them)");
+      }
       return oracle_subgoals(frames, demo.completions);
   }
   throw std::logic_error("demo_subgoals: unknown label kind");

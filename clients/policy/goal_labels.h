@@ -35,7 +35,8 @@ LabelMethod parse_label_method(const std::string& text, const std::string& optio
 
 /// The subgoal frames of `demo` under `method`, chronological, ending on the last frame (what a
 /// goal relay follows when conditioned on this demonstration). kUniform: a subgoal every W
-/// frames. `seed` drives the random choices.
+/// frames. `seed` drives the random choices. Throws std::invalid_argument for kOracle on a demo
+/// without ground truth (EmbeddedEpisode::has_ground_truth).
 std::vector<int> demo_subgoals(const EmbeddedEpisode& demo, const LabelMethod& method,
                                const DecomposeParams& params, std::uint64_t seed);
 

@@ -53,7 +53,18 @@ void run(const PolicyConfig& config) {
     ConditionedRollouts item;
     item.demo = &demo;
     item.subgoals = demo_subgoals(demo, goals, decompose, seed);
-    item.order = sim::parse_task_order(demo.order_text());
+    try {
+      item.order = sim::parse_task_order(demo.order_text());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(
+          "--data: " + demo.folder + ": meta.json task_order '" + demo.order_text() + "': " +
+          e.what() + "; evaluate rolls out in the kitchen, so it needs orders of its subtasks");
+    }
+    if (demo.width <= 0 || demo.height <= 0) {
+      throw std::invalid_argument("--data: " + demo.folder +
+                                  ": the camera image size is unknown (embeddings only): add "
+                                  "the frames, or meta.json image {\"width\", \"height\"}");
+    }
     for (int k = 0; k < config.rollouts; ++k) {
       item.seeds.push_back(from_demo ? demo.seed : seed);
       ++seed;

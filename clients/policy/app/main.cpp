@@ -15,11 +15,14 @@ int main(int argc, char** argv) {
     uvd::policy::add_evaluate_command(app);
     uvd::policy::add_run_command(app);
     uvd::policy::add_table_command(app);
+    uvd::policy::add_dataset_command(app);
     uvd::options::add_help_markdown(app, "uvd-policy", std::cout);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       return app.exit(e) == 0 ? 0 : 2;
+    } catch (const uvd::policy::ExitStatus& e) {
+      return e.code;
     } catch (const std::invalid_argument& e) {
       std::cerr << "uvd-policy: error: " << e.what() << "\n";
       return 2;

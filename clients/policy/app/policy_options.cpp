@@ -30,7 +30,8 @@ options::OptionTable<PolicyConfig> build_table() {
   const RelayParams relay;
   return options::join_tables<PolicyConfig>({
       {
-          text("data", &C::data, "", "folder", "Dataset folder written by `uvd-sim generate`"),
+          text("data", &C::data, "", "folder",
+               "Dataset folder: your own (docs/policies.md#your-own-data) or `uvd-sim generate`'s"),
           text("out", &C::out, "", "folder", "Model folder to write"),
           text("model", &C::model, "", "folder", "Model folder written by `uvd-policy train`"),
           text("labels", &C::labels, "uvd", "final|uvd|uniform:W|random|oracle",

@@ -16,7 +16,7 @@ namespace uvd::policy {
 
 /// Every option of every uvd-policy subcommand (each subcommand declares the ones it uses).
 struct PolicyConfig {
-  std::string data;            ///< Dataset folder (with index.json).
+  std::string data;            ///< Dataset folder (clients/policy/dataset_folder.h).
   std::string out;             ///< Model folder `train` writes.
   std::string model;           ///< Model folder `train` wrote.
   std::string labels;          ///< Goal labels for training.

@@ -1,5 +1,6 @@
-/// @file `uvd-policy train`: embed a `uvd-sim generate` dataset with the frozen encoder, label
-/// goals, train the MLP policy, write MODEL_DIR (weights, card.json, loss_curve.png).
+/// @file `uvd-policy train`: embed a dataset (a lab's own or `uvd-sim generate`'s) with the
+/// frozen encoder (or take its stored embeddings of that encoder), label goals, train the MLP
+/// policy, write MODEL_DIR (weights, card.json, loss_curve.png).
 
 #include <fmt/format.h>
 
@@ -10,6 +11,7 @@
 
 #include "clients/policy/app/commands.h"
 #include "clients/policy/app/policy_options.h"
+#include "clients/policy/dataset_folder.h"
 #include "clients/policy/demo_dataset.h"
 #include "clients/policy/goal_labels.h"
 #include "clients/policy/policy_model.h"
@@ -36,11 +38,24 @@ void run(const PolicyConfig& config) {
   std::vector<EmbeddedEpisode> demos = load_dataset(
       config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
   loading.finish();
-  // A failed demonstration teaches failure (as in `uvd-policy table`): dropped, and said so.
   const std::size_t loaded = demos.size();
-  demos.erase(std::remove_if(demos.begin(), demos.end(),
-                             [](const EmbeddedEpisode& d) { return !d.complete(); }),
-              demos.end());
+  const auto no_truth = std::count_if(demos.begin(), demos.end(),
+                                      [](const EmbeddedEpisode& d) { return !d.has_ground_truth; });
+  if (no_truth > 0 && labels.kind == LabelKind::kOracle) {
+    const auto first = std::find_if(demos.begin(), demos.end(),
+                                    [](const EmbeddedEpisode& d) { return !d.has_ground_truth; });
+    throw std::invalid_argument(
+        fmt::format("--labels oracle: needs the ground-truth completion steps of every demo "
+                    "(meta.json completion_steps: only the sim has them), and {} of the {} "
+                    "have none, the first {}; use final, uvd, uniform:W or random",
+                    no_truth, loaded, first->folder));
+  }
+  // A failed demonstration teaches failure (as in `uvd-policy table`): dropped, and said so.
+  // Without ground truth (a lab's own data) success is unknown: every demo is kept.
+  demos.erase(
+      std::remove_if(demos.begin(), demos.end(),
+                     [](const EmbeddedEpisode& d) { return d.has_ground_truth && !d.complete(); }),
+      demos.end());
   if (demos.empty()) {
     throw std::invalid_argument("--data: none of the " + std::to_string(loaded) +
                                 " demonstrations completed its task order");
@@ -48,6 +63,19 @@ void run(const PolicyConfig& config) {
   if (demos.size() < loaded) {
     std::printf("train: dropped %zu of %zu demos that did not complete their task order\n",
                 loaded - demos.size(), loaded);
+  }
+  const auto precomputed = std::count_if(demos.begin(), demos.end(), [](const EmbeddedEpisode& d) {
+    return d.embedded_from == dataset_files::kEmbeddings;
+  });
+  if (precomputed > 0) {
+    std::printf(
+        "train: %lld of %zu demos use their stored embeddings.npy (encoder %s, fingerprint %s)\n",
+        static_cast<long long>(precomputed), demos.size(), encoder->name().c_str(),
+        encoder->fingerprint().c_str());
+  }
+  if (no_truth > 0) {
+    std::printf("train: %lld of %zu demos have no completion steps (not the sim's): all kept\n",
+                static_cast<long long>(no_truth), loaded);
   }
   TrainingSet data = make_training_set(demos, labels, decompose, train.seed);
   const int dropped_idle = drop_idle_samples(data, demos, train.drop_idle);
@@ -108,8 +136,9 @@ void run(const PolicyConfig& config) {
 }  // namespace
 
 void add_train_command(CLI::App& app) {
-  add_policy_command(app, "train",
-                     "Train the goal-conditioned MLP policy on a `uvd-sim generate` dataset", run);
+  add_policy_command(
+      app, "train",
+      "Train the goal-conditioned MLP policy on a dataset (your own or `uvd-sim generate`'s)", run);
 }
 
 }  // namespace uvd::policy
