@@ -1,7 +1,9 @@
 # Tests of the learned policy: goal labels, the MLP's interface and training, the model on disk,
-# the table sweep (real libtorch). One program, one file per source file.
-add_executable(policy_test goal_labels_test.cpp policy_model_test.cpp table_sweep_test.cpp)
-target_link_libraries(policy_test PRIVATE uvd_policy GTest::gtest_main)
+# the table sweep (real libtorch), the dataset format (reading, checking; hand-written datasets
+# of tests/policy/hand_dataset.h). One program, one file per source file.
+add_executable(policy_test goal_labels_test.cpp policy_model_test.cpp table_sweep_test.cpp
+                           dataset_check_test.cpp demo_dataset_test.cpp)
+target_link_libraries(policy_test PRIVATE uvd_policy uvd_io GTest::gtest_main)
 gtest_discover_tests(policy_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 
 # The step the policy process and the in-process evaluator share; what the policy process
@@ -49,3 +51,16 @@ set_tests_properties(policy_train_drops_failed_demos PROPERTIES TIMEOUT 300)
 add_executable(training_set_test training_set_test.cpp)
 target_link_libraries(training_set_test PRIVATE uvd_policy GTest::gtest_main)
 gtest_discover_tests(training_set_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
+
+# A lab's own dataset (NumPy and PNG, written by the test): `uvd-policy dataset check` clean and
+# broken (each problem named, exit 3), `train` on it (no ground truth, oracle refused), `evaluate`
+# refusing orders that are not the kitchen's.
+add_test(NAME policy_dataset_check_and_train_own_data
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dataset_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(policy_dataset_check_and_train_own_data PROPERTIES TIMEOUT 300)
+
+# `uvd-policy dataset import` of a real `uvd batch run` output plus actions; train on the stored
+# embeddings; another encoder's refused; an import with problems writes nothing.
+add_test(NAME policy_dataset_import_batch_and_train
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dataset_import_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(policy_dataset_import_batch_and_train PROPERTIES TIMEOUT 300)
