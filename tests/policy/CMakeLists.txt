@@ -3,7 +3,7 @@
 # of tests/policy/hand_dataset.h). One program, one file per source file.
 add_executable(policy_test goal_labels_test.cpp policy_model_test.cpp table_sweep_test.cpp
                            dataset_check_test.cpp demo_dataset_test.cpp)
-target_link_libraries(policy_test PRIVATE uvd_policy uvd_io GTest::gtest_main)
+target_link_libraries(policy_test PRIVATE uvd_policy GTest::gtest_main)
 gtest_discover_tests(policy_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 
 # The step the policy process and the in-process evaluator share; what the policy process

@@ -109,13 +109,13 @@ const Break kBreaks[] = {
     {"dtype",
      [](const fs::path& d) {
        const std::vector<std::int32_t> values(12 * 7, 1);
-       io::write_npy((d / "ep_b/actions.npy").string(), values.data(), {12, 7});
+       testing::write_npy(d / "ep_b/actions.npy", "<i4", values.data(), 4, {12, 7});
      },
      "ep_b/actions.npy", "dtype '<i4' is not supported"},
     {"ndim",
      [](const fs::path& d) {
        const std::vector<float> values(12, 1.0f);
-       io::write_npy((d / "ep_a/proprio.npy").string(), values.data(), {12});
+       testing::write_npy(d / "ep_a/proprio.npy", "<f4", values.data(), 4, {12});
      },
      "ep_a/proprio.npy", "is not 2-D"},
     {"nan",

@@ -56,7 +56,7 @@ TEST(LoadDataset, HandWrittenEpisodesInNaturalOrderEmbeddedFromTheirFrames) {
   const FrameMatrix actions = testing::ramp(12, 7);
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> wide =
       actions.cast<double>();
-  io::write_npy((tmp.path / "ep2/actions.npy").string(), wide.data(), {12, 7});
+  testing::write_npy(tmp.path / "ep2/actions.npy", "<f8", wide.data(), 8, {12, 7});
 
   auto encoder = encode::make_encoder("pixel");
   int calls = 0;

@@ -1,9 +1,12 @@
 #pragma once
 /// @file A dataset written by hand, as a lab would (no simulator): episode folders with frames
 /// (PNG, JPEG or an MPEG-4 video) or stored embeddings, actions.npy, proprio.npy and meta.json.
+/// The .npy files are written here, byte by byte as NumPy's format says, not by the project's own
+/// writer: the reader under test meets files it did not make.
 
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,9 +15,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
+#include <vector>
 
 #include "clients/policy/demo_dataset.h"
-#include "daemon/io/npy.h"
 
 namespace uvd::policy::testing {
 
@@ -42,9 +45,33 @@ inline FrameMatrix ramp(int rows, int cols, float scale = 0.01f) {
   return m;
 }
 
+/// Writes a C-order .npy (format 1.0) of `count` items of `descr` ("<f4", "<f8", "<i8", ...).
+inline void write_npy(const fs::path& path, const std::string& descr, const void* data,
+                      std::size_t item_size, const std::vector<std::size_t>& shape) {
+  std::string dims;
+  std::size_t count = 1;
+  for (std::size_t n : shape) {
+    dims += std::to_string(n) + ",";
+    count *= n;
+  }
+  if (shape.size() > 1) dims.pop_back();  // (12, 7) but (12,)
+  std::string header =
+      "{'descr': '" + descr + "', 'fortran_order': False, 'shape': (" + dims + "), }";
+  header.append(63 - (10 + header.size()) % 64, ' ');  // the total a multiple of 64
+  header.push_back('\n');
+  std::ofstream out(path, std::ios::binary);
+  out.write("\x93NUMPY\x01\x00", 8);
+  const char length[2] = {static_cast<char>(header.size() & 0xff),
+                          static_cast<char>(header.size() >> 8)};
+  out.write(length, 2);
+  out << header;
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(count * item_size));
+}
+
+/// Writes `m` as a T x N float32 .npy.
 inline void write_matrix(const fs::path& path, const FrameMatrix& m) {
-  io::write_npy(path.string(), m.data(),
-                {static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())});
+  write_npy(path, "<f4", m.data(), 4,
+            {static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())});
 }
 
 /// A 32 x 24 frame whose colour moves with t.
