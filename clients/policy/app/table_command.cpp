@@ -182,7 +182,7 @@ void run(const PolicyConfig& config) {
         }
       },
       [&](const SweepCell& cell) {
-        if (config.quiet) return;
+        // Every cell's line, --quiet too: a run of hours shows its results as they come.
         if (bars) std::fprintf(stderr, "\r\033[K");
         print_cell(cell);
       });
@@ -195,7 +195,6 @@ void run(const PolicyConfig& config) {
   const std::filesystem::path path = cell_file(config.out, spec.only_cell);
   std::filesystem::create_directories(path.parent_path());
   write_json(path, table_json(spec, r, labels));
-  if (config.quiet) print_cell(r.cells.front());
   std::printf("table: cell %d done in %.1f min; wrote %s\n", spec.only_cell, r.wall_seconds / 60.0,
               path.c_str());
 }
