@@ -67,6 +67,9 @@ RolloutResult rollout_policy(sim::KitchenEnv& env, sim::Renderer& renderer,
     result.step_ms.push_back(bus::ms_since(start));
     result.actions.push_back(step.action);
     result.goal_indices.push_back(step.goal_index);
+    const Eigen::Vector3d ee = env.ee_position();
+    result.ee_positions.push_back({ee.x(), ee.y(), ee.z()});
+    result.grasping.push_back(env.grasped().has_value());
     env.step(sim::Action::from_array(step.action.data()));
     ++result.steps;
   }

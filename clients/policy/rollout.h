@@ -4,6 +4,7 @@
 /// camera frame through the wire codec, embedded; the proprioception; the goal embedding) and
 /// runs the same PolicyStep as `uvd-policy run`; completion is read by the evaluator only.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -40,8 +41,12 @@ struct RolloutResult {
   int goal_switches = 0;                       ///< Relay switches to the next subgoal.
   std::vector<ActionValues> actions;           ///< The action taken at each step.
   std::vector<int> goal_indices;               ///< The subgoal each action was conditioned on.
-  std::vector<double> policy_ms;               ///< Policy forward pass time per action.
-  std::vector<double> step_ms;  ///< Embedding + relay + policy per action (no physics/render).
+  /// Ground truth for the report, evaluation only: the end-effector position before each action
+  /// and whether a part was held then.
+  std::vector<std::array<double, 3>> ee_positions;
+  std::vector<bool> grasping;
+  std::vector<double> policy_ms;  ///< Policy forward pass time per action.
+  std::vector<double> step_ms;    ///< Embedding + relay + policy per action (no physics/render).
 };
 
 /// Success and completion over rollouts.

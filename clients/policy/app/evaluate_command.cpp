@@ -24,6 +24,21 @@
 namespace uvd::policy {
 namespace {
 
+nlohmann::json completion_steps(const RolloutResult& r) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& c : r.completion) steps.push_back(c ? nlohmann::json(*c) : nlohmann::json());
+  return steps;
+}
+
+// What the robot did, step by step: the action, its subgoal, and (ground truth, for the reader)
+// the end-effector position before it and whether a part was held.
+nlohmann::json trace_json(const RolloutResult& r) {
+  return {{"actions", r.actions},
+          {"goal_index", r.goal_indices},
+          {"ee_position", r.ee_positions},
+          {"grasping", r.grasping}};
+}
+
 void run(const PolicyConfig& config) {
   require(config.model, "model");
   require(config.data, "data");
@@ -91,7 +106,9 @@ void run(const PolicyConfig& config) {
                                       {"steps", r.steps},
                                       {"completed", r.completed},
                                       {"success", r.success},
-                                      {"goal_switches", r.goal_switches}});
+                                      {"goal_switches", r.goal_switches},
+                                      {"completion_steps", completion_steps(r)},
+                                      {"trace", trace_json(r)}});
                       progress.update(all.rollouts, total);
                     });
   progress.finish();
