@@ -30,6 +30,7 @@ add_library(uvd_policy
   dataset_import.cpp
   demo_dataset.cpp
   goal_labels.cpp
+  proprio_entries.cpp
   training_set.cpp
   trainer.cpp
   rollout.cpp

@@ -56,6 +56,7 @@ PolicyNetImpl::PolicyNetImpl(const PolicyDims& dims) {
   trunk = register_module("trunk", mlp);
   proprio_mean = register_buffer("proprio_mean", torch::zeros({dims.proprio_dim}));
   proprio_std = register_buffer("proprio_std", torch::ones({dims.proprio_dim}));
+  proprio_keep = register_buffer("proprio_keep", torch::ones({dims.proprio_dim}));
   action_scale = register_buffer("action_scale", torch::ones({dims.action_dim}));
   if (projects) {
     input_mean = register_buffer("input_mean", torch::zeros({dims.embedding_dim}));
@@ -70,7 +71,7 @@ torch::Tensor PolicyNetImpl::forward(const torch::Tensor& observation, const tor
   };
   const torch::Tensor visual = visual_norm(torch::cat({project(observation), project(goal)}, 1));
   const torch::Tensor body =
-      torch::tanh(proprio_norm(proprio_in((proprio - proprio_mean) / proprio_std)));
+      torch::tanh(proprio_norm(proprio_in((proprio - proprio_mean) / proprio_std * proprio_keep)));
   return trunk->forward(torch::cat({visual, body}, 1));
 }
 

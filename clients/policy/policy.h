@@ -26,8 +26,9 @@ struct PolicyDims {
 };
 
 /// [P phi(o), P phi(g)] -> BatchNorm1d (P: the optional fixed projection, see input_dim);
-/// proprioception (standardised) -> Linear(512) + LayerNorm + Tanh; both concatenated -> Linear
-/// 1024, 512, 256 with ReLU -> Linear -> Tanh, scaled per action entry. Movable, not copyable.
+/// proprioception (standardised; entries the trainer was told to ignore held at 0) -> Linear(512)
+/// + LayerNorm + Tanh; both concatenated -> Linear 1024, 512, 256 with ReLU -> Linear -> Tanh,
+/// scaled per action entry. Movable, not copyable.
 class Policy {
  public:
   /// A freshly initialised (untrained) policy; the initial weights are drawn from `seed`.

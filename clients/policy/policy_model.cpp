@@ -42,6 +42,8 @@ nlohmann::json to_json(const ModelCard& c) {
           {"seed", c.seed},
           {"drop_idle", c.drop_idle},
           {"dropped_idle", c.dropped_idle},
+          {"proprio_ignored", c.proprio_ignored},
+          {"grasp_weight", c.grasp_weight},
           {"final_loss", c.final_loss},
           {"train_seconds", c.train_seconds},
           {"threads", c.threads}};
@@ -69,6 +71,8 @@ ModelCard from_json(const nlohmann::json& j) {
   c.seed = j.value("seed", std::uint64_t{0});
   c.drop_idle = j.value("drop_idle", 0.0);
   c.dropped_idle = j.value("dropped_idle", 0);
+  c.proprio_ignored = j.value("proprio_ignored", std::vector<int>{});
+  c.grasp_weight = j.value("grasp_weight", 1);
   c.final_loss = j.value("final_loss", 0.0);
   c.train_seconds = j.value("train_seconds", 0.0);
   c.threads = j.value("threads", 0);

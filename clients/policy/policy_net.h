@@ -20,6 +20,7 @@ struct PolicyNetImpl : torch::nn::Module {
   torch::nn::Sequential trunk{nullptr};
   torch::Tensor proprio_mean;  ///< Buffer: standardisation of the proprioception (from data).
   torch::Tensor proprio_std;   ///< Buffer.
+  torch::Tensor proprio_keep;  ///< Buffer: 1 per proprioception entry seen, 0 per one ignored.
   torch::Tensor action_scale;  ///< Buffer: action = Tanh output * scale (per entry).
   torch::Tensor input_mean;    ///< Buffer (input_dim > 0): mean embedding, D.
   torch::Tensor input_basis;   ///< Buffer (input_dim > 0): D x input_dim PCA basis.

@@ -297,6 +297,7 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
     train.seed = spec.train.seed + static_cast<std::uint64_t>(p);
     TrainingSet data = make_training_set(training, method, spec.decompose, train.seed);
     drop_idle_samples(data, training, train.drop_idle);
+    weight_grasp_frames(data, training, train.grasp_weight);
     auto policy = std::make_unique<Policy>(dims, train.seed);
     const TrainResult trained = train_policy(*policy, data, train, [&](int step, double) {
       if (progress) progress("train", static_cast<int>(run) * spec.train.steps + step, total_steps);

@@ -40,6 +40,14 @@ void check_matches(const TrainingSet& data, const PolicyDims& d) {
   if (data.sample_count() == 0) throw std::invalid_argument("training set: no samples left");
 }
 
+void check_ignored(const std::vector<int>& ignore, const PolicyDims& d) {
+  for (const int entry : ignore)
+    if (entry >= d.proprio_dim)
+      throw std::invalid_argument("train.proprio_ignore: entry " + std::to_string(entry) +
+                                  " is out of range (the proprioception has " +
+                                  std::to_string(d.proprio_dim) + " entries)");
+}
+
 // The fixed input projection: the mean and the top `width` principal directions of the
 // training frames (from the covariance of at most kPcaRows of them, evenly spaced).
 void fit_projection(PolicyNetImpl& net, const torch::Tensor& embeddings, int width) {
@@ -70,12 +78,16 @@ void validate(const TrainOptions& o) {
   if (!(o.max_grad_norm > 0)) throw std::invalid_argument("train.max_grad_norm: must be > 0");
   if (!(o.drop_idle >= 0)) throw std::invalid_argument("train.drop_idle: must be >= 0");
   if (o.input_dim < 0) throw std::invalid_argument("train.input_dim: must be >= 0");
+  if (o.grasp_weight < 1) throw std::invalid_argument("train.grasp_weight: must be >= 1");
+  for (const int entry : o.proprio_ignore)
+    if (entry < 0) throw std::invalid_argument("train.proprio_ignore: entries must be >= 0");
 }
 
 TrainResult train_policy(Policy& policy, const TrainingSet& data, const TrainOptions& options,
                          const StepCallback& on_step) {
   validate(options);
   check_matches(data, policy.dims());
+  check_ignored(options.proprio_ignore, policy.dims());
   PolicyNet& net = policy.impl().net;
   torch::manual_seed(options.seed);
 
@@ -96,6 +108,8 @@ TrainResult train_policy(Policy& policy, const TrainingSet& data, const TrainOpt
     net->proprio_mean.copy_(mean);
     net->proprio_std.copy_((proprio - mean).pow(2).mean({0}).sqrt().clamp_min(kMinScale));
     net->action_scale.copy_(actions.abs().amax({0}).clamp_min(kMinScale));
+    net->proprio_keep.fill_(1.0f);
+    for (const int entry : options.proprio_ignore) net->proprio_keep[entry] = 0.0f;
   }
   const torch::Tensor targets = actions / net->action_scale;
 

@@ -22,6 +22,12 @@ struct TrainOptions {
   std::uint64_t seed = 0;       ///< Batch sampling.
   double drop_idle = 0;         ///< drop_idle_samples() threshold (m); 0 keeps every step.
   int input_dim = 0;            ///< The policy's PolicyDims::input_dim (0: no projection).
+  /// Proprioception entries (indices) the policy does not see: their standardised input is held
+  /// at 0, in training and in act() alike (the mask is stored with the weights).
+  std::vector<int> proprio_ignore;
+  /// weight_grasp_frames() weight: the frames where the demonstrator closes its gripper are
+  /// drawn this many times as often (1: as every other frame).
+  int grasp_weight = 1;
 };
 
 /// Throws std::invalid_argument naming the offending field.
@@ -37,7 +43,8 @@ struct TrainResult {
 };
 
 /// Sets the policy's normalisation (proprioception mean/std, action scale = largest |action|
-/// per entry) from `data`, then minimises the mean squared error of the normalised actions.
+/// per entry, the mask of options.proprio_ignore) from `data`, then minimises the mean squared
+/// error of the normalised actions.
 /// Throws std::invalid_argument if `data` does not match the policy's dims.
 TrainResult train_policy(Policy& policy, const TrainingSet& data, const TrainOptions& options,
                          const StepCallback& on_step = {});

@@ -57,4 +57,33 @@ int drop_idle_samples(TrainingSet& set, const std::vector<EmbeddedEpisode>& demo
   return dropped;
 }
 
+int weight_grasp_frames(TrainingSet& set, const std::vector<EmbeddedEpisode>& demos, int weight) {
+  if (set.actions.cols() < 4)
+    throw std::invalid_argument("training set: grasp frames need [dx, dy, dz, gripper] actions");
+  std::vector<bool> grasp(set.size(), false);
+  int offset = 0;
+  for (const EmbeddedEpisode& d : demos) {
+    for (int t = 1; t < d.size(); ++t) {
+      const int row = offset + t;
+      grasp[row] = set.actions(row, 3) > 0 && set.actions(row - 1, 3) <= 0;
+    }
+    offset += d.size();
+  }
+  if (offset != set.size())
+    throw std::invalid_argument("training set: the demos do not match the set's rows");
+  if (set.samples.empty()) {
+    set.samples.resize(set.size());
+    for (int row = 0; row < set.size(); ++row) set.samples[row] = row;
+  }
+  std::vector<int> extra;
+  int found = 0;
+  for (const int row : set.samples) {
+    if (!grasp[row]) continue;
+    ++found;
+    if (weight > 1) extra.insert(extra.end(), weight - 1, row);
+  }
+  set.samples.insert(set.samples.end(), extra.begin(), extra.end());
+  return found;
+}
+
 }  // namespace uvd::policy

@@ -35,6 +35,15 @@ struct TrainingSet {
 int drop_idle_samples(TrainingSet& set, const std::vector<EmbeddedEpisode>& demos,
                       double min_displacement);
 
+/// Makes the frames at which the demonstrator closes its gripper (the command turns from open,
+/// <= 0, to closed, > 0: grasping a handle) `weight` times as likely in a batch: each such sample
+/// row gets weight - 1 more entries in set.samples (every row counts as a sample if set.samples
+/// is empty). There is one such frame per grasp among the approach frames before it, which say
+/// "open", so a policy trained with weight 1 hovers at the handle without closing. Returns the
+/// number of such rows among the samples (none are added for weight <= 1). Throws
+/// std::invalid_argument as drop_idle_samples.
+int weight_grasp_frames(TrainingSet& set, const std::vector<EmbeddedEpisode>& demos, int weight);
+
 /// Stacks `demos` with each frame's goal from goal_frames(). Throws std::invalid_argument for
 /// no demos or demos of different sizes of embedding, action or proprioception.
 TrainingSet make_training_set(const std::vector<EmbeddedEpisode>& demos, const LabelMethod& method,

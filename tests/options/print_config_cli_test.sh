@@ -53,6 +53,12 @@ diff -u "$dir/policy_run.toml" "$dir/policy_run_lean.toml" ||
   { echo "table: input-dim default"; exit 1; }
 [[ $(toml_value "$dir/policy_train.toml" input-dim) == 0 ]] ||
   { echo "train: input-dim took table's default"; exit 1; }
+[[ $(toml_value "$dir/policy_table.toml" proprio-ignore) == ee_vx,ee_vy,ee_vz ]] ||
+  { echo "table: proprio-ignore default"; exit 1; }
+[[ $(toml_value "$dir/policy_table.toml" grasp-weight) == 20 ]] ||
+  { echo "table: grasp-weight default"; exit 1; }
+[[ -z $(toml_value "$dir/policy_train.toml" proprio-ignore) ]] ||
+  { echo "train: proprio-ignore took table's default"; exit 1; }
 
 round_trip uvdd_quotes "$bin/uvdd" -- --prefix 'LAB"1\'
 [[ $(toml_value "$dir/uvdd_quotes.toml" prefix) == 'LAB"1\' ]] || { echo "uvdd: prefix changed"; exit 1; }

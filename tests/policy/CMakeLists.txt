@@ -2,7 +2,7 @@
 # the table sweep (real libtorch), the dataset format (reading, checking; hand-written datasets
 # of tests/policy/hand_dataset.h). One program, one file per source file.
 add_executable(policy_test goal_labels_test.cpp policy_model_test.cpp table_sweep_test.cpp
-                           dataset_check_test.cpp demo_dataset_test.cpp)
+                           dataset_check_test.cpp demo_dataset_test.cpp proprio_entries_test.cpp)
 target_link_libraries(policy_test PRIVATE uvd_policy GTest::gtest_main)
 gtest_discover_tests(policy_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 

@@ -83,5 +83,56 @@ TEST(Policy, ChecksInputSizesAndSurvivesSaveAndLoadWithItsCard) {
   fs::remove_all(dir);
 }
 
+TEST(Policy, IgnoredProprioEntriesChangeNoActionBeforeOrAfterSaveAndLoad) {
+  auto encoder = encode::make_encoder("pixel");
+  const PolicyDims dims{encoder->dim(), 8, 4};
+  std::vector<EmbeddedEpisode> demos = {synthetic_demo(60, 1)};
+  demos[0].embeddings = Embeddings::Random(60, dims.embedding_dim);
+  demos[0].proprio = FrameMatrix::Random(60, 8);
+  const TrainingSet data = make_training_set(demos, {LabelKind::kFinal, 0}, {}, 0);
+  TrainOptions options;
+  options.steps = 5;
+  options.batch_size = 16;
+  options.proprio_ignore = {3, 4, 5};
+  Policy policy(dims, 3);
+  train_policy(policy, data, options);
+  Policy sees_all(dims, 3);
+  options.proprio_ignore.clear();
+  train_policy(sees_all, data, options);
+
+  const Embedding o = Embedding::Random(dims.embedding_dim),
+                  g = Embedding::Random(dims.embedding_dim);
+  const Eigen::VectorXf p = Eigen::VectorXf::Random(8);
+  Eigen::VectorXf other_velocity = p, other_position = p;
+  other_velocity.segment(3, 3) += Eigen::VectorXf::Constant(3, 5.0f);
+  other_position[0] += 5.0f;
+  const Eigen::VectorXf action = policy.act(o, g, p);
+  EXPECT_TRUE(policy.act(o, g, other_velocity).isApprox(action, 1e-6f));
+  EXPECT_FALSE(policy.act(o, g, other_position).isApprox(action, 1e-3f));
+  // Without the mask the same change of the entries does change the action.
+  EXPECT_FALSE(sees_all.act(o, g, other_velocity).isApprox(sees_all.act(o, g, p), 1e-3f));
+
+  const fs::path dir = fs::temp_directory_path() / ("uvd_policy_mask_" + std::to_string(getpid()));
+  ModelCard card;
+  card.encoder = encoder->name();
+  card.encoder_fingerprint = encoder->fingerprint();
+  card.dims = dims;
+  card.labels = "final";
+  card.proprio_ignored = {3, 4, 5};
+  save_policy_model(dir.string(), policy, card, {});
+  PolicyModel loaded = load_policy_model(dir.string(), *encoder);
+  EXPECT_EQ(loaded.card.proprio_ignored, (std::vector<int>{3, 4, 5}));
+  EXPECT_TRUE(loaded.policy.act(o, g, other_velocity).isApprox(action, 1e-6f));
+  fs::remove_all(dir);
+
+  options.proprio_ignore = {8};
+  try {
+    train_policy(policy, data, options);
+    FAIL() << "an entry beyond the proprioception was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("proprio_ignore: entry 8"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace uvd::policy

@@ -1,10 +1,12 @@
-/// @file The training set's levers: idle steps left out of the samples (still goals), and the
-/// trainer's fixed PCA input projection (real libtorch).
+/// @file The training set's levers: idle steps left out of the samples (still goals), the frames
+/// where the gripper closes drawn more often, and the trainer's fixed PCA input projection (real
+/// libtorch).
 
 #include "clients/policy/training_set.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -52,6 +54,31 @@ TEST(TrainingSet, IdleStepsAreLeftOutOfTheSamplesButStayGoals) {
   // The goals still point at the demos' last frames, left out or not.
   EXPECT_EQ(set.goal[15], 39);
   EXPECT_EQ(set.goal[55], 79);
+}
+
+TEST(TrainingSet, FramesWhereTheGripperClosesAreDrawnWeightTimesAsOften) {
+  std::vector<EmbeddedEpisode> demos = {demo_with_pause(40, 4), demo_with_pause(40, 4)};
+  // The second demo lets go at frame 35: a release, not a grasp.
+  for (int t = 35; t < 40; ++t) demos[1].actions(t, 3) = -1.0f;
+  TrainingSet set = make_training_set(demos, parse_label_method("final", "--labels"), {}, 0);
+  // Weight 1: the grasp frames (30 and 70) are found, nothing is added.
+  EXPECT_EQ(weight_grasp_frames(set, demos, 1), 2);
+  EXPECT_EQ(set.sample_count(), 80);
+  // After the idle steps are left out, the grasp frames are drawn 5 times as often; a left-out
+  // frame stays out; the release (75) and frame 40 (the second demo's first, after the first
+  // demo's closed gripper) are no grasps.
+  set = make_training_set(demos, parse_label_method("final", "--labels"), {}, 0);
+  drop_idle_samples(set, demos, 0.001);
+  EXPECT_EQ(weight_grasp_frames(set, demos, 5), 2);
+  EXPECT_EQ(set.sample_count(), 60 + 2 * 4);
+  const auto draws = [&](int row) {
+    return std::count(set.samples.begin(), set.samples.end(), row);
+  };
+  EXPECT_EQ(draws(30), 5);
+  EXPECT_EQ(draws(70), 5);
+  EXPECT_EQ(draws(75), 1);
+  EXPECT_EQ(draws(40), 1);
+  EXPECT_EQ(draws(15), 0);
 }
 
 TEST(Trainer, APolicyWithAnInputProjectionTrainsOnSamplesOnlyAndKeepsItsShape) {

@@ -56,6 +56,12 @@ options::OptionTable<PolicyConfig> build_table() {
           number("input-dim", &C::input_dim, train.input_dim, 0, 65536,
                  "Project embeddings to this many principal components of the training frames "
                  "before the network (0 = none)"),
+          text("proprio-ignore", &C::proprio_ignore, "", "entries",
+               "Proprioception entries the policy does not see, comma-separated: the sim's "
+               "names (ee_x ee_y ee_z ee_vx ee_vy ee_vz finger_l finger_r) or 0-based indices"),
+          number("grasp-weight", &C::grasp_weight, train.grasp_weight, 1, 10000,
+                 "Frames where the demonstrator closes its gripper on a handle are drawn this "
+                 "many times as often as the others (1 = as often)"),
       },
       options::decompose_options(kDecomposeFields),
       {
@@ -123,9 +129,10 @@ std::vector<CommandOptions> build_commands() {
   using options::number;
   return {
       {"train",
-       {"data", "out", "labels", "encoder", "steps", "batch-size", "lr", "weight-decay",
-        "max-grad-norm", "seed", "drop-idle", "input-dim", "min-interval", "gamma", "window",
-        "normalize", "threads", "quiet"},
+       {"data",       "out",       "labels",         "encoder",       "steps",
+        "batch-size", "lr",        "weight-decay",   "max-grad-norm", "seed",
+        "drop-idle",  "input-dim", "proprio-ignore", "grasp-weight",  "min-interval",
+        "gamma",      "window",    "normalize",      "threads",       "quiet"},
        {}},
       {"evaluate",
        {"model", "data", "goals", "encoder", "rollouts", "start", "seed", "max-steps",
@@ -135,20 +142,22 @@ std::vector<CommandOptions> build_commands() {
        {number("seed", &C::seed, std::uint64_t{1000000}, 0, kMaxSeed,
                "Initial state of the first rollout (then +1 each)")}},
       {"table",
-       {"out",          "tasks",           "methods",    "partitions",
-        "held-out",     "demos-per-order", "rollouts",   "new-start-rollouts",
-        "encoder",      "width",           "height",     "timing",
-        "dart-noise",   "steps",           "batch-size", "lr",
-        "weight-decay", "max-grad-norm",   "seed",       "drop-idle",
-        "input-dim",    "min-interval",    "gamma",      "window",
-        "normalize",    "max-steps",       "epsilon",    "delta",
-        "threads",      "quiet",           "cell",       "summarize",
-        "list-cells"},
+       {"out",          "tasks",           "methods",      "partitions",
+        "held-out",     "demos-per-order", "rollouts",     "new-start-rollouts",
+        "encoder",      "width",           "height",       "timing",
+        "dart-noise",   "steps",           "batch-size",   "lr",
+        "weight-decay", "max-grad-norm",   "seed",         "drop-idle",
+        "input-dim",    "proprio-ignore",  "grasp-weight", "min-interval",
+        "gamma",        "window",          "normalize",    "max-steps",
+        "epsilon",      "delta",           "threads",      "quiet",
+        "cell",         "summarize",       "list-cells"},
        // The configuration of the README's table. The policy's recipe is the one the ablation
        // of docs/results.md found on one order's validation demos (never a held-out order):
        // idle steps left out, a 64-d principal-component input (a step ~6x cheaper, so 3000
-       // steps fit), more demonstrations, DART. lr 1e-3 (above the paper's 3e-4: our schedule
-       // is ~50x shorter) and regular timing were chosen on the light-switch task alone.
+       // steps fit), more demonstrations, DART, no end-effector velocity in the input (the
+       // paper's proprioception is positions only) and grasp frames drawn 20x as often. lr 1e-3
+       // (above the paper's 3e-4: our schedule is ~50x shorter) and regular timing were chosen
+       // on the light-switch task alone.
        // 96 x 96 frames suffice for the 32 x 32 pixel encoder; regular demos of 4 subtasks take
        // ~190 steps, so 400 is twice that.
        {number("rollouts", &C::rollouts, 3, 1, 899,
@@ -166,6 +175,13 @@ std::vector<CommandOptions> build_commands() {
         number("input-dim", &C::input_dim, 64, 0, 65536,
                "Project embeddings to this many principal components of the training frames "
                "before the network (0 = none)"),
+        options::text(
+            "proprio-ignore", &C::proprio_ignore, "ee_vx,ee_vy,ee_vz", "entries",
+            "Proprioception entries the policy does not see, comma-separated: the sim's "
+            "names (ee_x ee_y ee_z ee_vx ee_vy ee_vz finger_l finger_r) or 0-based indices"),
+        number("grasp-weight", &C::grasp_weight, 20, 1, 10000,
+               "Frames where the demonstrator closes its gripper on a handle are drawn this "
+               "many times as often as the others (1 = as often)"),
         number("width", &C::width, 96, 16, 1024, "Camera image width (pixels)"),
         number("height", &C::height, 96, 16, 1024, "Camera image height (pixels)"),
         options::choice("timing", &C::timing, "regular", {"human", "regular"},
@@ -220,6 +236,7 @@ TrainOptions train_options(const PolicyConfig& config) {
   train.seed = config.seed;
   train.drop_idle = config.drop_idle;
   train.input_dim = config.input_dim;
+  train.grasp_weight = config.grasp_weight;
   return train;
 }
 

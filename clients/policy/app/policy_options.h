@@ -29,6 +29,8 @@ struct PolicyConfig {
   double max_grad_norm = 0;    ///< Gradient norm clipping.
   double drop_idle = 0;        ///< Leave out idle steps shorter than this (m).
   int input_dim = 0;           ///< PCA input width of the policy (0 = none).
+  std::string proprio_ignore;  ///< Proprioception entries the policy does not see (names/indices).
+  int grasp_weight = 1;        ///< Frames where the gripper closes drawn this many x as often.
   std::uint64_t seed = 0;      ///< train: weights, batches, labels; evaluate: first initial state.
   int min_interval = 0;        ///< Decomposition: minimal frames between subgoals.
   double gamma = 0;            ///< Decomposition: RBF bandwidth.
@@ -72,7 +74,9 @@ options::OptionTable<PolicyConfig> policy_command_options(const std::string& com
 
 /// The decomposition parameters of `config` (min-interval, gamma, window, normalize).
 DecomposeParams decompose_params(const PolicyConfig& config);
-/// The optimisation settings of `config` (steps, batch size, lr, weight decay, clipping, seed).
+/// The optimisation settings of `config` (steps, batch size, lr, weight decay, clipping, seed,
+/// idle steps, input width), except proprio_ignore (see proprio_entries(): it needs the sim's
+/// names, which the robot-side programs do not link).
 TrainOptions train_options(const PolicyConfig& config);
 /// The goal relay settings of `config` (epsilon, delta; budgeted, as uvdd by default).
 RelayParams relay_params(const PolicyConfig& config);

@@ -17,6 +17,7 @@
 #include "clients/policy/app/policy_options.h"
 #include "clients/policy/app/table_report.h"
 #include "clients/policy/policy.h"
+#include "clients/policy/proprio_entries.h"
 #include "clients/policy/table_sweep.h"
 #include "clients/term/progress_bar.h"
 #include "sim/expert.h"
@@ -108,6 +109,7 @@ SweepSpec sweep_spec(const PolicyConfig& config) {
   spec.dart_noise = config.dart_noise;
   spec.methods = parse_methods(config.methods);
   spec.train = train_options(config);
+  spec.train.proprio_ignore = proprio_entries(config.proprio_ignore);
   spec.decompose = decompose_params(config);
   spec.relay = relay_params(config);
   spec.expert = sim::ExpertParams::with_timing(sim::parse_expert_timing(config.timing, "--timing"));
@@ -158,13 +160,15 @@ void run(const PolicyConfig& config) {
   std::printf(
       "table: %d orders, %d held out per partition, %d partitions, %d demos per order (%s "
       "timing, DART %.3g m), %zu methods, %d steps x batch %d (input %d-d, idle < %.3g m left "
-      "out), %d rollout(s) per order from its demos' starts + %d from new states, max %d steps, "
+      "out, %zu proprioception entries ignored, grasp frames x%d), %d rollout(s) per order from "
+      "its demos' starts + %d from new states, max %d steps, "
       "encoder %s, %dx%d, %d threads%s\n",
       static_cast<int>(sim::all_orders(spec.task_set).size()), spec.held_out, spec.partitions,
       spec.demos_per_order, config.timing.c_str(), spec.dart_noise, spec.methods.size(),
       spec.train.steps, spec.train.batch_size, spec.train.input_dim, spec.train.drop_idle,
-      spec.rollouts_per_order, spec.new_start_rollouts, spec.rollout_max_steps,
-      encoder->name().c_str(), spec.width, spec.height, threads,
+      spec.train.proprio_ignore.size(), spec.train.grasp_weight, spec.rollouts_per_order,
+      spec.new_start_rollouts, spec.rollout_max_steps, encoder->name().c_str(), spec.width,
+      spec.height, threads,
       spec.only_cell < 0 ? "" : fmt::format("; cell {} only", spec.only_cell).c_str());
   std::fflush(stdout);
 

@@ -116,6 +116,8 @@ nlohmann::json table_json(const SweepSpec& spec, const SweepResult& r, const Tab
           {"dart_noise", spec.dart_noise},
           {"drop_idle", spec.train.drop_idle},
           {"input_dim", spec.train.input_dim},
+          {"proprio_ignored", spec.train.proprio_ignore},
+          {"grasp_weight", spec.train.grasp_weight},
           {"learning_rate", spec.train.learning_rate},
           {"timing", labels.timing},
           {"width", spec.width},

@@ -15,6 +15,7 @@
 #include "clients/policy/demo_dataset.h"
 #include "clients/policy/goal_labels.h"
 #include "clients/policy/policy_model.h"
+#include "clients/policy/proprio_entries.h"
 #include "clients/policy/trainer.h"
 #include "clients/term/progress_bar.h"
 #include "daemon/encode/encoder.h"
@@ -26,7 +27,8 @@ void run(const PolicyConfig& config) {
   require(config.data, "data");
   require(config.out, "out");
   const LabelMethod labels = parse_label_method(config.labels, "--labels");
-  const TrainOptions train = train_options(config);
+  TrainOptions train = train_options(config);
+  train.proprio_ignore = proprio_entries(config.proprio_ignore);
   const DecomposeParams decompose = decompose_params(config);
   validate(train);
   validate(decompose);
@@ -83,6 +85,10 @@ void run(const PolicyConfig& config) {
     std::printf(
         "train: left out %d of %d frames as idle (displacement < %g m, gripper unchanged)\n",
         dropped_idle, data.size(), train.drop_idle);
+  const int grasp_frames = weight_grasp_frames(data, demos, train.grasp_weight);
+  if (train.grasp_weight > 1)
+    std::printf("train: %d frames where the gripper closes, drawn %d times as often\n",
+                grasp_frames, train.grasp_weight);
   std::set<std::string> orders;
   for (const EmbeddedEpisode& d : demos) orders.insert(d.order_text());
 
@@ -124,6 +130,8 @@ void run(const PolicyConfig& config) {
   card.seed = train.seed;
   card.drop_idle = train.drop_idle;
   card.dropped_idle = dropped_idle;
+  card.proprio_ignored = train.proprio_ignore;
+  card.grasp_weight = train.grasp_weight;
   card.final_loss = final_loss(result.losses);
   card.train_seconds = result.seconds;
   card.threads = threads;
