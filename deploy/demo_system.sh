@@ -26,6 +26,8 @@ dart_noise=0.005 # DART: the demonstrator acts under 5 mm of noise per axis, rec
 train_steps=6000 # lr 1e-3; cheap steps thanks to --input-dim
 drop_idle=0.001  # pauses and hesitations (44% of human-timed steps) are not trained on
 input_dim=64     # a fixed PCA of the 3072-d pixel embedding: 1.3 M parameters, not 7.5 M
+proprio_ignore=ee_vx,ee_vy,ee_vz  # positions only, as the paper's proprioception
+grasp_weight=20  # the one frame per grasp where the demonstrator closes, drawn 20x as often
 max_steps=600  # rollout step limit
 if [[ "$short" == --short ]]; then
   order=microwave,light_switch
@@ -57,7 +59,8 @@ train_start=$(date +%s%N)
   --dart-noise "$dart_noise" --out "$out/train-data" --quiet | tee "$out/logs/generate.log"
 "$bin/uvd-policy" train --data "$out/train-data" --out "$out/policy" --labels uvd \
   --steps "$train_steps" --batch-size 256 --lr 1e-3 --drop-idle "$drop_idle" \
-  --input-dim "$input_dim" --quiet | tee "$out/logs/train.log"
+  --input-dim "$input_dim" --proprio-ignore "$proprio_ignore" --grasp-weight "$grasp_weight" \
+  --quiet | tee "$out/logs/train.log"
 train_ms=$((($(date +%s%N) - train_start) / 1000000))
 
 "$bin/uvdd" --lcm-url "$url" --data-dir "$out/uvd-data" --log-level info \
@@ -85,8 +88,8 @@ echo
 echo "== summary =="
 grep -h "uvdd announced\|ground-truth completions" "$out/logs/record.log" | sed 's/^record: /  /'
 tail -n 1 "$out/logs/rollout.log" | sed 's/^rollout: /  rollout: /'
-printf '  policy: GCBC+UVD, trained on %d demonstrations (DART %s m, idle steps left out, %d-d PCA input) for %d steps; data and training took %d.%01d s\n' \
-  "$demos" "$dart_noise" "$input_dim" "$train_steps" $((train_ms / 1000)) $((train_ms % 1000 / 100))
+printf '  policy: GCBC+UVD, trained on %d demonstrations (DART %s m, idle steps left out, %d-d PCA input, no velocity input, grasp frames x%d) for %d steps; data and training took %d.%01d s\n' \
+  "$demos" "$dart_noise" "$input_dim" "$grasp_weight" "$train_steps" $((train_ms / 1000)) $((train_ms % 1000 / 100))
 echo "  policy process: $(tail -n 1 "$out/logs/policy.log" | sed 's/^policy: //')"
 printf '  wall time of the system run: %d.%01d s\n' $((elapsed_ms / 1000)) $((elapsed_ms % 1000 / 100))
 echo "policy: $out/policy/ (card.json, loss_curve.png)"
