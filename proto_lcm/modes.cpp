@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "uvd/control_t.hpp"
+#include "uvd/frame_t.hpp"
 
 namespace uvd::proto {
 namespace {
@@ -92,6 +93,19 @@ std::vector<std::string> with_default_mode(const std::vector<std::string>& names
   std::vector<std::string> out{kDefaultModeName};
   out.insert(out.end(), names.begin(), names.end());
   return out;
+}
+
+const char* frame_role_name(std::int8_t role) {
+  switch (role) {
+    case frame_t::ROLE_DEMO:
+      return "demo";
+    case frame_t::ROLE_LIVE:
+      return "live";
+    case frame_t::ROLE_EMBED_ONLY:
+      return "embed";
+    default:
+      return "-";
+  }
 }
 
 }  // namespace uvd::proto

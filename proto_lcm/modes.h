@@ -1,5 +1,6 @@
 #pragma once
-/// @file Goal and reward mode names (as in flags and config files) and their control_t values.
+/// @file Goal and reward mode names (as in flags and config files) and their control_t values;
+/// frame role names (as tools print them).
 
 #include <cstdint>
 #include <string>
@@ -30,5 +31,9 @@ std::int8_t reward_mode_from_name(const std::string& name);
 std::string goal_mode_name(std::int8_t mode);
 /// The name of a control_t::REWARD_MODE_* value; throws std::invalid_argument if unknown.
 std::string reward_mode_name(std::int8_t mode);
+
+/// The short name of a frame_t::ROLE_* value as tools print it: "demo", "live", "embed"; "-" for
+/// any other value (a status line shows what it got, it does not refuse).
+const char* frame_role_name(std::int8_t role);
 
 }  // namespace uvd::proto

@@ -14,6 +14,7 @@
 #include "clients/cli/bus_options.h"
 #include "clients/cli/commands.h"
 #include "clients/lib/uvd_client.h"
+#include "proto_lcm/modes.h"
 
 namespace uvd::cli {
 namespace {
@@ -22,19 +23,6 @@ struct MonitorOptions {
   int count = 0;  // heartbeats to show, 0 = until interrupted
   BusOptions bus;
 };
-
-const char* role_name(std::int8_t role) {
-  switch (role) {
-    case uvd::frame_t::ROLE_DEMO:
-      return "demo";
-    case uvd::frame_t::ROLE_LIVE:
-      return "live";
-    case uvd::frame_t::ROLE_EMBED_ONLY:
-      return "embed";
-    default:
-      return "-";
-  }
-}
 
 using Clock = std::chrono::steady_clock;
 
@@ -71,8 +59,8 @@ std::string render_daemon(const uvd::status_t& s, double silent_s) {
     out += fmt::format(
         "{:<20} {:<5} {:>6.1f} {:>7} {:>7.3f} {:>8.3f} {:>8} {:>8} {:>7} {:>5} {:>8.2f} {:>8.2f}  "
         "{}\n",
-        st.stream, role_name(st.role), st.fps, goal, st.normalized_distance, st.reward, st.received,
-        st.dropped, st.rejected, st.queue_depth, st.latency_p50_ms, st.latency_p99_ms,
+        st.stream, proto::frame_role_name(st.role), st.fps, goal, st.normalized_distance, st.reward,
+        st.received, st.dropped, st.rejected, st.queue_depth, st.latency_p50_ms, st.latency_p99_ms,
         st.task_id.empty() ? st.episode : st.task_id + " / " + st.episode);
   }
   if (s.streams.empty()) out += "(no streams yet)\n";

@@ -7,22 +7,10 @@
 #include <utility>
 
 #include "daemon/bus/bus.h"
+#include "proto_lcm/modes.h"
 
 namespace uvd::cli {
 namespace {
-
-const char* role_name(std::int8_t role) {
-  switch (role) {
-    case uvd::frame_t::ROLE_DEMO:
-      return "demo";
-    case uvd::frame_t::ROLE_LIVE:
-      return "live";
-    case uvd::frame_t::ROLE_EMBED_ONLY:
-      return "embed";
-    default:
-      return "-";
-  }
-}
 
 const char* encoding_name(std::int8_t encoding) {
   switch (encoding) {
@@ -78,7 +66,7 @@ nlohmann::json goal_json(const uvd::goal_t& g) {
 }
 
 nlohmann::json stream_status_json(const uvd::stream_status_t& s) {
-  return {{"role", role_name(s.role)},
+  return {{"role", proto::frame_role_name(s.role)},
           {"episode", s.episode},
           {"task_id", s.task_id},
           {"received", s.received},
@@ -261,7 +249,7 @@ nlohmann::json ViewState::snapshot() const {
       j["frame"] = {{"seq", s.frame_seq},
                     {"frame_index", s.frame_index},
                     {"episode", s.frame_episode},
-                    {"role", role_name(s.frame_role)},
+                    {"role", proto::frame_role_name(s.frame_role)},
                     {"encoding", encoding_name(s.frame->encoding)},
                     {"width", s.frame->width},
                     {"height", s.frame->height},

@@ -1,5 +1,5 @@
 /// @file Goal and reward mode names: they map to control_t's values and back, and unknown names
-/// or values are refused.
+/// or values are refused; frame role names.
 
 #include "proto_lcm/modes.h"
 
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "uvd/control_t.hpp"
+#include "uvd/frame_t.hpp"
 
 namespace uvd::proto {
 namespace {
@@ -56,6 +57,13 @@ TEST(Modes, UnknownValuesAreRefused) {
   EXPECT_EQ(error_of([] { goal_mode_name(4); }), "goal_mode: unknown value 4");
   EXPECT_EQ(error_of([] { goal_mode_name(-1); }), "goal_mode: unknown value -1");
   EXPECT_EQ(error_of([] { reward_mode_name(3); }), "reward_mode: unknown value 3");
+}
+
+TEST(Modes, FrameRolesHaveShortNamesAndAnUnknownOneADash) {
+  EXPECT_STREQ(frame_role_name(frame_t::ROLE_DEMO), "demo");
+  EXPECT_STREQ(frame_role_name(frame_t::ROLE_LIVE), "live");
+  EXPECT_STREQ(frame_role_name(frame_t::ROLE_EMBED_ONLY), "embed");
+  EXPECT_STREQ(frame_role_name(99), "-");
 }
 
 }  // namespace
