@@ -21,7 +21,8 @@ order=microwave,kettle,bottom_burner,light_switch
 rate=15
 # The policy's recipe, chosen by the ablation in docs/results.md ("What makes the policy move"),
 # measured on validation demonstrations and initial states, never on this rollout's seed 7:
-demos=32         # training demonstrations of the order (human timing, as the recorded demo)
+demos=32         # training demonstrations of the order (the recorded demo's timing)
+timing=regular   # the demonstrator's: regular (validation: 0.59 completion) beat human (0.38)
 dart_noise=0.005 # DART: the demonstrator acts under 5 mm of noise per axis, records clean actions
 train_steps=6000 # lr 1e-3; cheap steps thanks to --input-dim
 drop_idle=0.001  # pauses and hesitations (44% of human-timed steps) are not trained on
@@ -56,7 +57,8 @@ trap cleanup EXIT
 echo "== 1/3 train: a GCBC+UVD policy on $demos scripted demonstrations of $order =="
 train_start=$(date +%s%N)
 "$bin/uvd-sim" generate --tasks "$order" --one-order --seeds "$demos" --seed 1000 \
-  --dart-noise "$dart_noise" --out "$out/train-data" --quiet | tee "$out/logs/generate.log"
+  --timing "$timing" --dart-noise "$dart_noise" --out "$out/train-data" --quiet |
+  tee "$out/logs/generate.log"
 "$bin/uvd-policy" train --data "$out/train-data" --out "$out/policy" --labels uvd \
   --steps "$train_steps" --batch-size 256 --lr 1e-3 --drop-idle "$drop_idle" \
   --input-dim "$input_dim" --proprio-ignore "$proprio_ignore" --grasp-weight "$grasp_weight" \
@@ -72,7 +74,7 @@ pids+=($!)
 
 echo "== 2/3 record: the scripted expert demonstrates $order (seed 0) =="
 "$bin/uvd-sim" record --lcm-url "$url" --order "$order" --seed 0 --rate "$rate" \
-  --episode demo-kitchen --report "$out/report" | tee "$out/logs/record.log"
+  --timing "$timing" --episode demo-kitchen --report "$out/report" | tee "$out/logs/record.log"
 
 echo "== 3/3 rollout: a new initial state (seed 7) follows task demo-kitchen; actions come"
 echo "        from the learned policy's process (uvd-policy run) over LCM =="
