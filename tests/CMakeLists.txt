@@ -12,7 +12,8 @@ include(GoogleTest)
 #   sim     MuJoCo and EGL (slow)
 #   e2e     real processes on real LCM in a network namespace
 #   policy  the learned policy (libtorch): tests/policy, and e2e tests of it carry it as well
-#   docs    README.md and docs/: links, and the option reference against the programs
+#   docs    README.md and docs/: links, the option reference against the programs, and shell
+#           commands that lose an environment assignment
 # Tests run by Debian's Python add the label `python`: those that need its torch (tests/encode)
 # and those of the package uvdpy (tests/python), which the sanitizer step cannot load.
 # The tests include their own headers as "tests/<folder>/x.h" (uvd_layer_headers in the top
