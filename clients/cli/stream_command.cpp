@@ -200,10 +200,16 @@ void run(const StreamOptions& o) {
     if (e.episode == episode && e.frame_index >= started_at && e.code == lost_start_code)
       start_lost = true;
     if (!demo && e.episode == episode && e.frame_index >= 0) ++answered;
-    if (e.frame_index >= 0 && !(demo && e.code == proto::wire_name(proto::ErrorCode::kDemoGap)))
+    // A demo's frames refused for what refused its BEGIN_DEMO (task_exists, bad_task_id) end
+    // the run with that one error, not a line per frame.
+    const bool refuses_demo = demo && e.episode == episode && ends_run(e, demo);
+    if (e.frame_index >= 0 && !refuses_demo &&
+        !(demo && e.code == proto::wire_name(proto::ErrorCode::kDemoGap)))
       std::cerr << "uvd: uvdd rejected frame " << e.frame_index << ": " << e.code << ": " << e.text
                 << "\n";
-    if (e.frame_index < 0 && (demo ? e.episode == episode : true) && ends_run(e, demo)) fatal = e;
+    if (refuses_demo || (!demo && e.frame_index < 0 && ends_run(e, demo))) {
+      if (!fatal) fatal = e;
+    }
     // Live frames of another encoder than the task's: every later one would be refused too.
     if (!demo && e.code == proto::wire_name(proto::ErrorCode::kEncoderMismatch)) fatal = e;
   });

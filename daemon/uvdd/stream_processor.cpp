@@ -183,6 +183,7 @@ void StreamProcessor::on_demo_frame(const FrameJob& job, const cv::Mat& rgb,
   const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
   if (!demo_ || demo_->episode() != frame.episode) {
     ++rejected_;
+    if (report_refused_demo(where, frame.episode)) return;
     error(where, ErrorCode::kNoDemo,
           demo_ ? fmt::format("episode: '{}' is not the demo being recorded on this stream ('{}')",
                               frame.episode, demo_->episode())
@@ -275,6 +276,7 @@ void StreamProcessor::run_control(const ControlJob& job) {
       break;
     case uvd::control_t::COMMAND_RESET: {
       if (follower_) follower_->reset();
+      refused_demo_.reset();
       if (demo_) {
         error({stream_, demo_->episode(), -1, job.channel}, ErrorCode::kDemoAbandoned,
               "RESET: the demo being recorded was discarded, not stored");
@@ -295,12 +297,13 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
   const std::string& episode = job.control.episode;
   const ErrorContext where{stream_, episode, -1, job.channel};
   last_stored_demo_.clear();  // an END_DEMO from now on belongs to this demo, not the last one
+  refused_demo_.reset();
   if (auto problem = proto::task_id_problem(episode)) {
-    error(where, ErrorCode::kBadTaskId, "episode: " + *problem + " (it becomes the task id)");
+    refuse_demo(where, ErrorCode::kBadTaskId, "episode: " + *problem + " (it becomes the task id)");
     return;
   }
   if (services_.tasks.contains(episode)) {
-    error(
+    refuse_demo(
         where, ErrorCode::kTaskExists,
         fmt::format("episode: task '{}' already exists; delete it first or use a new id", episode));
     return;
@@ -311,8 +314,8 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
     return;
   }
   if (!services_.demos.claim(episode)) {
-    error(where, ErrorCode::kDemoActive,
-          fmt::format("episode: demo '{}' is being recorded on another stream", episode));
+    refuse_demo(where, ErrorCode::kDemoActive,
+                fmt::format("episode: demo '{}' is being recorded on another stream", episode));
     return;
   }
   if (demo_) {
@@ -326,6 +329,19 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
   take_dropped_demo_frames();
   last_provisional_ns_ = steady_ns();
   spdlog::info("stream {}: recording demo '{}'", stream_, episode);
+}
+
+void StreamProcessor::refuse_demo(const ErrorContext& where, ErrorCode code,
+                                  const std::string& text) {
+  error(where, code, text);
+  refused_demo_ = RefusedDemo{where.episode, code, text};
+}
+
+bool StreamProcessor::report_refused_demo(const ErrorContext& where, const std::string& episode) {
+  if (!refused_demo_ || refused_demo_->episode != episode) return false;
+  error(where, refused_demo_->code,
+        refused_demo_->text + " (its BEGIN_DEMO was refused: nothing of it is recorded)");
+  return true;
 }
 
 void StreamProcessor::publish_final_list(const uvd::subgoals_t& list) {
@@ -355,7 +371,7 @@ void StreamProcessor::end_demo(const ControlJob& job) {
   if (!demo_ || demo_->episode() != episode) {
     // An idle close finds the demo gone if END_DEMO or RESET came meanwhile. END_DEMO is
     // idempotent: a sender that missed the answer may repeat it.
-    if (job.idle_close || repeat_stored_demo(job)) return;
+    if (job.idle_close || repeat_stored_demo(job) || report_refused_demo(where, episode)) return;
     error(where, ErrorCode::kNoDemo,
           fmt::format("episode: no demo '{}' is being recorded on this stream", episode));
     return;

@@ -120,6 +120,11 @@ class StreamProcessor {
   void run_frame(FrameJob& job);
   void run_control(const ControlJob& job);
   void begin_demo(const ControlJob& job);
+  /// Reports BEGIN_DEMO's refusal and keeps it for the demo's frames and END_DEMO.
+  void refuse_demo(const ErrorContext& where, ErrorCode code, const std::string& text);
+  /// The frame or END_DEMO of `episode` finds no demo: reports the refusal of its BEGIN_DEMO if
+  /// it was refused (true), else nothing (false).
+  bool report_refused_demo(const ErrorContext& where, const std::string& episode);
   void end_demo(const ControlJob& job);
   void set_task(const ControlJob& job);
   // The parts of set_task(); each reports its own error and returns false on one.
@@ -172,6 +177,14 @@ class StreamProcessor {
   std::optional<LiveFollower> follower_;
   std::int64_t last_provisional_ns_ = 0;
   std::string last_stored_demo_;  // the demo this stream stored last, until its next BEGIN_DEMO
+  // The BEGIN_DEMO refused last on this stream, until the next BEGIN_DEMO or RESET: its frames
+  // and END_DEMO get that refusal again, not a no_demo that says to send BEGIN_DEMO.
+  struct RefusedDemo {
+    std::string episode;
+    ErrorCode code;
+    std::string text;
+  };
+  std::optional<RefusedDemo> refused_demo_;
   std::int64_t last_list_published_ns_ = 0;  // when its final list was last published
 
   // Shared with the bus thread (status(), count_dropped_demo()). Held only to copy or assign

@@ -192,13 +192,20 @@ TEST_F(E2e, StreamStopsWhenNoDaemonAnswersOrTheDemoIsRefused) {
   start_daemon();
   ASSERT_EQ(run(cli("stream --frames " + video + " --stream cam0 --demo t --fps 200 --wait")).first,
             0);
-  started = Clock::now();
-  std::tie(rc, out) =
-      run(cli("stream --frames " + video + " --stream cam1 --demo t --fps 30 2>&1"));
-  took_s = std::chrono::duration<double>(Clock::now() - started).count();
-  EXPECT_EQ(rc, 2) << out;
-  EXPECT_NE(out.find("task_exists"), std::string::npos) << out;
-  EXPECT_LT(took_s, 3.0);
+  // Issue 22: an id that exists, or a bad one, printed a no_demo "send BEGIN_DEMO first" for the
+  // first frames before the refusal. Now the refusal is all it prints.
+  for (const auto& [id, code] : {std::pair{"t", "task_exists"}, std::pair{"../t", "bad_task_id"}}) {
+    started = Clock::now();
+    std::tie(rc, out) = run(
+        cli("stream --frames " + video + " --stream cam1 --demo " + id + " --fps 30 --wait 2>&1"));
+    took_s = std::chrono::duration<double>(Clock::now() - started).count();
+    EXPECT_EQ(rc, 2) << out;
+    EXPECT_NE(out.find(std::string("uvdd refused the stream: ") + code), std::string::npos) << out;
+    EXPECT_EQ(out.find("no_demo"), std::string::npos) << out;
+    EXPECT_EQ(out.find("BEGIN_DEMO first"), std::string::npos) << out;
+    EXPECT_EQ(out.find("rejected frame"), std::string::npos) << out;
+    EXPECT_LT(took_s, 3.0);
+  }
 }
 
 // Issue 22: `uvd stream --live nope` on a stream that followed pick-1 printed a pick-1 goal line

@@ -304,6 +304,47 @@ TEST(DaemonBadInput, IdsOnEveryMessageFollowTheTaskIdRulesAndNoLogLineIsForged) 
   EXPECT_LT(text.size(), 100'000u) << "ids copied into the log";
 }
 
+// Issue 22: after a refused BEGIN_DEMO (an id that exists, an empty id, a demo open on another
+// stream) every frame and the END_DEMO got no_demo "send BEGIN_DEMO first", which sent users
+// looking for a lost BEGIN_DEMO. They now get the refusal's own code and reason.
+TEST(DaemonBadInput, ARefusedDemosFramesAndEndDemoGetTheRefusalNotNoDemo) {
+  Harness h("refused_demo");
+  h.client->begin_demo("cam0", "task");
+  for (int t = 0; t < 90; ++t)
+    h.client->send_frame("cam0", "task", t, client::Role::kDemo, scene(t), client::Encoding::kPng);
+  h.client->end_demo("cam0", "task", 90);
+  ASSERT_TRUE(h.client->wait_final_subgoals("cam0", "task").stored);
+  h.client->begin_demo("open", "busy");  // stays open
+
+  struct Refused {
+    std::string stream, episode, code;
+  };
+  for (const Refused& r : {Refused{"re1", "task", "task_exists"}, Refused{"re2", "", "bad_task_id"},
+                           Refused{"re3", "busy", "demo_active"}}) {
+    const std::size_t before = h.errors.size();
+    h.client->begin_demo(r.stream, r.episode);
+    for (int t = 0; t < 3; ++t)
+      h.client->send_frame(r.stream, r.episode, t, client::Role::kDemo, scene(t));
+    h.client->end_demo(r.stream, r.episode, 3);
+    const auto of_stream = [&] {
+      std::vector<uvd::error_t> out;
+      for (std::size_t i = before; i < h.errors.size(); ++i)
+        if (h.errors[i].stream == r.stream) out.push_back(h.errors[i]);
+      return out;
+    };
+    ASSERT_TRUE(h.pump_until([&] { return of_stream().size() >= 5; }))
+        << r.code << ": " << of_stream().size() << " errors";
+    for (const uvd::error_t& e : of_stream())
+      EXPECT_EQ(e.code, r.code) << "frame " << e.frame_index << ": " << e.text;
+  }
+  // The next BEGIN_DEMO on the stream forgets the refusal: a new id is recorded and stored.
+  h.client->begin_demo("re1", "task2");
+  for (int t = 0; t < 90; ++t)
+    h.client->send_frame("re1", "task2", t, client::Role::kDemo, scene(t), client::Encoding::kPng);
+  h.client->end_demo("re1", "task2", 90);
+  EXPECT_TRUE(h.client->wait_final_subgoals("re1", "task2").stored);
+}
+
 // Whatever a message holds, uvdd's log formatter keeps one event on one line and sends no
 // control character to the terminal.
 TEST(DaemonBadInput, LogLinesNeverHoldRawControlCharacters) {
