@@ -174,6 +174,18 @@ void run(const StreamOptions& o) {
   const std::string episode = demo ? o.demo : o.episode;
   auto client = connect(o.bus);
   JsonOut out(o.json_path);
+  if (demo) {
+    // Nothing answers a demo before its end: without uvdd the whole video would go into the
+    // void. Its heartbeat (once a second) shows it is there.
+    try {
+      client->wait_status(timeout_of(o.bus));
+    } catch (const client::ClientError&) {
+      throw InputError(fmt::format(
+          "no heartbeat from uvdd within {} ms (is it running with --prefix {} on this LCM "
+          "URL?); no frame was sent",
+          timeout_of(o.bus).count(), o.bus.client.prefix));
+    }
+  }
 
   // Live: print each goal as it arrives; stop on an error that makes the run pointless.
   int answered = 0;

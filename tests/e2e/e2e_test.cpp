@@ -188,6 +188,15 @@ TEST_F(E2e, StreamStopsWhenNoDaemonAnswersOrTheDemoIsRefused) {
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find("no answer from uvdd within 1000 ms to SET_TASK"), std::string::npos) << out;
   EXPECT_LT(took_s, 3.0);
+  // Issue 22: a demo with no uvdd was sent whole (12 s here), then waited for its subgoals.
+  started = Clock::now();
+  std::tie(rc, out) = run(
+      cli("stream --frames " + video + " --stream arm --demo t --fps 10 --wait --timeout 1 2>&1"));
+  took_s = std::chrono::duration<double>(Clock::now() - started).count();
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("no heartbeat from uvdd within 1000 ms"), std::string::npos) << out;
+  EXPECT_NE(out.find("no frame was sent"), std::string::npos) << out;
+  EXPECT_LT(took_s, 6.0);
 
   start_daemon();
   ASSERT_EQ(run(cli("stream --frames " + video + " --stream cam0 --demo t --fps 200 --wait")).first,
