@@ -31,3 +31,7 @@ set_tests_properties(sim_demo_short PROPERTIES
 
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE uvd_sim benchmark::benchmark)
+
+add_test(NAME sim_render_and_generate_outputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outputs_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(sim_render_and_generate_outputs PROPERTIES TIMEOUT 300)
