@@ -16,10 +16,32 @@
 namespace uvd::sim {
 namespace {
 
-const std::vector<std::string> kOptions = {"tasks",  "seeds",      "seed",      "width",
-                                           "height", "out",        "format",    "max-steps",
-                                           "timing", "dart-noise", "one-order", "clips",
-                                           "quiet"};
+const std::vector<std::string> kOptions = {
+    "tasks",     "seeds",  "seed",       "width",     "height", "out",   "format",
+    "max-steps", "timing", "dart-noise", "one-order", "clips",  "force", "quiet"};
+
+bool is_episode_folder(const std::filesystem::directory_entry& entry) {
+  return entry.is_directory() && entry.path().filename().string().rfind("episode_", 0) == 0;
+}
+
+/// Refuses to write into a dataset already in `out` (its index.json or an episode_* folder);
+/// with --force, removes those first, so no episode of the old dataset is left beside the new.
+void clear_output(const std::string& out, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(out, ec)) return;
+  std::vector<fs::path> old;
+  if (fs::exists(fs::path(out) / episode_folder::kIndex))
+    old.push_back(fs::path(out) / episode_folder::kIndex);
+  for (const auto& entry : fs::directory_iterator(out))
+    if (is_episode_folder(entry)) old.push_back(entry.path());
+  if (old.empty()) return;
+  if (!force)
+    throw std::invalid_argument("--out: '" + out + "' already holds a dataset (" +
+                                old.front().filename().string() +
+                                "); give another folder, or --force to replace it");
+  for (const fs::path& path : old) fs::remove_all(path);
+}
 
 /// The spec of clip `index`: one subtask of `tasks` in turn; each other part of `tasks` done at
 /// the start with probability 1/2, and with probability 1/2 one of those left done first off
@@ -54,6 +76,7 @@ void run(const SimConfig& config) {
   const int total = config.clips ? config.seeds : static_cast<int>(orders.size()) * config.seeds;
   const ExpertParams expert =
       ExpertParams::with_timing(parse_expert_timing(config.timing, "--timing"));
+  clear_output(config.out, config.force);
   KitchenEnv env;
   Renderer renderer(env.model(), config.width, config.height);
   term::ProgressBar progress("generate", !config.quiet && term::stderr_is_terminal(), "episodes",

@@ -80,6 +80,9 @@ options::OptionTable<SimConfig> build_table() {
                "of --tasks is already done with probability 1/2, and half the clips start where "
                "another skill, done off camera, left the robot (unlabeled video for training an "
                "encoder)"),
+          flag("force", &C::force, false,
+               "Replace a dataset already in --out (its index.json and episode_* folders are "
+               "removed first); without it, generate refuses to write over one"),
       },
   });
 }

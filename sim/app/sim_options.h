@@ -45,6 +45,7 @@ struct SimConfig {
   bool one_order = false;     ///< generate: --tasks is the one order (no permutations).
   double dart_noise = 0;      ///< generate: DART noise on the executed displacement (m).
   bool clips = false;         ///< generate: single-subtask clips from varied scenes.
+  bool force = false;         ///< generate: replace a dataset already in --out.
 };
 
 /// Every option, in --help order.

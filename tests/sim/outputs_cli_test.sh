@@ -23,4 +23,20 @@ grep -q "not an image file name (give a .png or .jpg file, or a folder)" <<<"$ou
   fail "render --out shot.txt: no clear error"
 ! grep -qi "opencv\|imwrite" <<<"$out" || fail "render --out shot.txt: OpenCV's error leaked"
 
+small=(--tasks light_switch --one-order --width 32 --height 32 --max-steps 10 --quiet)
+"$bin/uvd-sim" generate --out "$dir/ds" --seeds 2 "${small[@]}"
+before=$(md5sum "$dir/ds/index.json")
+set +e
+out=$("$bin/uvd-sim" generate --out "$dir/ds" --seeds 1 "${small[@]}" 2>&1)
+rc=$?
+set -e
+echo "$out"
+[[ $rc == 2 ]] || fail "generate into an existing dataset exited $rc, not 2"
+grep -q "already holds a dataset (index.json); give another folder, or --force" <<<"$out" ||
+  fail "generate into an existing dataset: no clear error"
+[[ $(md5sum "$dir/ds/index.json") == "$before" ]] || fail "the refused generate changed index.json"
+"$bin/uvd-sim" generate --out "$dir/ds" --seeds 1 --force "${small[@]}"
+test -d "$dir/ds/episode_00000" || fail "--force wrote no episode_00000"
+! test -e "$dir/ds/episode_00001" || fail "--force left the old dataset's episode_00001"
+[[ $(grep -c '"folder"' "$dir/ds/index.json") == 1 ]] || fail "--force: index.json not 1 episode"
 echo "outputs_cli_test: ok"
