@@ -164,6 +164,7 @@ void run_batch(const BatchOptions& options) {
                         !options.quiet && term::stderr_is_terminal(), "episodes", "episodes/s");
   const std::int64_t start = bus::steady_ns();
   int processed = 0, skipped = 0, failed = 0, done = 0;
+  std::string first_failure;  // "ID: reason" of the first episode that failed
   long long frames = 0;
   for (const ManifestEntry* entry : mine) {
     const fs::path final_dir = episodes / entry->id;
@@ -197,6 +198,7 @@ void run_batch(const BatchOptions& options) {
       fs::create_directories(partial);
       result.record = {{"status", "failed"}, {"reason", e.what()}};
       ++failed;
+      if (first_failure.empty()) first_failure = entry->id + ": " + e.what();
     }
     result.record["id"] = entry->id;
     result.record["source"] = entry->source;
@@ -229,6 +231,12 @@ void run_batch(const BatchOptions& options) {
       "{:.1f} s: {:.2f} episodes/s, {:.1f} frames/s\n",
       shard.index, shard.count, mine.size(), processed, skipped, failed, frames, wall,
       summary["episodes_per_s"].get<double>(), summary["frames_per_s"].get<double>());
+  if (failed > 0)
+    throw PartialFailure(
+        kEpisodesFailedExit,
+        fmt::format("{} of {} episodes of shard {}/{} failed (the first: {}); their record.json "
+                    "says why, and a rerun tries them again",
+                    failed, mine.size(), shard.index, shard.count, first_failure));
 }
 
 std::string csv_field(const nlohmann::json& value) {

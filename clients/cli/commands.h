@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <stdexcept>
+#include <string>
 
 namespace uvd::cli {
 
@@ -10,6 +11,16 @@ namespace uvd::cli {
 struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+/// A command that ran to its end, but not all of its work succeeded (`uvd batch run` with a
+/// failed episode): printed on stderr, the process exits with `exit_code`.
+struct PartialFailure : std::runtime_error {
+  PartialFailure(int code, const std::string& what) : std::runtime_error(what), exit_code(code) {}
+  int exit_code;
+};
+
+/// Exit code of `uvd batch run` when an episode of its shard failed (its record says why).
+inline constexpr int kEpisodesFailedExit = 3;
 
 /// `uvd decompose`: subgoals of one demonstration, offline.
 void add_decompose_command(CLI::App& app);

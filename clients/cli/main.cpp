@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
     } catch (const uvd::cli::InputError& e) {
       std::cerr << "uvd: error: " << e.what() << "\n";
       return 2;
+    } catch (const uvd::cli::PartialFailure& e) {
+      std::cerr << "uvd: error: " << e.what() << "\n";
+      return e.exit_code;
     } catch (const std::invalid_argument& e) {
       std::cerr << "uvd: error: " << e.what() << "\n";
       return 2;

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -16,9 +18,18 @@
 namespace uvd::encode {
 namespace {
 
+// FFmpeg prints its own reasons on stderr ("[mov,mp4,...] moov atom not found") beside the
+// DecodeError that says which file is unreadable. OpenCV reads this level when its FFmpeg backend
+// starts (the first video opened); one set by the user stays.
+void silence_ffmpeg_log() {
+  static std::once_flag once;
+  std::call_once(once, [] { ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0); });  // AV_LOG_QUIET
+}
+
 class VideoSource : public FrameSource {
  public:
   VideoSource(const std::string& path, const proto::DecodeLimits& limits) : description_(path) {
+    silence_ffmpeg_log();
     if (!std::filesystem::is_regular_file(path))
       throw proto::DecodeError(fmt::format("video {}: file not found", path));
     // FFmpeg reads a still image as a one-frame video: nothing to decompose.

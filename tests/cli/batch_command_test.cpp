@@ -101,13 +101,24 @@ TEST_F(BatchCommandTest, ManifestListsVideosAndFramesFoldersWithTheirIds) {
 TEST_F(BatchCommandTest, ShardsTogetherEqualOneRunByteForByte) {
   const std::string m = manifest();
   const Result whole = uvd("batch run --quiet --manifest " + m + " --out " + path("whole"));
-  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  // Issue 22: a failed episode exited 0 (Slurm showed success), and FFmpeg's own "moov atom not
+  // found" reached the terminal.
+  EXPECT_EQ(whole.exit_code, 3) << whole.err;
   EXPECT_NE(whole.out.find("5 episodes (4 processed, 0 already done, 1 failed)"), std::string::npos)
       << whole.out;
-  for (const char* shard : {"0/2", "1/2"}) {
+  EXPECT_NE(whole.err.find("uvd: error: 1 of 5 episodes of shard 0/1 failed (the first: broken: "),
+            std::string::npos)
+      << whole.err;
+  EXPECT_NE(whole.err.find((data_ / "broken.mp4").string() +
+                           ": not a video the FFmpeg backend can read)"),
+            std::string::npos)
+      << whole.err;
+  EXPECT_EQ(whole.err.find("moov atom"), std::string::npos) << whole.err;
+  // Shard 0 of 2 holds the manifest's episodes 0, 2 and 4: "broken" is episode 2.
+  for (const auto& [shard, code] : {std::pair{"0/2", 3}, std::pair{"1/2", 0}}) {
     const Result r = uvd("batch run --quiet --manifest " + m + " --out " + path("sharded") +
                          " --shard " + shard);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_EQ(r.exit_code, code) << shard << ": " << r.err;
   }
   int compared = 0;
   for (const auto& episode : fs::directory_iterator(fs::path(path("whole")) / "episodes")) {
@@ -143,14 +154,14 @@ TEST_F(BatchCommandTest, ShardsTogetherEqualOneRunByteForByte) {
 TEST_F(BatchCommandTest, ARerunSkipsFinishedEpisodesAndRedoesTheUnfinished) {
   const std::string m = manifest();
   const std::string out = path("out");
-  ASSERT_EQ(uvd("batch run --quiet --manifest " + m + " --out " + out).exit_code, 0);
+  ASSERT_EQ(uvd("batch run --quiet --manifest " + m + " --out " + out).exit_code, 3);
   const fs::path labels = fs::path(out) / "episodes" / "a" / "labels.npy";
   const auto written = fs::last_write_time(labels);
   // A run stopped while it worked on b: b's folder is not there, a temporary one is.
   fs::remove_all(fs::path(out) / "episodes" / "b");
   fs::create_directories(fs::path(out) / "episodes" / ".partial-b-1");
   const Result again = uvd("batch run --quiet --manifest " + m + " --out " + out);
-  ASSERT_EQ(again.exit_code, 0) << again.err;
+  ASSERT_EQ(again.exit_code, 3) << again.err;  // broken fails again
   EXPECT_NE(again.out.find("(1 processed, 3 already done, 1 failed)"), std::string::npos)
       << again.out;  // b, and broken once more
   EXPECT_EQ(fs::last_write_time(labels), written);
@@ -175,7 +186,7 @@ TEST_F(BatchCommandTest, SummaryIndexesEveryEpisodeAndRefusesMixedOutputs) {
   EXPECT_EQ(index["ok"], 2);
   EXPECT_EQ(index["missing"], nlohmann::json({"a", "broken", "kitchen__ep_7"}));
   ASSERT_EQ(uvd("batch run --quiet --manifest " + m + " --out " + out + " --shard 0/2").exit_code,
-            0);
+            3);  // broken
   s = uvd("batch summary --out " + out + " --manifest " + m);
   ASSERT_EQ(s.exit_code, 0) << s.err;
   index = json_file(fs::path(out) / "index.json");
@@ -190,7 +201,7 @@ TEST_F(BatchCommandTest, SummaryIndexesEveryEpisodeAndRefusesMixedOutputs) {
   const std::string other = path("other");
   ASSERT_EQ(
       uvd("batch run --quiet --manifest " + m + " --out " + other + " --min-interval 3").exit_code,
-      0);
+      3);  // broken
   fs::remove_all(fs::path(out) / "episodes" / "a");
   fs::copy(fs::path(other) / "episodes" / "a", fs::path(out) / "episodes" / "a");
   s = uvd("batch summary --out " + out);
