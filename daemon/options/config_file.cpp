@@ -4,12 +4,27 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <string>
 
 #include "daemon/options/toml.h"
 
 namespace uvd::options {
+namespace {
+
+// " (did you mean 'min-interval'?)" for a key written with underscores, as in Python or most
+// TOML files, when the option with hyphens exists; else empty.
+std::string suggestion(const CLI::App& command, const std::string& key) {
+  std::string hyphens = key;
+  std::replace(hyphens.begin(), hyphens.end(), '_', '-');
+  if (hyphens == key) return "";
+  const CLI::Option* option = command.get_option_no_throw("--" + hyphens);
+  if (option == nullptr || !option->get_configurable()) return "";
+  return fmt::format(" (did you mean '{}'? keys are spelled as the long flags)", hyphens);
+}
+
+}  // namespace
 
 void add_config_file_options(CLI::App& command) {
   command.add_option("--config", "TOML config file (keys as the long flags; flags win)")
@@ -30,7 +45,8 @@ void apply_config_file(CLI::App& command) {
     const std::string where = fmt::format("{}:{}", path, entry.line);
     CLI::Option* option = command.get_option_no_throw("--" + entry.key);
     if (option == nullptr || !option->get_configurable())
-      throw ConfigFileError(fmt::format("{}: unknown option '{}'", where, entry.key));
+      throw ConfigFileError(fmt::format("{}: unknown option '{}'{}", where, entry.key,
+                                        suggestion(command, entry.key)));
     if (option->count() > 0) continue;  // the command line wins
     if (entry.is_array && option->get_items_expected_max() <= 1)
       throw ConfigFileError(fmt::format("{}: {} takes one value, not an array", where, entry.key));

@@ -15,6 +15,7 @@ namespace {
 
 struct Toy {
   int count = -1;
+  int max_count = -1;
   double rate = -1;
   std::uint64_t seed = 1;
   std::string name;
@@ -26,6 +27,7 @@ struct Toy {
 const OptionTable<Toy>& toy_table() {
   static const OptionTable<Toy> table = {
       number("count", &Toy::count, 3, 0, 10, "how many"),
+      number("max-count", &Toy::max_count, 5, 0, 10, "how many at most"),
       number("rate", &Toy::rate, 0.5, 0.0, 2.0, "how fast"),
       number("seed", &Toy::seed, 7, 0, UINT64_MAX / 2, "random seed"),
       text("name", &Toy::name, "toy", "any text", "what it is called"),
@@ -175,6 +177,13 @@ TEST_F(OptionTableTest, BadFilesNameTheFileLineAndOption) {
             std::string::npos);
   EXPECT_EQ(parse({"--config", write("config = \"other.toml\"\n")}).error,
             file + ":1: unknown option 'config'");
+  // Issue 22: `min_interval` in a uvdd config said only "unknown option".
+  EXPECT_EQ(parse({"--config", write("max_count = 4\n")}).error,
+            file +
+                ":1: unknown option 'max_count' (did you mean 'max-count'? keys are spelled as "
+                "the long flags)");
+  EXPECT_EQ(parse({"--config", write("print_config = true\n")}).error,
+            file + ":1: unknown option 'print_config'");  // not an option a file may set
   EXPECT_NE(parse({"--config", write("[toy]\n")}).error.find(file + ":1: 'toy': tables"),
             std::string::npos);
   EXPECT_NE(parse({"--config", "/nonexistent/x.toml"}).error.find("cannot read"),
