@@ -4,6 +4,8 @@
 
 #include <exception>
 #include <iostream>
+#include <memory>
+#include <stdexcept>
 
 #include "daemon/bus/bus.h"
 #include "daemon/encode/encoder.h"
@@ -25,7 +27,14 @@ int main(int argc, char** argv) {
       uvd::options::install_stop_handlers();
       uvd::encode::EncoderOptions encoder_options;
       encoder_options.threads = config.encoder_threads;
-      auto encoder = uvd::encode::make_encoder(config.encoder, encoder_options);
+      std::unique_ptr<uvd::encode::Encoder> encoder;
+      try {
+        encoder = uvd::encode::make_encoder(config.encoder, encoder_options);
+      } catch (const std::invalid_argument& e) {
+        // An unknown kind or a model that does not load: a config error, exit 2 like the others.
+        std::cerr << "uvdd: error: " << e.what() << "\n";
+        return 2;
+      }
       TaskStore tasks(config.data_dir);
       auto bus = uvd::bus::make_lcm_bus(config.lcm_url);
       Daemon daemon(config, *bus, *encoder, tasks);

@@ -21,6 +21,10 @@ expect_config_error() {
 }
 
 expect_config_error "an option out of bounds" "--min-interval" --min-interval -1
+expect_config_error "an unknown encoder" \
+  "uvdd: error: encoder 'vip': unknown kind; expected 'pixel', 'kitchen', 'onnx:PATH'" \
+  --encoder vip
+expect_config_error "a missing model" "deploy/export_encoder.py" --encoder "onnx:$dir/none.onnx"
 printf 'encoder = "pixel"\nmin_interval = 5\n' >"$dir/uvdd.toml"
 expect_config_error "an underscore key" \
   "uvdd.toml:2: unknown option 'min_interval' (did you mean 'min-interval'?" \
