@@ -64,3 +64,7 @@ set_tests_properties(policy_dataset_check_and_train_own_data PROPERTIES TIMEOUT 
 add_test(NAME policy_dataset_import_batch_and_train
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dataset_import_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(policy_dataset_import_batch_and_train PROPERTIES TIMEOUT 300)
+
+add_test(NAME policy_train_output_agrees
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_output_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(policy_train_output_agrees PROPERTIES TIMEOUT 300)

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <set>
 #include <string>
+#include <thread>
 
 #include "clients/policy/app/commands.h"
 #include "clients/policy/app/policy_options.h"
@@ -83,6 +84,11 @@ void run(const PolicyConfig& config) {
     std::printf(
         "train: left out %d of %d frames as idle (displacement < %g m, gripper unchanged)\n",
         dropped_idle, data.size(), train.drop_idle);
+  if (train.batch_size > data.sample_count())
+    std::fprintf(stderr,
+                 "uvd-policy train: warning: --batch-size %d is more than the %d training frames: "
+                 "every batch repeats frames (drawn with replacement)\n",
+                 train.batch_size, data.sample_count());
   std::set<std::string> orders;
   for (const EmbeddedEpisode& d : demos) orders.insert(d.order_text());
 
@@ -92,16 +98,22 @@ void run(const PolicyConfig& config) {
   dims.action_dim = static_cast<int>(data.actions.cols());
   dims.input_dim = train.input_dim;
   Policy policy(dims, train.seed);
+  const unsigned cpus = std::thread::hardware_concurrency();
+  const std::string default_threads =
+      fmt::format(" (--threads 0: libtorch's default; {} CPU{} here)", cpus, cpus == 1 ? "" : "s");
   std::printf(
       "train: %zu demos (%zu orders), %d frames, encoder %s, labels %s, %lld parameters, "
-      "%d steps x batch %d, %d threads\n",
+      "%d steps x batch %d, %d torch thread%s%s\n",
       demos.size(), orders.size(), data.size(), encoder->name().c_str(), labels.name().c_str(),
-      static_cast<long long>(policy.parameter_count()), train.steps, train.batch_size, threads);
+      static_cast<long long>(policy.parameter_count()), train.steps, train.batch_size, threads,
+      threads == 1 ? "" : "s", config.threads == 0 ? default_threads.c_str() : "");
   std::fflush(stdout);
 
   term::ProgressBar progress("train", bars, "steps", "steps/s");
+  std::vector<double> losses;  // the bar shows the figure the final line gives: final_loss()
   const TrainResult result = train_policy(policy, data, train, [&](int step, double loss) {
-    progress.set_detail(fmt::format("loss {:.5f}", loss));
+    losses.push_back(loss);
+    progress.set_detail(fmt::format("loss {:.5f} (mean of the last 5%)", final_loss(losses)));
     progress.update(step, train.steps);
   });
   progress.finish();
@@ -128,9 +140,11 @@ void run(const PolicyConfig& config) {
   card.train_seconds = result.seconds;
   card.threads = threads;
   save_policy_model(config.out, policy, card, result.losses);
-  std::printf("train: final loss %.5f after %d steps in %.1f s (%.1f ms/step); wrote %s\n",
-              card.final_loss, card.steps, card.train_seconds,
-              1000.0 * card.train_seconds / card.steps, config.out.c_str());
+  std::printf(
+      "train: final loss %.5f (mean of the last 5%% of steps) after %d steps in %.1f s (%.1f "
+      "ms/step); wrote %s\n",
+      card.final_loss, card.steps, card.train_seconds, 1000.0 * card.train_seconds / card.steps,
+      config.out.c_str());
 }
 
 }  // namespace
