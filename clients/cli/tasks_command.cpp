@@ -209,7 +209,7 @@ void export_task(const TasksOptions& o) {
        {{"min_interval", t.min_interval},
         {"gamma", t.gamma},
         {"window", t.window == 0 ? nlohmann::json(nullptr) : nlohmann::json(t.window)},
-        {"normalize", t.normalize}}},
+        {"normalize", t.normalize != 0}}},  // an int8 on the wire, a boolean in JSON
       {"subgoals", t.subgoals},
       {"subgoal_frames", subgoal_frames},
       {"budgets", t.budgets},

@@ -107,6 +107,9 @@ TEST_F(TasksExport, WritesEveryFrameLabelSubgoalAndThumbnail) {
   EXPECT_EQ(json.at("missing_frames"), (std::vector<int>{12, 13, 14}));
   EXPECT_EQ(json.at("params").at("min_interval"), 3);
   EXPECT_TRUE(json.at("params").at("window").is_null());
+  // A JSON boolean, as in every other JSON of uvd (issue 22: it was written as 0).
+  EXPECT_EQ(json.at("params").at("normalize"), true);
+  EXPECT_TRUE(json.at("params").at("normalize").is_boolean());
   ASSERT_EQ(json.at("thumbnails").size(), 2u);
   for (int k = 0; k < 2; ++k) {
     const cv::Mat png = cv::imread((out / json.at("thumbnails")[k].get<std::string>()).string());
