@@ -174,6 +174,18 @@ void run(const StreamOptions& o) {
   const std::string episode = demo ? o.demo : o.episode;
   auto client = connect(o.bus);
   JsonOut out(o.json_path);
+  if (demo) {
+    // Nothing answers a demo before its end: without uvdd the whole video would go into the
+    // void. Its heartbeat (once a second) shows it is there.
+    try {
+      client->wait_status(timeout_of(o.bus));
+    } catch (const client::ClientError&) {
+      throw InputError(fmt::format(
+          "no heartbeat from uvdd within {} ms (is it running with --prefix {} on this LCM "
+          "URL?); no frame was sent",
+          timeout_of(o.bus).count(), o.bus.client.prefix));
+    }
+  }
 
   // Live: print each goal as it arrives; stop on an error that makes the run pointless.
   int answered = 0;
@@ -200,10 +212,16 @@ void run(const StreamOptions& o) {
     if (e.episode == episode && e.frame_index >= started_at && e.code == lost_start_code)
       start_lost = true;
     if (!demo && e.episode == episode && e.frame_index >= 0) ++answered;
-    if (e.frame_index >= 0 && !(demo && e.code == proto::wire_name(proto::ErrorCode::kDemoGap)))
+    // A demo's frames refused for what refused its BEGIN_DEMO (task_exists, bad_task_id) end
+    // the run with that one error, not a line per frame.
+    const bool refuses_demo = demo && e.episode == episode && ends_run(e, demo);
+    if (e.frame_index >= 0 && !refuses_demo &&
+        !(demo && e.code == proto::wire_name(proto::ErrorCode::kDemoGap)))
       std::cerr << "uvd: uvdd rejected frame " << e.frame_index << ": " << e.code << ": " << e.text
                 << "\n";
-    if (e.frame_index < 0 && (demo ? e.episode == episode : true) && ends_run(e, demo)) fatal = e;
+    if (refuses_demo || (!demo && e.frame_index < 0 && ends_run(e, demo))) {
+      if (!fatal) fatal = e;
+    }
     // Live frames of another encoder than the task's: every later one would be refused too.
     if (!demo && e.code == proto::wire_name(proto::ErrorCode::kEncoderMismatch)) fatal = e;
   });

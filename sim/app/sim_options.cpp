@@ -34,14 +34,17 @@ options::OptionTable<SimConfig> build_table() {
                "Task set: every permutation of it is used in turn"),
           number("seed", &C::seed, 0, 0, UINT64_MAX / 2,
                  "Seed of the first episode (initial state and expert noise)"),
-          number("seeds", &C::seeds, 2, 1, 10000, "Episodes per task order (--clips: clips in all)"),
+          number("seeds", &C::seeds, 2, 1, 10000,
+                 "Episodes per task order (--clips: clips in all)"),
           number("episodes", &C::episodes, 24, 1, 10000, "Demonstrations to generate and score"),
           number("width", &C::width, 224, 16, 1024, "Camera image width (pixels)"),
           number("height", &C::height, 224, 16, 1024, "Camera image height (pixels)"),
           number("max-steps", &C::max_steps, 900, 10, 100000, "Control steps per episode at most"),
           choice("timing", &C::timing, "human", {"human", "regular"},
                  "Expert timing: human (speed per movement, pauses, hesitation) or regular"),
-          text("out", &C::out, "", "path", "Output folder (or .png file for render)"),
+          text("out", &C::out, "", "path",
+               "Output folder (render: a .png/.jpg file, or a folder to get kitchen_seedN.png, N = "
+               "--seed)"),
           choice("format", &C::format, "png", {"png", "mp4"},
                  "Frames on disk: PNG files or one MP4"),
           text("encoder", &C::encoder, "kitchen", "pixel|kitchen|onnx:PATH|torchscript:PATH",
@@ -79,6 +82,9 @@ options::OptionTable<SimConfig> build_table() {
                "of --tasks is already done with probability 1/2, and half the clips start where "
                "another skill, done off camera, left the robot (unlabeled video for training an "
                "encoder)"),
+          flag("force", &C::force, false,
+               "Replace a dataset already in --out (its index.json and episode_* folders are "
+               "removed first); without it, generate refuses to write over one"),
       },
   });
 }
