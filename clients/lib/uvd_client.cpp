@@ -28,8 +28,9 @@ const std::set<proto::ErrorCode> kDemoFatalCodes = {
     proto::ErrorCode::kTooManyStreams};
 
 // Daemon error codes that answer GET_TASK instead of its subgoals.
-const std::set<proto::ErrorCode> kGetTaskFatalCodes = {proto::ErrorCode::kUnknownTask,
-                                                       proto::ErrorCode::kBadTaskId};
+// too_large: the task's pages would exceed uvdd's max-output-bytes; asking again cannot help.
+const std::set<proto::ErrorCode> kGetTaskFatalCodes = {
+    proto::ErrorCode::kUnknownTask, proto::ErrorCode::kBadTaskId, proto::ErrorCode::kTooLarge};
 
 bool has_code(const uvd::error_t& e, const std::set<proto::ErrorCode>& codes) {
   const auto code = proto::error_code_from_wire(e.code);

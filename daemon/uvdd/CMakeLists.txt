@@ -6,6 +6,7 @@ add_library(uvdd_lib
   error_limiter.cpp
   index_ranges.cpp
   latency_stats.cpp
+  library.cpp
   live_follower.cpp
   logging.cpp
   outputs.cpp

@@ -71,6 +71,19 @@ options::OptionTable<Config> build_table() {
                  "live frames waiting per stream; beyond it the oldest is dropped and counted"),
           number("demo-queue", &C::demo_queue, 4096, 1, 1000000,
                  "demo frames waiting per stream; beyond it frames are dropped and reported"),
+          // Age from the kernel's receive timestamp (LCM's recv_utime), this host's clock:
+          // robust to the sender's clock, and it counts the wait in the socket buffer while
+          // uvdd was stopped, as well as the wait in uvdd's queue. Demo frames never.
+          number("live-frame-deadline-ms", &C::live_frame_deadline_ms, 2000, 0, 3'600'000,
+                 "live frames that arrived on this host more than this many milliseconds ago "
+                 "(waiting in the socket buffer or uvdd's queue) are dropped and counted, not "
+                 "answered late; demo frames never (0 = no deadline)"),
+          // The count bounds alone let a stream queue 4096 frames of 4 MiB.
+          number("stream-queue-bytes", &C::stream_queue_bytes, std::int64_t{128} << 20,
+                 std::int64_t{1} << 20, std::int64_t{64} << 30,
+                 "bytes of frames (image data, given embeddings) and commands waiting per "
+                 "stream; beyond it a demo frame is dropped and reported (demo_overflow), a live "
+                 "frame replaces the oldest waiting ones"),
           // Several daemons on one bus split the streams between them: by pattern, by shard,
           // or both. Streams outside a daemon's share are ignored without an error (another
           // daemon answers them), unlike allow-streams, which refuses them.
@@ -102,6 +115,21 @@ options::OptionTable<Config> build_table() {
                  static_cast<std::int64_t>(proto::kMaxMessageBytes),
                  "largest subgoal or task list message published; longer lists are sent as "
                  "pages (the client library joins them)"),
+          number("shutdown-timeout", &C::shutdown_timeout, 3.0, 0.0, 3600.0,
+                 "seconds SIGTERM/SIGINT go on with the queued frames and commands; what is still "
+                 "queued then is discarded (its demos reported, not stored), so a stop is "
+                 "prompt whatever is queued"),
+          // LCM names no sender: a requester is the request's stream field (empty for the
+          // client library's requests), so the total rate is what holds a flood of names.
+          number("library-request-rate", &C::library_request_rate, 5.0, 0.1, 1e6,
+                 "LIST_TASKS, GET_TASK and DELETE_TASK requests per second of one requester "
+                 "(the request's stream field; 2 s burst); the rest get rate_limited"),
+          number("library-total-rate", &C::library_total_rate, 20.0, 0.1, 1e6,
+                 "LIST_TASKS, GET_TASK and DELETE_TASK requests per second of all requesters "
+                 "together (2 s burst); the rest get rate_limited"),
+          number("library-output-rate", &C::library_output_rate, 8e6, 1e4, 1e10,
+                 "bytes per second of the answers to LIST_TASKS and GET_TASK, sent page by page "
+                 "off the bus thread (1 s burst); requests beyond 8 waiting get rate_limited"),
           number("max-streams", &C::max_streams, 256, 1, 100000,
                  "active streams tracked at once (idle ones are evicted, see "
                  "stream-idle-timeout)"),
@@ -252,6 +280,11 @@ void validate(const Config& config) {
   }
   if (config.data_dir.empty()) throw std::invalid_argument("data-dir: is empty");
   if (config.encoder.empty()) throw std::invalid_argument("encoder: is empty");
+  if (config.stream_queue_bytes < config.max_frame_bytes)
+    throw std::invalid_argument(fmt::format(
+        "stream-queue-bytes: {} is less than max-frame-bytes = {}: a frame of that size could "
+        "never be queued",
+        config.stream_queue_bytes, config.max_frame_bytes));
   if (config.unbound_stream_idle_timeout > config.stream_idle_timeout)
     throw std::invalid_argument(
         "unbound-stream-idle-timeout: must not be longer than stream-idle-timeout");

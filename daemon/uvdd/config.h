@@ -20,22 +20,28 @@ namespace uvd::uvdd {
 
 /// The effective configuration of the daemon. Defaults, bounds and docs live in option_table().
 struct Config {
-  std::string lcm_url;               ///< LCM provider URL.
-  bool any_lcm_provider = false;     ///< Accept an lcm_url of any provider, not only udpm/memq.
-  std::string prefix;                ///< Prefix of every channel name.
-  std::string data_dir;              ///< Task library root.
-  std::string encoder;               ///< Encoder spec: pixel | onnx:PATH | torchscript:PATH.
-  int encoder_threads = 0;           ///< Inference threads of the encoder (0 = one per core).
-  int workers = 0;                   ///< Decode+encode worker threads.
-  int live_queue = 0;                ///< Live frames waiting per stream (newest wins beyond).
-  int demo_queue = 0;                ///< Demo frames waiting per stream (overflow is reported).
-  std::vector<std::string> streams;  ///< This daemon's stream id patterns (empty: all).
-  std::string shard;                 ///< This daemon's shard of the stream ids, "I/N".
-  std::string answer_library;        ///< Answer task library commands: auto | yes | no.
+  std::string lcm_url;                  ///< LCM provider URL.
+  bool any_lcm_provider = false;        ///< Accept an lcm_url of any provider, not only udpm/memq.
+  std::string prefix;                   ///< Prefix of every channel name.
+  std::string data_dir;                 ///< Task library root.
+  std::string encoder;                  ///< Encoder spec: pixel | onnx:PATH | torchscript:PATH.
+  int encoder_threads = 0;              ///< Inference threads of the encoder (0 = one per core).
+  int workers = 0;                      ///< Decode+encode worker threads.
+  int live_queue = 0;                   ///< Live frames waiting per stream (newest wins beyond).
+  int demo_queue = 0;                   ///< Demo frames waiting per stream (overflow is reported).
+  int live_frame_deadline_ms = 0;       ///< Live frames older than this are dropped (0 = never).
+  std::int64_t stream_queue_bytes = 0;  ///< Bytes of jobs waiting per stream.
+  double shutdown_timeout = 0;          ///< Seconds a stop drains the queues before discarding.
+  std::vector<std::string> streams;     ///< This daemon's stream id patterns (empty: all).
+  std::string shard;                    ///< This daemon's shard of the stream ids, "I/N".
+  std::string answer_library;           ///< Answer task library commands: auto | yes | no.
   std::vector<std::string> allow_streams;  ///< Stream id patterns accepted (empty: every id).
   double max_stream_rate = 0;              ///< Messages per second one stream may send.
   std::int64_t max_frame_bytes = 0;        ///< Largest accepted image data of one frame.
   std::int64_t max_output_bytes = 0;       ///< Largest subgoal or task list page published.
+  double library_request_rate = 0;         ///< LIST/GET/DELETE_TASK per second per requester.
+  double library_total_rate = 0;           ///< LIST/GET/DELETE_TASK per second of all requesters.
+  double library_output_rate = 0;          ///< Bytes per second of LIST_TASKS/GET_TASK answers.
   int max_streams = 0;                     ///< Active streams tracked at once.
   double stream_idle_timeout = 0;  ///< Seconds without input after which a stream is evicted.
   /// The same for a stream that never followed a task or began a demo (evicted first when the

@@ -38,6 +38,14 @@ constexpr float kMaxEmbeddingValue = 1e16F;
 
 using Problem = std::optional<std::pair<ErrorCode, std::string>>;
 
+// How long a message waited between its arrival on this host and its intake now: LCM's receive
+// time is the kernel's timestamp of the datagram (SO_TIMESTAMP), so this is its wait in the
+// socket buffer, e.g. while uvdd was stopped (SIGSTOP). Both times are this host's clock: the
+// sender's clock is never compared with it.
+std::int64_t arrival_wait_ns(const bus::Received& where) {
+  return std::max<std::int64_t>(0, bus::now_utime() - where.recv_utime) * 1000;
+}
+
 OutputLimits output_limits(const Config& config) {
   OutputLimits limits;
   limits.errors = {config.error_burst, config.error_rate};
@@ -138,6 +146,7 @@ Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tas
                   c.max_demo_frames,
                   c.max_missing_fraction,
                   c.demo_idle_timeout,
+                  std::int64_t{c.live_frame_deadline_ms} * 1'000'000,
                   answers_library(c)};
 }
 
@@ -152,8 +161,12 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
       encoder_(encoder),
       tasks_(tasks),
       outputs_(bus, proto::Channels(config.prefix), output_limits(config)),
+      library_(tasks, outputs_,
+               LibraryLimits{config.library_request_rate, config.library_total_rate,
+                             config.library_output_rate,
+                             static_cast<std::size_t>(config.max_output_bytes)}),
       services_(make_services(config_, encoder, tasks, outputs_, demos_)),
-      queue_(config.live_queue, config.demo_queue, config.workers),
+      queue_(config.live_queue, config.demo_queue, config.workers, {}, config.stream_queue_bytes),
       started_(std::chrono::steady_clock::now()),
       last_status_(started_) {
   const proto::Channels& ch = outputs_.channels();
@@ -226,6 +239,11 @@ bool Daemon::allowed(const std::string& stream) const {
 }
 
 StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorContext& where) {
+  StreamProcessor* processor = stream_for(stream, where);
+  return processor != nullptr && admit(*processor, where) ? processor : nullptr;
+}
+
+StreamProcessor* Daemon::stream_for(const std::string& stream, const ErrorContext& where) {
   if (!serves(stream)) return nullptr;  // another daemon's: it answers, this one stays silent
   if (auto problem = proto::stream_id_problem(stream)) {
     outputs_.error(where, ErrorCode::kBadStream, "stream: " + *problem);
@@ -236,10 +254,9 @@ StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorCon
                    fmt::format("stream: '{}' matches no allow-streams pattern", stream));
     return nullptr;
   }
-  const std::int64_t now = steady_ns();
   auto it = streams_.find(stream);
   if (it == streams_.end()) {
-    if (static_cast<int>(streams_.size()) >= config_.max_streams && !make_room(now)) {
+    if (static_cast<int>(streams_.size()) >= config_.max_streams && !make_room(steady_ns())) {
       outputs_.error(where, ErrorCode::kTooManyStreams,
                      fmt::format("stream: '{}' would exceed max-streams = {} active streams, "
                                  "each following a task or recording a demo (a stream is "
@@ -250,22 +267,33 @@ StreamProcessor* Daemon::processor_for(const std::string& stream, const ErrorCon
     it = streams_.emplace(stream, std::make_unique<StreamProcessor>(stream, services_)).first;
     spdlog::info("new stream '{}'", stream);
   }
-  StreamProcessor* processor = it->second.get();
-  if (!processor->admit(now, config_.max_stream_rate)) {
-    processor->count_rejected();
-    outputs_.error(where, ErrorCode::kRateLimited,
-                   fmt::format("stream: more than max-stream-rate = {} messages per second; "
-                               "this one was dropped",
-                               config_.max_stream_rate));
-    return nullptr;
-  }
-  return processor;
+  return it->second.get();
+}
+
+bool Daemon::admit(StreamProcessor& processor, const ErrorContext& where) {
+  if (processor.admit(steady_ns(), config_.max_stream_rate)) return true;
+  processor.count_rejected();
+  outputs_.error(where, ErrorCode::kRateLimited,
+                 fmt::format("stream: more than max-stream-rate = {} messages per second; "
+                             "this one was dropped",
+                             config_.max_stream_rate));
+  return false;
+}
+
+bool Daemon::dropped_late(StreamProcessor& processor, std::int8_t role, std::int64_t waited_ns) {
+  if (role != uvd::frame_t::ROLE_LIVE || !processor.past_deadline(waited_ns)) return false;
+  processor.note_input(steady_ns());
+  processor.count_received();
+  processor.count_late_live(waited_ns);
+  return true;
 }
 
 void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
   const ErrorContext context{frame.stream, frame.episode, frame.frame_index, where.channel};
-  StreamProcessor* processor = processor_for(frame.stream, context);
+  StreamProcessor* processor = stream_for(frame.stream, context);
   if (processor == nullptr) return;
+  const std::int64_t waited_ns = arrival_wait_ns(where);
+  if (dropped_late(*processor, frame.role, waited_ns) || !admit(*processor, context)) return;
   processor->count_received();
   auto problem = frame_problem(frame.role, frame.frame_index);
   if (!problem) problem = episode_problem(frame.episode);
@@ -283,13 +311,15 @@ void Daemon::on_frame(const uvd::frame_t& frame, const bus::Received& where) {
                                frame.image.size, config_.max_frame_bytes));
     return;
   }
-  enqueue_frame(*processor, frame, where);
+  enqueue_frame(*processor, frame, where, waited_ns);
 }
 
 void Daemon::on_frame_embedding(const uvd::frame_embedding_t& in, const bus::Received& where) {
   const ErrorContext context{in.stream, in.episode, in.frame_index, where.channel};
-  StreamProcessor* processor = processor_for(in.stream, context);
+  StreamProcessor* processor = stream_for(in.stream, context);
   if (processor == nullptr) return;
+  const std::int64_t waited_ns = arrival_wait_ns(where);
+  if (dropped_late(*processor, in.role, waited_ns) || !admit(*processor, context)) return;
   processor->count_received();
   auto problem = frame_problem(in.role, in.frame_index);
   if (!problem) problem = episode_problem(in.episode);
@@ -308,13 +338,18 @@ void Daemon::on_frame_embedding(const uvd::frame_embedding_t& in, const bus::Rec
   frame.frame_index = in.frame_index;
   frame.role = in.role;
   GivenEmbedding given{in.encoder, Eigen::Map<const Embedding>(in.values.data(), in.dim)};
-  enqueue_frame(*processor, std::move(frame), where, std::move(given));
+  enqueue_frame(*processor, std::move(frame), where, waited_ns, std::move(given));
 }
 
 void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& image,
                          const bus::Received& where) {
-  StreamProcessor* processor = processor_for(stream, {stream, "", -1, where.channel});
+  const ErrorContext context{stream, "", -1, where.channel};
+  StreamProcessor* processor = stream_for(stream, context);
   if (processor == nullptr) return;
+  const std::int64_t waited_ns = arrival_wait_ns(where);
+  const std::int8_t role =
+      processor->recording_auto_demo() ? uvd::frame_t::ROLE_DEMO : uvd::frame_t::ROLE_LIVE;
+  if (dropped_late(*processor, role, waited_ns) || !admit(*processor, context)) return;
   processor->count_received();
   if (image.size > config_.max_frame_bytes) {
     processor->count_rejected();
@@ -340,16 +375,17 @@ void Daemon::on_bot_core(const std::string& stream, const bot_core::image_t& ima
                    ErrorCode::kDecodeFailed, e.what());
     return;
   }
-  enqueue_frame(*processor, std::move(frame), where);
+  enqueue_frame(*processor, std::move(frame), where, waited_ns);
 }
 
 void Daemon::enqueue_frame(StreamProcessor& processor, uvd::frame_t frame,
-                           const bus::Received& where, std::optional<GivenEmbedding> given) {
+                           const bus::Received& where, std::int64_t waited_ns,
+                           std::optional<GivenEmbedding> given) {
   const std::string episode = frame.episode;
   const int index = frame.frame_index;
   const bool demo = frame.role == uvd::frame_t::ROLE_DEMO;
-  switch (queue_.push(processor.lane(),
-                      FrameJob{std::move(frame), where.channel, where.recv_ns, std::move(given)})) {
+  switch (queue_.push(processor.lane(), FrameJob{std::move(frame), where.channel, where.recv_ns,
+                                                 waited_ns, std::move(given)})) {
     case PushResult::kQueued:
       break;
     case PushResult::kQueuedDroppedOldest:
@@ -361,6 +397,17 @@ void Daemon::enqueue_frame(StreamProcessor& processor, uvd::frame_t frame,
                      fmt::format("frame dropped: the demo queue of stream '{}' is full ({} frames "
                                  "waiting); it is reported missing in the subgoal list",
                                  processor.stream(), config_.demo_queue));
+      break;
+    case PushResult::kRejectedBytes:
+      if (!demo) {  // only demo frames and controls fill it: newest wins for live ones
+        processor.count_dropped_live();
+        break;
+      }
+      processor.count_dropped_demo(episode, index);
+      outputs_.error({processor.stream(), episode, index, where.channel}, ErrorCode::kDemoOverflow,
+                     fmt::format("frame dropped: the queue of stream '{}' holds stream-queue-bytes "
+                                 "= {} bytes; it is reported missing in the subgoal list",
+                                 processor.stream(), config_.stream_queue_bytes));
       break;
     case PushResult::kRejectedStopping:
       processor.count_rejected();
@@ -379,12 +426,13 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
   if (library_command && !answers_library_) return;  // another daemon of the fleet answers
   switch (control.command) {
     case uvd::control_t::COMMAND_LIST_TASKS:
-      publish_tasks();
+      library_.request(control, where);
       return;
     case uvd::control_t::COMMAND_GET_TASK:
-      publish_task_subgoals(control, where);
+      request_task_subgoals(control, where);
       return;
     case uvd::control_t::COMMAND_DELETE_TASK: {
+      if (!library_.admit_delete(control, where)) return;
       if (auto problem = proto::task_id_problem(control.task_id)) {
         outputs_.error(context, ErrorCode::kBadTaskId, "task_id: " + *problem);
         return;
@@ -432,7 +480,7 @@ void Daemon::on_control(const uvd::control_t& control, const bus::Received& wher
     outputs_.error(context, ErrorCode::kShuttingDown, "command refused: uvdd is shutting down");
 }
 
-void Daemon::publish_task_subgoals(const uvd::control_t& control, const bus::Received& where) {
+void Daemon::request_task_subgoals(const uvd::control_t& control, const bus::Received& where) {
   // Errors name the task in the episode field: the task id is the demo's episode id.
   const ErrorContext context{control.stream, control.task_id, -1, where.channel};
   if (auto problem = proto::task_id_problem(control.task_id)) {
@@ -445,15 +493,7 @@ void Daemon::publish_task_subgoals(const uvd::control_t& control, const bus::Rec
       return;
     }
   }
-  // The store keeps every task in memory: no disk I/O on the bus thread beyond a stat for an
-  // id it does not know (another daemon sharing the data directory may just have stored it).
-  const std::shared_ptr<const StoredTask> task = tasks_.get(control.task_id);
-  if (!task) {
-    outputs_.error(context, ErrorCode::kUnknownTask,
-                   fmt::format("task_id: no task '{}' in the library", control.task_id));
-    return;
-  }
-  outputs_.subgoals(stored_task_subgoals(task->record, control.stream));
+  library_.request(control, where);
 }
 
 void Daemon::publish_tasks() { outputs_.tasks(task_list(tasks_)); }
@@ -518,6 +558,17 @@ void Daemon::evict_idle_streams() {
   }
 }
 
+void Daemon::log_late_drops() {
+  for (auto& [id, processor] : streams_) {
+    const auto [dropped, oldest_ns] = processor->take_late_drops();
+    if (dropped > 0)
+      spdlog::warn(
+          "stream {}: {} live frame(s) dropped, older than live-frame-deadline-ms = {} "
+          "(the oldest {:.2f} s): not answered late",
+          id, dropped, config_.live_frame_deadline_ms, static_cast<double>(oldest_ns) * 1e-9);
+  }
+}
+
 void Daemon::publish_status() {
   const auto now = std::chrono::steady_clock::now();
   const double period = std::chrono::duration<double>(now - last_status_).count();
@@ -538,6 +589,7 @@ void Daemon::publish_status() {
   for (auto& [id, processor] : streams_)
     status.streams.push_back(processor->status(queue_.depth(processor->lane()), period));
   status.num_streams = static_cast<int>(status.streams.size());
+  log_late_drops();
   status.streams_evicted = streams_evicted_;
   status.errors_suppressed = outputs_.errors_suppressed();
   outputs_.status(status);
@@ -567,9 +619,13 @@ void Daemon::run(const std::function<bool()>& stop) {
 void Daemon::shutdown() {
   if (shut_down_) return;
   shut_down_ = true;
-  queue_.stop();
+  library_.stop();
+  queue_.stop(static_cast<std::int64_t>(config_.shutdown_timeout * 1e9));
   for (auto& worker : workers_) worker.join();
   workers_.clear();
+  if (const auto [jobs, demo_frames] = queue_.discarded(); jobs > 0)
+    spdlog::warn("uvdd: shutdown-timeout = {} s passed: {} queued jobs discarded ({} demo frames)",
+                 config_.shutdown_timeout, jobs, demo_frames);
   for (auto& [id, processor] : streams_) processor->abandon_demo("uvdd stopped before END_DEMO");
   publish_status();
   spdlog::info("uvdd: stopped");

@@ -15,6 +15,7 @@
 #include "daemon/bus/bus.h"
 #include "daemon/encode/encoder.h"
 #include "daemon/uvdd/config.h"
+#include "daemon/uvdd/library.h"
 #include "daemon/uvdd/outputs.h"
 #include "daemon/uvdd/stream_processor.h"
 #include "daemon/uvdd/task_store.h"
@@ -53,11 +54,21 @@ class Daemon {
                    const bus::Received& where);
   void on_fault(const bus::Received& where, const std::string& what);
   void enqueue_frame(StreamProcessor& processor, uvd::frame_t frame, const bus::Received& where,
-                     std::optional<GivenEmbedding> given = std::nullopt);
+                     std::int64_t waited_ns, std::optional<GivenEmbedding> given = std::nullopt);
   // The processor of `stream` (created if new), or null: silently for a stream of another
   // daemon's share, after publishing why not for a bad or not allowed id, too many streams, or
   // over its message rate.
   StreamProcessor* processor_for(const std::string& stream, const ErrorContext& where);
+  // processor_for() without the rate limit: the caller admits the input (admit()).
+  StreamProcessor* stream_for(const std::string& stream, const ErrorContext& where);
+  // The stream's message rate admits one more input; else publishes rate_limited: false.
+  bool admit(StreamProcessor& processor, const ErrorContext& where);
+  // True (counted as a late drop, nothing published) for a live frame that waited in the
+  // socket buffer (`waited_ns`) past live-frame-deadline-ms: the backlog of a pause is dropped
+  // before it counts against the rate limit.
+  bool dropped_late(StreamProcessor& processor, std::int8_t role, std::int64_t waited_ns);
+  // Logs the live frames each stream dropped past the deadline since the last heartbeat.
+  void log_late_drops();
   // True if `stream` is in this daemon's share (--shard and --streams).
   bool serves(const std::string& stream) const;
   bool allowed(const std::string& stream) const;
@@ -73,8 +84,9 @@ class Daemon {
   // Forgets one stream (its demo abandoned, its lane dropped) and logs why.
   void evict(std::map<std::string, std::unique_ptr<StreamProcessor>>::iterator it,
              const std::string& why);
-  // GET_TASK: the stored task's final subgoal list, or an error naming task_id.
-  void publish_task_subgoals(const uvd::control_t& control, const bus::Received& where);
+  // GET_TASK: checks its ids (an error naming the field), then passes it to the library, which
+  // answers with the stored task's final subgoal list or an error naming task_id.
+  void request_task_subgoals(const uvd::control_t& control, const bus::Received& where);
   void worker_loop();
 
   Config config_;
@@ -85,6 +97,7 @@ class Daemon {
   encode::Encoder& encoder_;
   TaskStore& tasks_;
   Outputs outputs_;
+  Library library_;  // after outputs_, which it publishes on
   ActiveDemos demos_;
   Services services_;
   WorkQueue queue_;

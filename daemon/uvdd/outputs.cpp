@@ -70,6 +70,7 @@ void Outputs::subgoals(const uvd::subgoals_t& message) {
   for (const uvd::subgoals_t& page : proto::split_pages(message, max_page_bytes_))
     send(channels_.subgoals, page);
 }
+void Outputs::subgoals_page(const uvd::subgoals_t& page) { send(channels_.subgoals, page); }
 void Outputs::goal(const uvd::goal_t& message) { send(channels_.goal, message); }
 
 void Outputs::following(const uvd::following_t& message) { send(channels_.following, message); }
@@ -78,5 +79,6 @@ void Outputs::tasks(const uvd::task_list_t& message) {
   for (const uvd::task_list_t& page : proto::split_pages(message, max_page_bytes_))
     send(channels_.tasks, page);
 }
+void Outputs::tasks_page(const uvd::task_list_t& page) { send(channels_.tasks, page); }
 
 }  // namespace uvd::uvdd

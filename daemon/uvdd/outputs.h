@@ -56,12 +56,16 @@ class Outputs {
   void embedding(const uvd::embedding_t& message);
   /// A provisional or final subgoal list (num_* matching its arrays), in pages.
   void subgoals(const uvd::subgoals_t& message);
+  /// One page of a subgoal list, as it is (proto::split_pages made it).
+  void subgoals_page(const uvd::subgoals_t& page);
   /// The goal and reward of a live frame.
   void goal(const uvd::goal_t& message);
   /// The heartbeat.
   void status(const uvd::status_t& message);
   /// The task library, in pages.
   void tasks(const uvd::task_list_t& message);
+  /// One page of the task library, as it is.
+  void tasks_page(const uvd::task_list_t& page);
   /// The acknowledgement of an accepted SET_TASK.
   void following(const uvd::following_t& message);
 

@@ -116,6 +116,26 @@ void StreamProcessor::count_dropped_demo(const std::string& episode, int frame_i
   dropped_demo_frames_[episode].push_back(frame_index);
 }
 
+bool StreamProcessor::dropped_stale(const FrameJob& job) {
+  // Its wait in the socket buffer plus since its intake: a goal for it would come too late.
+  const std::int64_t age_ns = job.arrival_wait_ns + (steady_ns() - job.recv_ns);
+  if (!past_deadline(age_ns)) return false;
+  count_late_live(age_ns);
+  return true;
+}
+
+void StreamProcessor::count_late_live(std::int64_t age_ns) {
+  ++dropped_;
+  ++late_dropped_;
+  std::int64_t oldest = oldest_late_ns_.load();
+  while (age_ns > oldest && !oldest_late_ns_.compare_exchange_weak(oldest, age_ns)) {
+  }
+}
+
+std::pair<std::int64_t, std::int64_t> StreamProcessor::take_late_drops() {
+  return {late_dropped_.exchange(0), oldest_late_ns_.exchange(0)};
+}
+
 void StreamProcessor::take_dropped_demo_frames() {
   if (!demo_) return;
   std::vector<int> dropped;
@@ -132,6 +152,7 @@ void StreamProcessor::take_dropped_demo_frames() {
 void StreamProcessor::run_frame(FrameJob& job) {
   const uvd::frame_t& frame = job.frame;
   const ErrorContext where{stream_, frame.episode, frame.frame_index, job.channel};
+  if (frame.role == uvd::frame_t::ROLE_LIVE && dropped_stale(job)) return;
   cv::Mat rgb;  // empty for an embedding the sender computed
   Embedding embedding;
   std::string encoder;
@@ -235,6 +256,8 @@ void StreamProcessor::on_live_frame(const FrameJob& job, const Embedding& embedd
                       no_task_frames_.load()));
     return;
   }
+  // Checked again: the process may have been stopped (SIGSTOP) while it decoded this frame.
+  if (dropped_stale(job)) return;
   const FollowSpec& spec = follower_->spec();
   if (encoder != spec.encoder || embedding.size() != spec.subgoals.cols()) {
     ++rejected_;

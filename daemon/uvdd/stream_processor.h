@@ -58,6 +58,7 @@ struct Services {
   int max_demo_frames;              ///< Longest demo, frames.
   double max_missing_fraction;      ///< Above it a finished demo is refused.
   double demo_idle_timeout_s;       ///< An open demo idle this long is closed.
+  std::int64_t live_deadline_ns;    ///< Live frames older than this are dropped (0 = never).
   bool announce_tasks;              ///< Publish the task list when a demo is stored.
 };
 
@@ -78,6 +79,18 @@ class StreamProcessor {
     last_input_ns_ = now_ns;
     return admission_.take(rate, rate, now_ns);
   }
+  /// Some input arrived at `now_ns` that is not subject to the rate limit (a live frame
+  /// dropped as late on arrival).
+  void note_input(std::int64_t now_ns) { last_input_ns_ = now_ns; }
+  /// True if a live frame this old (ns) is past live-frame-deadline-ms.
+  bool past_deadline(std::int64_t age_ns) const {
+    return services_.live_deadline_ns > 0 && age_ns > services_.live_deadline_ns;
+  }
+  /// A live frame was dropped, `age_ns` old, past live-frame-deadline-ms: counted in dropped and
+  /// in the late drops the heartbeat logs. Any thread.
+  void count_late_live(std::int64_t age_ns);
+  /// The late drops since the last call and the oldest of them (ns): the heartbeat logs them.
+  std::pair<std::int64_t, std::int64_t> take_late_drops();
   /// Nanoseconds since the last input, at steady time `now_ns`.
   std::int64_t idle_ns(std::int64_t now_ns) const { return now_ns - last_input_ns_; }
   /// Whether the stream ever followed a task or began a demo (else it only sent frames or was
@@ -102,6 +115,8 @@ class StreamProcessor {
     int index;            ///< The frame index.
   };
   AutoFrame next_auto_frame();
+  /// True if the next auto-numbered frame is a demo frame. Bus thread.
+  bool recording_auto_demo() const { return auto_demo_.has_value(); }
   /// A control command for this stream arrived (bus thread): BEGIN_DEMO, END_DEMO and RESET
   /// steer next_auto_frame(); an END_DEMO without num_frames (-1) after auto-numbered demo
   /// frames gets their count, so that frames lost at the end are reported.
@@ -118,6 +133,8 @@ class StreamProcessor {
 
  private:
   void run_frame(FrameJob& job);
+  // True (counted) if a live frame is past live-frame-deadline-ms now.
+  bool dropped_stale(const FrameJob& job);
   void run_control(const ControlJob& job);
   void begin_demo(const ControlJob& job);
   void end_demo(const ControlJob& job);
@@ -162,8 +179,10 @@ class StreamProcessor {
   int auto_demo_index_ = 0;
   int auto_live_index_ = 0;
   std::atomic<std::int64_t> last_input_ns_;
-  std::atomic<bool> bound_{false};  // set by a worker: followed a task or began a demo
-  TokenBucket admission_;           // bus thread only
+  std::atomic<bool> bound_{false};               // set by a worker: followed a task or began a demo
+  TokenBucket admission_;                        // bus thread only
+  std::atomic<std::int64_t> late_dropped_{0};    // since the last take_late_drops()
+  std::atomic<std::int64_t> oldest_late_ns_{0};  // the oldest of them
 
   // Worker state: used only by run() (one worker at a time per stream) and by abandon_demo()
   // once the workers have stopped, so the slow work on it (decomposing, storing, publishing)

@@ -25,9 +25,25 @@ bool is_live(const Job& job) { return std::holds_alternative<FrameJob>(job) && !
 
 }  // namespace
 
-WorkQueue::WorkQueue(int live_capacity, int demo_capacity, int workers, Clock clock)
+std::int64_t job_bytes(const Job& job) {
+  if (const auto* frame = std::get_if<FrameJob>(&job)) {
+    std::int64_t bytes = static_cast<std::int64_t>(frame->frame.image.data.size());
+    if (frame->given)
+      bytes += static_cast<std::int64_t>(frame->given->values.size()) *
+               static_cast<std::int64_t>(sizeof(float));
+    return bytes;
+  }
+  std::int64_t bytes = 0;
+  for (const auto& image : std::get<ControlJob>(job).control.subgoal_images)
+    bytes += static_cast<std::int64_t>(image.data.size());
+  return bytes;
+}
+
+WorkQueue::WorkQueue(int live_capacity, int demo_capacity, int workers, Clock clock,
+                     std::int64_t byte_capacity)
     : live_capacity_(live_capacity),
       demo_capacity_(demo_capacity),
+      byte_capacity_(byte_capacity),
       workers_(workers),
       clock_(clock ? std::move(clock) : Clock(bus::steady_ns)) {}
 
@@ -65,23 +81,29 @@ PushResult WorkQueue::push(Lane& lane, Job job) {
   if (stopping_) return PushResult::kRejectedStopping;
   active_[&lane] = clock_();
   PushResult result = PushResult::kQueued;
+  const std::int64_t bytes = job_bytes(job);
+  const auto over_bytes = [&] { return lane.bytes + bytes > byte_capacity_; };
   if (is_demo(job)) {
     if (lane.demo_frames >= demo_capacity_) return PushResult::kRejectedFull;
+    if (over_bytes()) return PushResult::kRejectedBytes;
     ++lane.demo_frames;
   } else if (is_live(job)) {
-    if (lane.live_frames >= live_capacity_) {
-      // Newest wins: drop the oldest waiting live frame.
-      for (auto it = lane.jobs.begin(); it != lane.jobs.end(); ++it) {
-        if (is_live(*it)) {
-          lane.jobs.erase(it);
-          --lane.live_frames;
-          result = PushResult::kQueuedDroppedOldest;
-          break;
-        }
+    // Newest wins: drop the oldest waiting live frames until this one fits.
+    for (auto it = lane.jobs.begin();
+         it != lane.jobs.end() && (lane.live_frames >= live_capacity_ || over_bytes());) {
+      if (!is_live(*it)) {
+        ++it;
+        continue;
       }
+      lane.bytes -= job_bytes(*it);
+      it = lane.jobs.erase(it);
+      --lane.live_frames;
+      result = PushResult::kQueuedDroppedOldest;
     }
+    if (over_bytes()) return PushResult::kRejectedBytes;
     ++lane.live_frames;
   }
+  lane.bytes += bytes;
   lane.jobs.push_back(std::move(job));
   if (!lane.scheduled) {
     lane.scheduled = true;
@@ -101,6 +123,7 @@ bool WorkQueue::take_locked(Lane*& lane, Job& job) {
   lane->started_ns = now;
   job = std::move(lane->jobs.front());
   lane->jobs.pop_front();
+  lane->bytes -= job_bytes(job);
   if (is_demo(job)) {
     --lane->demo_frames;
   } else if (is_live(job)) {
@@ -114,9 +137,31 @@ bool WorkQueue::try_take(Lane*& lane, Job& job) {
   return take_locked(lane, job);
 }
 
+void WorkQueue::discard(Lane& lane) {
+  for (const Job& job : lane.jobs) {
+    ++discarded_;
+    discarded_demo_ += is_demo(job);
+  }
+  lane.jobs.clear();
+  lane.live_frames = 0;
+  lane.demo_frames = 0;
+  lane.bytes = 0;
+}
+
+void WorkQueue::discard_if_late(std::int64_t now, Lane* also) {
+  if (!stopping_ || now < discard_at_ns_) return;
+  for (Lane* lane : ready_) {
+    discard(*lane);
+    lane->scheduled = false;
+  }
+  ready_.clear();
+  if (also != nullptr) discard(*also);
+}
+
 bool WorkQueue::take(Lane*& lane, Job& job) {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
+    discard_if_late(clock_());
     // A lane being run may still get back into the ready list, so only quit when none runs.
     ready_cv_.wait(lock, [this] { return !ready_.empty() || (stopping_ && running_ == 0); });
     if (ready_.empty()) return false;
@@ -132,6 +177,7 @@ void WorkQueue::finished(Lane& lane) {
   decay(lane, now);
   lane.usage_s += static_cast<double>(now - lane.started_ns) * 1e-9;
   lane.started_ns = 0;
+  discard_if_late(now, &lane);
   if (lane.jobs.empty()) {
     lane.scheduled = false;
     lock.unlock();
@@ -149,12 +195,19 @@ void WorkQueue::forget(Lane& lane) {
   active_.erase(&lane);
 }
 
-void WorkQueue::stop() {
+void WorkQueue::stop(std::int64_t grace_ns) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
+    const std::int64_t now = clock_();
+    discard_at_ns_ = grace_ns >= kUnbounded - now ? kUnbounded : now + grace_ns;
   }
   ready_cv_.notify_all();
+}
+
+std::pair<std::int64_t, std::int64_t> WorkQueue::discarded() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return {discarded_, discarded_demo_};
 }
 
 bool WorkQueue::idle(const Lane& lane) const {

@@ -51,8 +51,8 @@ class E2e : public ::testing::Test {
   }
 
   // These tests check what uvdd answers, not how much load it takes (bench_streams does): a
-  // deep live queue keeps a stall of this shared machine from dropping a stale frame, unless
-  // `extra` sets --live-queue itself.
+  // deep live queue and no live-frame deadline keep a stall of this shared machine from
+  // dropping a stale frame, unless `extra` sets --live-queue or --live-frame-deadline-ms itself.
   void start_daemon(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {UVDD_BIN,
                                      "--lcm-url",
@@ -65,6 +65,8 @@ class E2e : public ::testing::Test {
                                      "info"};
     if (std::find(extra.begin(), extra.end(), "--live-queue") == extra.end())
       extra.insert(extra.end(), {"--live-queue", "64"});
+    if (std::find(extra.begin(), extra.end(), "--live-frame-deadline-ms") == extra.end())
+      extra.insert(extra.end(), {"--live-frame-deadline-ms", "0"});
     argv.insert(argv.end(), extra.begin(), extra.end());
     daemon_ = std::make_unique<Process>(argv, (dir_ / "uvdd.log").string());
     // Ready once it answers a task list request.

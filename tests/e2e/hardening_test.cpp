@@ -41,11 +41,19 @@ using proto::testing::put_int32;
 
 class Hardening : public E2e {
  protected:
-  // Records task "t" on stream cam0 through the uvd CLI and makes stream "good" follow it.
-  void record_task_and_follow(client::Client& client) {
+  // Records task "t" on stream cam0 through the uvd CLI (at `fps`) and makes stream "good"
+  // follow it.
+  void record_task_and_follow(client::Client& client, int fps = 60) {
     const std::string demo = write_frames("demo", range(3 * kStage));
-    ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo t --fps 60 --wait")).first,
+    ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo t --fps " +
+                      std::to_string(fps) + " --wait"))
+                  .first,
               0);
+    follow_task_t(client);
+  }
+
+  // Makes stream "good" follow task "t", noting its goals and every error.
+  void follow_task_t(client::Client& client) {
     client.on_error([this](const uvd::error_t& e) { errors_.push_back(e); });
     client.on_goal([this](const uvd::goal_t& g) {
       if (g.stream != "good") return;
@@ -732,6 +740,293 @@ TEST_F(Hardening, AClientRefusesOutputsDeclaringMoreThanTheirBytes) {
   EXPECT_NE(text.find("cannot decode a task_list_t: num_tasks: declares 10000000"),
             std::string::npos)
       << text;
+}
+
+}  // namespace
+}  // namespace uvd::e2e
+
+namespace uvd::e2e {
+namespace {
+
+// Issue 23, finding 6: uvdd stopped (SIGSTOP) under load, then continued (SIGCONT). The frames
+// sent meanwhile wait in the socket buffer and reach the daemon at once: it answered goals for
+// frames seconds old (19.8 s in the issue) and the burst got the good stream rate_limited. Live
+// frames older than live-frame-deadline-ms are now dropped and counted, not answered; a demo
+// recorded across the pause keeps every frame that reached the host and is stored.
+TEST_F(Hardening, AfterSigstopAndSigcontStaleLiveFramesAreDroppedAndTheDemoIsStored) {
+  // A rate limit whose 1 s burst (40) is less than the good stream's backlog (4 s at 30 Hz) and
+  // more than the demo's (4 s at 5 Hz).
+  start_daemon({"--max-stream-rate", "40", "--live-frame-deadline-ms", "1000"});
+  client::Client client({kUrl, prefix_});
+  record_task_and_follow(client, 30);  // within the rate limit
+  std::vector<double> ages_s;          // of each good goal's frame when the goal was published
+  std::vector<int> aged_frames;
+  client.on_goal([&](const uvd::goal_t& g) {
+    if (g.stream != "good") return;
+    good_frames_.push_back(g.frame_index);
+    ages_s.push_back(static_cast<double>(g.utime - g.frame_utime) * 1e-6);
+  });
+  constexpr int kFrames = 30 * 9;  // 9 s at 30 Hz
+  constexpr int kStopAt = 60;      // 2 s in, stopped for 4 s
+  constexpr int kContAt = kStopAt + 120;
+  client.begin_demo("rec", "across");
+  int demo_frames = 0;
+  const auto start = Clock::now();
+  for (int i = 0; i < kFrames; ++i) {
+    if (i == kStopAt) daemon_->signal(SIGSTOP);
+    if (i == kContAt) daemon_->signal(SIGCONT);
+    const auto due = start + std::chrono::microseconds(33333) * i;
+    while (Clock::now() < due) client.handle(1);
+    client.send_frame("good", "g", i, client::Role::kLive, scene(i % (3 * kStage)));
+    if (i % 6 == 0) {
+      client.send_frame("rec", "across", demo_frames, client::Role::kDemo,
+                        scene(demo_frames % (3 * kStage)));
+      ++demo_frames;
+    }
+  }
+  const uvd::subgoals_t demo =
+      client.finish_demo("rec", "across", demo_frames, std::chrono::seconds(20));
+  const auto drain = Clock::now() + std::chrono::seconds(2);
+  while (Clock::now() < drain) client.handle(20);
+
+  int late = 0;
+  double oldest_s = 0;
+  std::string late_frames;
+  for (std::size_t k = 0; k < ages_s.size(); ++k) {
+    if (ages_s[k] > 1.0) {
+      ++late;
+      late_frames += " " + std::to_string(good_frames_[k]);
+    }
+    oldest_s = std::max(oldest_s, ages_s[k]);
+  }
+  // Every frame sent from 1 s after SIGCONT on is answered.
+  int unanswered_after = 0;
+  for (int i = kContAt + 30; i < kFrames; ++i)
+    unanswered_after += std::count(good_frames_.begin(), good_frames_.end(), i) == 0;
+  const uvd::status_t status = client.wait_status();
+  std::int64_t dropped = -1;
+  for (const auto& st : status.streams)
+    if (st.stream == "good") dropped = st.dropped;
+  int rate_limited = 0;
+  for (const auto& e : errors_) rate_limited += e.code == "rate_limited" && e.stream == "good";
+  std::printf(
+      "good stream: %zu goals of %d frames, %d for frames over 1 s old (oldest %.2f s), %d "
+      "rate_limited errors, %lld dropped; demo across the pause: %d of %d frames, %d missing, "
+      "stored %d\n",
+      ages_s.size(), kFrames, late, oldest_s, rate_limited, static_cast<long long>(dropped),
+      demo.num_frames, demo_frames, demo.num_missing, demo.stored);
+  // A frame inside uvdd at the instant it stops (taken by one of the two workers, past its
+  // checks) is answered after the pause; every frame that waited is dropped. Before: 40.
+  EXPECT_LE(late, 2) << "oldest frame answered: " << oldest_s
+                     << " s; frames over 1 s old:" << late_frames;
+  EXPECT_EQ(rate_limited, 0) << errors_with("rate_limited");
+  EXPECT_EQ(unanswered_after, 0);
+  EXPECT_GE(dropped, 60);  // at least the 3 s of frames sent more than 1 s before SIGCONT
+  EXPECT_TRUE(demo.stored);
+  EXPECT_EQ(demo.num_frames, demo_frames);
+  EXPECT_EQ(demo.num_missing, 0);
+  std::ifstream log_file(dir_ / "uvdd.log");
+  const std::string log((std::istreambuf_iterator<char>(log_file)),
+                        std::istreambuf_iterator<char>());
+  EXPECT_NE(log.find("older than live-frame-deadline-ms"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace uvd::e2e
+
+namespace uvd::e2e {
+namespace {
+
+// Issue 23, finding 8: the demo queue was bounded by count (4,096 frames of up to 4 MiB per
+// stream), so two streams of big demo frames took 1.74 GB; and SIGTERM finished every queued
+// frame, so a queue of slow-to-decode ones (PNG "bombs", small files of many flat pixels) held
+// the daemon for more than 10 s. Queues are now bounded in bytes too (stream-queue-bytes; the
+// rest is demo_overflow) and a stop discards what is still queued after shutdown-timeout.
+TEST_F(Hardening, QueuesAreBoundedInBytesAndSigtermIsPromptWhateverIsQueued) {
+  // One worker: 25 frames a second of each stream are more than it decodes.
+  start_daemon({"--max-stream-rate", "100000", "--stream-queue-bytes", "16000000",
+                "--shutdown-timeout", "1", "--workers", "1"});
+  client::Client client({kUrl, prefix_});
+  client.on_error([this](const uvd::error_t& e) { errors_.push_back(e); });
+  int queued = 0;  // the most frames waiting in both queues at a heartbeat
+  client.on_status([&](const uvd::status_t& status) {
+    int depth = 0;
+    for (const auto& st : status.streams) depth += st.queue_depth;
+    queued = std::max(queued, depth);
+  });
+  // A flat 2560 x 1600 PNG (4.1 Mpx, the default cap: slow to decode, tiny to send) with 1 MB
+  // appended after its end (never read by the decoder): 1 MB on the wire, as slow as a bomb.
+  uvd::image_data_t image = proto::encode(cv::Mat(1600, 2560, CV_8UC3, cv::Scalar(90, 120, 150)),
+                                          uvd::image_data_t::ENCODING_PNG);
+  image.data.resize(image.data.size() + 1'000'000, 0);
+  image.size = static_cast<int>(image.data.size());
+  // What one such frame costs a worker on this (shared) machine now: the slowest of 3 decodes.
+  double job_s = 0;
+  for (int k = 0; k < 3; ++k) {
+    const auto t0 = Clock::now();
+    ASSERT_EQ(proto::decode(image).cols, 2560);
+    job_s = std::max(job_s, std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  const double rss_before = daemon_rss_mib();
+  const std::vector<std::string> streams = {"bomb1", "bomb2"};
+  for (const auto& s : streams) client.begin_demo(s, s + "-demo");
+  constexpr int kPerStream = 100;  // 4 s at 25 Hz each
+  const auto start = Clock::now();
+  for (int i = 0; i < kPerStream; ++i) {
+    const auto due = start + std::chrono::milliseconds(40) * i;
+    while (Clock::now() < due) client.handle(1);
+    for (const auto& s : streams) {
+      uvd::frame_t f{};
+      f.stream = s;
+      f.episode = s + "-demo";
+      f.frame_index = i;
+      f.role = uvd::frame_t::ROLE_DEMO;
+      f.image = image;
+      client.send_frame(f);
+    }
+  }
+  const double rss_full = daemon_rss_mib();
+  int overflow = 0;
+  for (const auto& e : errors_)
+    overflow += e.code == "demo_overflow" && e.text.find("bytes") != std::string::npos;
+
+  const auto term = Clock::now();
+  daemon_->signal(SIGTERM);
+  const int rc = daemon_->wait();
+  const double exit_s = std::chrono::duration<double>(Clock::now() - term).count();
+  daemon_.reset();
+  std::printf(
+      "2 streams x %d demo frames of %d bytes (%.3f s to decode): RSS %.0f -> %.0f MiB, %d frames "
+      "queued, %d demo_overflow errors naming bytes; SIGTERM: exit %d after %.2f s\n",
+      kPerStream, image.size, job_s, rss_before, rss_full, queued, overflow, rc, exit_s);
+  // 2 x 16 MB queued, and the worker's decoding (4 Mpx, a few copies).
+  EXPECT_LT(rss_full - rss_before, 100.0);
+  EXPECT_LE(queued, 2 * 16);
+  EXPECT_GT(overflow, 0) << errors_with("demo_overflow");
+  EXPECT_EQ(rc, 0);
+  // shutdown-timeout (1 s), then the job the worker is running, and a margin for the exit.
+  EXPECT_LT(exit_s, 1.0 + job_s + 1.5);
+  std::ifstream log_file(dir_ / "uvdd.log");
+  const std::string log((std::istreambuf_iterator<char>(log_file)),
+                        std::istreambuf_iterator<char>());
+  EXPECT_NE(log.find("queued jobs discarded"), std::string::npos) << log;
+}
+
+// A task of `frames` rows of `dim` random values with `subgoals` evenly spaced subgoals, each
+// with `thumbnail` (taken from a real task), written into `tasks` as ID.task.
+void write_wide_task(const fs::path& tasks, const std::string& id, int frames, int dim,
+                     int subgoals, const uvd::image_data_t& thumbnail) {
+  uvd::task_t task{};
+  task.created_utime = bus::now_utime();
+  task.id = id;
+  task.encoder = "wide-test-encoder";
+  task.min_interval = 1;
+  task.gamma = 0.1;
+  task.num_frames = frames;
+  task.dim = dim;
+  cv::RNG rng(7);
+  task.embeddings.assign(frames, std::vector<float>(dim));
+  for (auto& row : task.embeddings)
+    for (float& v : row) v = static_cast<float>(rng.uniform(-1.0, 1.0));
+  for (int f = 0; f < frames; ++f) {
+    task.frame_indices.push_back(f);
+    task.labels.push_back(std::min(subgoals - 1, f * subgoals / frames));
+  }
+  task.num_subgoals = subgoals;
+  int previous = -1;
+  for (int k = 0; k < subgoals; ++k) {
+    const int row = (k + 1) * frames / subgoals - 1;
+    task.subgoals.push_back(row);
+    task.budgets.push_back(row - previous);
+    task.thumbnails.push_back(thumbnail);
+    previous = row;
+  }
+  proto::validate_task(task);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(task.getEncodedSize()));
+  task.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  std::ofstream(tasks / (id + ".task"), std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
+}
+
+// Issue 23, finding 4: a 45-byte GET_TASK for a task of 65,536-d embeddings got a 3.67 MB answer
+// (pages of 262 KB, over max-output-bytes), built and sent on the bus thread: at 100 requests a
+// second the good stream got no goal for 12.4 s. Library requests are now rate-limited per
+// requester and in total, answered off the bus thread within library-output-rate bytes a
+// second, and a page never exceeds max-output-bytes (an answer that cannot be split so is
+// refused with too_large).
+TEST_F(Hardening, AFloodOfGetTaskRequestsLeavesAGoodStreamServed) {
+  // The good stream's task first; then the wide task is added while the daemon is down.
+  start_daemon();
+  client::Client setup({kUrl, prefix_});
+  {
+    const std::string demo = write_frames("demo", range(3 * kStage));
+    ASSERT_EQ(run(cli("stream --frames " + demo + " --stream cam0 --demo t --fps 60 --wait")).first,
+              0);
+  }
+  daemon_.reset();
+  const fs::path tasks = dir_ / "data" / "tasks";
+  const uvd::task_t t = proto::read_task_file((tasks / "t.task").string());
+  write_wide_task(tasks, "wide", 100, 65536, 14, t.thumbnails.at(0));
+  // Pages big enough for one 65,536-d subgoal: the flood's answers are served, not refused.
+  start_daemon({"--max-output-bytes", "300000"});
+
+  const std::unique_ptr<bus::Bus> spy_bus = bus::make_lcm_bus(kUrl);
+  std::int64_t answer_bytes = 0;
+  int largest_page = 0;
+  const bus::Subscription spy = spy_bus->subscribe<uvd::subgoals_t>(
+      proto::Channels(prefix_).subgoals,
+      [&](const uvd::subgoals_t& m, const bus::Received&) {
+        if (m.episode != "wide") return;
+        answer_bytes += m.getEncodedSize();
+        largest_page = std::max(largest_page, m.getEncodedSize());
+      },
+      100000);
+  client::Client client({kUrl, prefix_});
+  follow_task_t(client);
+  lcm::LCM flood(kUrl);
+  ASSERT_TRUE(flood.good());
+  uvd::control_t get{};
+  get.command = uvd::control_t::COMMAND_GET_TASK;
+  get.task_id = "wide";
+  get.num_frames = -1;
+  const std::vector<std::uint8_t> request = encoded(get);
+  int requests = 0;
+  const auto flood_start = Clock::now();
+  // 100 requests a second for 5 s: 3 per good frame, from 10 requester names and none.
+  const int served = serve_good_stream(client, 150, [&](int i) {
+    for (int k = 0; k < 3; ++k, ++requests) {
+      uvd::control_t c = get;
+      c.stream = requests % 11 == 0 ? "" : "req" + std::to_string(requests % 11);
+      const std::vector<std::uint8_t> bytes = encoded(c);
+      flood.publish(client.channels().control, bytes.data(), static_cast<unsigned>(bytes.size()));
+    }
+    spy_bus->handle(0);
+    (void)i;
+  });
+  const auto drain = Clock::now() + std::chrono::seconds(2);
+  while (Clock::now() < drain) spy_bus->handle(20);
+  const double flood_s = std::chrono::duration<double>(Clock::now() - flood_start).count();
+  std::vector<double> latencies_ms = good_latencies_ms_;
+  std::sort(latencies_ms.begin(), latencies_ms.end());
+  const double p99 = latencies_ms.empty() ? -1 : latencies_ms[latencies_ms.size() * 99 / 100];
+  std::printf(
+      "%d GET_TASK requests of %zu bytes: %lld answer bytes in %.1f s (largest page %d); good "
+      "stream %d of 150 goals, longest gap %.3f s, latency p99 %.1f ms\n",
+      requests, request.size(), static_cast<long long>(answer_bytes), flood_s, largest_page, served,
+      longest_good_gap_s(), p99);
+  EXPECT_EQ(served, 150);
+  EXPECT_LT(longest_good_gap_s(), 0.3);
+  EXPECT_LT(p99, 100.0);
+  EXPECT_LE(largest_page, 300000);
+  // library-output-rate (8 MB/s by default) from the first request to the end of the drain,
+  // plus its 1 s burst.
+  EXPECT_LE(static_cast<double>(answer_bytes), (flood_s + 1.0) * 8e6);
+  EXPECT_TRUE(wait_error(client, "rate_limited", "req1", "GET_TASK"))
+      << errors_with("rate_limited");
+  // An honest client (one request a second until the answer) still gets the task.
+  client::Client late({kUrl, prefix_});
+  EXPECT_EQ(late.fetch_task_subgoals("wide", std::chrono::seconds(10)).num_subgoals, 14);
 }
 
 }  // namespace

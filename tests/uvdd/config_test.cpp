@@ -277,5 +277,17 @@ TEST(Config, WhatWorksIsAccepted) {
   EXPECT_EQ(file.config->lcm_url, "file:///tmp/x?mode=r");
 }
 
+// A stream queue smaller than the largest frame could never hold that frame.
+TEST(Config, AStreamQueueSmallerThanTheLargestFrameIsRefused) {
+  std::string err;
+  const ParseOutcome outcome =
+      parse({"--stream-queue-bytes", "2000000", "--max-frame-bytes", "3000000"}, nullptr, &err);
+  EXPECT_EQ(outcome.exit_code, 2);
+  EXPECT_NE(err.find("stream-queue-bytes: 2000000 is less than max-frame-bytes = 3000000"),
+            std::string::npos)
+      << err;
+  EXPECT_TRUE(parse({"--stream-queue-bytes", "3000000", "--max-frame-bytes", "3000000"}).config);
+}
+
 }  // namespace
 }  // namespace uvd::uvdd

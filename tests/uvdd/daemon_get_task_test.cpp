@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "daemon/core/decompose.h"
 #include "proto_lcm/image_codec.h"
@@ -162,6 +164,83 @@ TEST(DaemonGetTask, WhatTheDaemonAcknowledgedIsServedAfterARestart) {
   EXPECT_TRUE(got.stream.empty());
   EXPECT_TRUE(got.is_final);
   EXPECT_TRUE(got.stored);
+}
+
+// Issue 23, finding 4: a page held at least one subgoal, so a task of 65,536-d embeddings went
+// out in pages of 262 KB although max-output-bytes was 60,000. Such an answer is refused.
+TEST(DaemonGetTask, AnAnswerThatCannotBeSplitIntoPagesOfMaxOutputBytesIsRefused) {
+  Harness h("get_task_wide");
+  const uvd::subgoals_t demo = record_demo_with_gaps(h, "demo-1");
+  ASSERT_TRUE(demo.stored);
+  // The stored task again under another id, its embeddings 20,000-d (80 KB a subgoal).
+  uvd::task_t wide = h.store->get("demo-1")->record;
+  wide.id = "wide";
+  wide.encoder = "wide-test-encoder";
+  wide.dim = 20000;
+  for (auto& row : wide.embeddings) row.assign(20000, 0.5F);
+  h.store->put(wide);
+  std::vector<uvd::subgoals_t> answers;
+  h.client->on_subgoals([&](const uvd::subgoals_t& s) { answers.push_back(s); });
+  h.errors.clear();
+  send_get_task(h, "wide", "");
+  const uvd::error_t* refused = h.wait_error("too_large");
+  ASSERT_NE(refused, nullptr);
+  EXPECT_EQ(refused->episode, "wide");
+  EXPECT_NE(refused->text.find("over max-output-bytes = 60000"), std::string::npos)
+      << refused->text;
+  h.pump_until([] { return false; }, 0.3);
+  EXPECT_TRUE(answers.empty());
+  // The client library gives up at once (no re-asking until its timeout), naming why.
+  client::Client late(*h.bus, h.config.prefix);
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    late.fetch_task_subgoals("wide", std::chrono::seconds(20));
+    ADD_FAILURE() << "fetched";
+  } catch (const client::ClientError& e) {
+    EXPECT_NE(std::string(e.what()).find("too_large"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+}
+
+// Issue 23, finding 4: every GET_TASK was answered, so 45-byte requests bought megabytes of
+// answers. Requests are rate-limited per requester (the stream field) and in total.
+TEST(DaemonGetTask, LibraryRequestsAreRateLimitedPerRequesterAndInTotal) {
+  Harness h("get_task_rate", [](Config& c) {
+    c.library_request_rate = 2;  // 4 back to back (2 s burst)
+    c.library_total_rate = 5;    // 10 back to back
+  });
+  const uvd::subgoals_t demo = record_demo_with_gaps(h, "demo-1");
+  ASSERT_TRUE(demo.stored);
+  std::map<std::string, int> answers;
+  h.client->on_subgoals([&](const uvd::subgoals_t& s) {
+    if (s.episode == "demo-1") ++answers[s.stream];
+  });
+  h.errors.clear();
+  // 9 requests of requester a, one at a time (a pending one would answer a repeat): 4
+  // answered, 5 refused (each with its error: error-burst is 5).
+  for (int i = 0; i < 9; ++i) {
+    send_get_task(h, "demo-1", "a");
+    h.pump_until([&] { return answers["a"] + static_cast<int>(h.errors.size()) > i; }, 5);
+  }
+  EXPECT_EQ(answers["a"], 4);
+  const uvd::error_t* limited = h.wait_error("rate_limited");
+  ASSERT_NE(limited, nullptr);
+  EXPECT_EQ(limited->stream, "a");
+  EXPECT_NE(limited->text.find("GET_TASK: more than library-request-rate = 2"), std::string::npos)
+      << limited->text;
+  // Others are still answered, until the total is spent: 10 in all.
+  for (const std::string requester : {"b", "c", "d", "e", "f", "g", "h", "i"}) {
+    const std::size_t errors = h.errors.size();
+    send_get_task(h, "demo-1", requester);
+    h.pump_until([&] { return answers[requester] > 0 || h.errors.size() > errors; }, 5);
+  }
+  int answered = 0;
+  for (const auto& [requester, n] : answers) answered += n;
+  EXPECT_EQ(answered, 10);
+  bool total = false;
+  for (const auto& e : h.errors)
+    total |= e.text.find("more than library-total-rate = 5") != std::string::npos;
+  EXPECT_TRUE(total);
 }
 
 }  // namespace

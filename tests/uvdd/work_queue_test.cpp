@@ -20,6 +20,13 @@ Job frame(int index, std::int8_t role) {
 
 int index_of(const Job& job) { return std::get<FrameJob>(job).frame.frame_index; }
 
+// A frame whose image holds `bytes` bytes.
+Job frame_of_bytes(int index, std::int8_t role, std::size_t bytes) {
+  Job job = frame(index, role);
+  std::get<FrameJob>(job).frame.image.data.assign(bytes, 0);
+  return job;
+}
+
 TEST(WorkQueue, LiveFramesNewestWins) {
   WorkQueue queue(2, 10);
   Lane lane;
@@ -97,6 +104,68 @@ TEST(WorkQueue, OneStreamRunsInOrderOnOneWorkerAtATimeAndStopDrains) {
   ASSERT_EQ(seen_b.size(), 500u);
   for (int i = 0; i < 500; ++i) EXPECT_EQ(seen_a[i], i);
   EXPECT_EQ(queue.push(a, frame(0, uvd::frame_t::ROLE_LIVE)), PushResult::kRejectedStopping);
+}
+
+// Issue 23, finding 8: the count bounds alone let a stream queue 4096 frames of 4 MiB.
+TEST(WorkQueue, EveryLaneIsBoundedInBytes) {
+  WorkQueue queue(4, 1000, 1, {}, 10'000);
+  Lane lane;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(queue.push(lane, frame_of_bytes(i, uvd::frame_t::ROLE_DEMO, 3000)),
+              PushResult::kQueued);
+  // 9,000 bytes wait: a demo frame of 1,001 more is refused, one of 1,000 fits.
+  EXPECT_EQ(queue.push(lane, frame_of_bytes(3, uvd::frame_t::ROLE_DEMO, 1001)),
+            PushResult::kRejectedBytes);
+  EXPECT_EQ(queue.push(lane, frame_of_bytes(3, uvd::frame_t::ROLE_DEMO, 1000)),
+            PushResult::kQueued);
+  // Full of demo frames: a live frame has nothing to replace.
+  EXPECT_EQ(queue.push(lane, frame_of_bytes(4, uvd::frame_t::ROLE_LIVE, 1)),
+            PushResult::kRejectedBytes);
+  // A command is never refused; its subgoal images count.
+  ControlJob control{};
+  control.control.subgoal_images.resize(1);
+  control.control.subgoal_images[0].data.assign(500, 0);
+  EXPECT_EQ(job_bytes(control), 500);
+  EXPECT_EQ(queue.push(lane, control), PushResult::kQueued);
+
+  // Taking a job gives its bytes back.
+  Lane* taken = nullptr;
+  Job job;
+  ASSERT_TRUE(queue.try_take(taken, job));
+  queue.finished(*taken);
+  EXPECT_EQ(queue.push(lane, frame_of_bytes(5, uvd::frame_t::ROLE_DEMO, 2500)),
+            PushResult::kQueued);
+
+  // Live frames: the oldest waiting ones make room for the newest.
+  Lane live;
+  EXPECT_EQ(queue.push(live, frame_of_bytes(0, uvd::frame_t::ROLE_LIVE, 6000)),
+            PushResult::kQueued);
+  EXPECT_EQ(queue.push(live, frame_of_bytes(1, uvd::frame_t::ROLE_LIVE, 6000)),
+            PushResult::kQueuedDroppedOldest);
+  EXPECT_EQ(queue.depth(live), 1);
+}
+
+// A stop drains for its grace only: then what waits is discarded and the workers end.
+TEST(WorkQueue, StopDiscardsWhatIsStillQueuedAfterItsGrace) {
+  std::int64_t now = 0;
+  WorkQueue queue(10, 100, 1, [&] { return now; });
+  Lane lane;
+  for (int i = 0; i < 10; ++i) queue.push(lane, frame(i, uvd::frame_t::ROLE_DEMO));
+  queue.push(lane, frame(10, uvd::frame_t::ROLE_LIVE));
+  queue.stop(1'000'000'000);
+  Lane* taken = nullptr;
+  Job job;
+  // Within the grace jobs run; each takes 0.4 s here.
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(queue.take(taken, job));
+    EXPECT_EQ(index_of(job), i);
+    now += 400'000'000;
+    queue.finished(*taken);
+  }
+  // 1.2 s after the stop: the 8 jobs left are discarded (7 demo frames, 1 live).
+  EXPECT_FALSE(queue.take(taken, job));
+  EXPECT_EQ(queue.discarded(), std::make_pair(std::int64_t{8}, std::int64_t{7}));
+  EXPECT_EQ(queue.depth(lane), 0);
 }
 
 // Runs one job of `lane` taking `seconds` of (fake) worker time.
