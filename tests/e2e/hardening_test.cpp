@@ -843,9 +843,12 @@ namespace {
 // the daemon for more than 10 s. Queues are now bounded in bytes too (stream-queue-bytes; the
 // rest is demo_overflow) and a stop discards what is still queued after shutdown-timeout.
 TEST_F(Hardening, QueuesAreBoundedInBytesAndSigtermIsPromptWhateverIsQueued) {
-  // One worker: 25 frames a second of each stream are more than it decodes.
-  start_daemon({"--max-stream-rate", "100000", "--stream-queue-bytes", "16000000",
-                "--shutdown-timeout", "1", "--workers", "1"});
+  // One worker: 25 frames a second of each stream are more than it decodes (~0.05 s each on a
+  // quiet machine, more on a loaded one). Each queue holds 3 such frames (4 MiB, the smallest
+  // --max-frame-bytes allows), so it overflows on any machine; a shutdown-timeout of 0 discards
+  // what is queued at the stop (on a quiet machine the queue drains in ~0.3 s).
+  start_daemon({"--max-stream-rate", "100000", "--stream-queue-bytes", "4194304",
+                "--shutdown-timeout", "0", "--workers", "1"});
   client::Client client({kUrl, prefix_});
   client.on_error([this](const uvd::error_t& e) { errors_.push_back(e); });
   int queued = 0;  // the most frames waiting in both queues at a heartbeat
@@ -899,13 +902,13 @@ TEST_F(Hardening, QueuesAreBoundedInBytesAndSigtermIsPromptWhateverIsQueued) {
       "2 streams x %d demo frames of %d bytes (%.3f s to decode): RSS %.0f -> %.0f MiB, %d frames "
       "queued, %d demo_overflow errors naming bytes; SIGTERM: exit %d after %.2f s\n",
       kPerStream, image.size, job_s, rss_before, rss_full, queued, overflow, rc, exit_s);
-  // 2 x 16 MB queued, and the worker's decoding (4 Mpx, a few copies).
+  // 2 x 4 MiB queued, and the worker's decoding (4 Mpx, a few copies).
   EXPECT_LT(rss_full - rss_before, 100.0);
-  EXPECT_LE(queued, 2 * 16);
+  EXPECT_LE(queued, 2 * 4);
   EXPECT_GT(overflow, 0) << errors_with("demo_overflow");
   EXPECT_EQ(rc, 0);
-  // shutdown-timeout (1 s), then the job the worker is running, and a margin for the exit.
-  EXPECT_LT(exit_s, 1.0 + job_s + 1.5);
+  // shutdown-timeout (0 s), then the job the worker is running, and a margin for the exit.
+  EXPECT_LT(exit_s, job_s + 1.5);
   std::ifstream log_file(dir_ / "uvdd.log");
   const std::string log((std::istreambuf_iterator<char>(log_file)),
                         std::istreambuf_iterator<char>());
