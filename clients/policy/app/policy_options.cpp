@@ -22,6 +22,14 @@ constexpr options::DecomposeFields<PolicyConfig> kDecomposeFields{&C::min_interv
 
 constexpr std::uint64_t kMaxSeed = UINT64_MAX / 2;
 
+// Docs of the options `table` gives its own defaults (declared twice, one text).
+constexpr const char* kProprioIgnoreDoc =
+    "Proprioception entries the policy does not see, comma-separated: the sim's names (ee_x "
+    "ee_y ee_z ee_vx ee_vy ee_vz finger_l finger_r) or 0-based indices";
+constexpr const char* kGraspWeightDoc =
+    "Frames where the demonstrator closes its gripper on a handle are drawn this many times as "
+    "often as the others (1 = as often)";
+
 options::OptionTable<PolicyConfig> build_table() {
   using options::flag;
   using options::number;
@@ -56,12 +64,8 @@ options::OptionTable<PolicyConfig> build_table() {
           number("input-dim", &C::input_dim, train.input_dim, 0, 65536,
                  "Project embeddings to this many principal components of the training frames "
                  "before the network (0 = none)"),
-          text("proprio-ignore", &C::proprio_ignore, "", "entries",
-               "Proprioception entries the policy does not see, comma-separated: the sim's "
-               "names (ee_x ee_y ee_z ee_vx ee_vy ee_vz finger_l finger_r) or 0-based indices"),
-          number("grasp-weight", &C::grasp_weight, train.grasp_weight, 1, 10000,
-                 "Frames where the demonstrator closes its gripper on a handle are drawn this "
-                 "many times as often as the others (1 = as often)"),
+          text("proprio-ignore", &C::proprio_ignore, "", "entries", kProprioIgnoreDoc),
+          number("grasp-weight", &C::grasp_weight, train.grasp_weight, 1, 10000, kGraspWeightDoc),
       },
       options::decompose_options(kDecomposeFields),
       {
@@ -175,13 +179,9 @@ std::vector<CommandOptions> build_commands() {
         number("input-dim", &C::input_dim, 64, 0, 65536,
                "Project embeddings to this many principal components of the training frames "
                "before the network (0 = none)"),
-        options::text(
-            "proprio-ignore", &C::proprio_ignore, "ee_vx,ee_vy,ee_vz", "entries",
-            "Proprioception entries the policy does not see, comma-separated: the sim's "
-            "names (ee_x ee_y ee_z ee_vx ee_vy ee_vz finger_l finger_r) or 0-based indices"),
-        number("grasp-weight", &C::grasp_weight, 20, 1, 10000,
-               "Frames where the demonstrator closes its gripper on a handle are drawn this "
-               "many times as often as the others (1 = as often)"),
+        options::text("proprio-ignore", &C::proprio_ignore, "ee_vx,ee_vy,ee_vz", "entries",
+                      kProprioIgnoreDoc),
+        number("grasp-weight", &C::grasp_weight, 20, 1, 10000, kGraspWeightDoc),
         number("width", &C::width, 96, 16, 1024, "Camera image width (pixels)"),
         number("height", &C::height, 96, 16, 1024, "Camera image height (pixels)"),
         options::choice("timing", &C::timing, "regular", {"human", "regular"},
