@@ -29,6 +29,8 @@ drop_idle=0.001  # pauses and hesitations (44% of human-timed steps) are not tra
 input_dim=64     # a fixed PCA of the 3072-d pixel embedding: 1.3 M parameters, not 7.5 M
 proprio_ignore=ee_vx,ee_vy,ee_vz  # positions only, as the paper's proprioception
 grasp_weight=20  # the one frame per grasp where the demonstrator closes, drawn 20x as often
+delta=1          # uvdd's relay moves on within 1 step of a subgoal's budget (validation: 0.74
+                 # completion against 0.65 with uvdd's default 3)
 max_steps=600  # rollout step limit
 if [[ "$short" == --short ]]; then
   order=microwave,light_switch
@@ -65,7 +67,7 @@ train_start=$(date +%s%N)
   --quiet | tee "$out/logs/train.log"
 train_ms=$((($(date +%s%N) - train_start) / 1000000))
 
-"$bin/uvdd" --lcm-url "$url" --data-dir "$out/uvd-data" --log-level info \
+"$bin/uvdd" --lcm-url "$url" --data-dir "$out/uvd-data" --log-level info --delta "$delta" \
   >"$out/logs/uvdd.log" 2>&1 &
 pids+=($!)
 "$bin/uvd-policy" run --lcm-url "$url" --model "$out/policy" --stream sim0 --quiet \

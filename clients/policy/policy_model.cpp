@@ -44,6 +44,7 @@ nlohmann::json to_json(const ModelCard& c) {
           {"dropped_idle", c.dropped_idle},
           {"proprio_ignored", c.proprio_ignored},
           {"grasp_weight", c.grasp_weight},
+          {"grasp_lead", c.grasp_lead},
           {"final_loss", c.final_loss},
           {"train_seconds", c.train_seconds},
           {"threads", c.threads}};
@@ -73,6 +74,7 @@ ModelCard from_json(const nlohmann::json& j) {
   c.dropped_idle = j.value("dropped_idle", 0);
   c.proprio_ignored = j.value("proprio_ignored", std::vector<int>{});
   c.grasp_weight = j.value("grasp_weight", 1);
+  c.grasp_lead = j.value("grasp_lead", 0);
   c.final_loss = j.value("final_loss", 0.0);
   c.train_seconds = j.value("train_seconds", 0.0);
   c.threads = j.value("threads", 0);

@@ -32,6 +32,7 @@ struct ModelCard {
   int dropped_idle = 0;                      ///< Frames left out as idle.
   std::vector<int> proprio_ignored;          ///< Proprioception entries the policy does not see.
   int grasp_weight = 1;                      ///< How much more often grasp frames are drawn.
+  int grasp_lead = 0;                        ///< Frames each grasp was labelled earlier.
   double final_loss = 0;                     ///< Mean loss of the last 5% of the steps.
   double train_seconds = 0;                  ///< Wall time of the optimisation.
   int threads = 0;                           ///< Torch intra-op threads used.

@@ -296,6 +296,7 @@ SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
     TrainOptions train = spec.train;
     train.seed = spec.train.seed + static_cast<std::uint64_t>(p);
     TrainingSet data = make_training_set(training, method, spec.decompose, train.seed);
+    lead_grasp_labels(data, training, train.grasp_lead);
     drop_idle_samples(data, training, train.drop_idle);
     weight_grasp_frames(data, training, train.grasp_weight);
     auto policy = std::make_unique<Policy>(dims, train.seed);

@@ -79,6 +79,7 @@ void validate(const TrainOptions& o) {
   if (!(o.drop_idle >= 0)) throw std::invalid_argument("train.drop_idle: must be >= 0");
   if (o.input_dim < 0) throw std::invalid_argument("train.input_dim: must be >= 0");
   if (o.grasp_weight < 1) throw std::invalid_argument("train.grasp_weight: must be >= 1");
+  if (o.grasp_lead < 0) throw std::invalid_argument("train.grasp_lead: must be >= 0");
   for (const int entry : o.proprio_ignore)
     if (entry < 0) throw std::invalid_argument("train.proprio_ignore: entries must be >= 0");
 }

@@ -28,6 +28,8 @@ struct TrainOptions {
   /// weight_grasp_frames() weight: the frames where the demonstrator closes its gripper are
   /// drawn this many times as often (1: as every other frame).
   int grasp_weight = 1;
+  /// lead_grasp_labels() lead: each grasp is labelled this many frames earlier (0: as recorded).
+  int grasp_lead = 0;
 };
 
 /// Throws std::invalid_argument naming the offending field.

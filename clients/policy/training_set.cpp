@@ -57,6 +57,29 @@ int drop_idle_samples(TrainingSet& set, const std::vector<EmbeddedEpisode>& demo
   return dropped;
 }
 
+int lead_grasp_labels(TrainingSet& set, const std::vector<EmbeddedEpisode>& demos, int lead) {
+  if (lead <= 0) return 0;
+  if (set.actions.cols() < 4)
+    throw std::invalid_argument("training set: grasp labels need [dx, dy, dz, gripper] actions");
+  const Eigen::VectorXf gripper = set.actions.col(3);
+  int relabelled = 0;
+  int offset = 0;
+  for (const EmbeddedEpisode& d : demos) {
+    for (int t = 1; t < d.size(); ++t) {
+      const int row = offset + t;
+      if (!(gripper[row] > 0 && gripper[row - 1] <= 0)) continue;
+      for (int k = 1; k <= lead && t - k >= 0 && gripper[row - k] <= 0; ++k) {
+        set.actions(row - k, 3) = gripper[row];
+        ++relabelled;
+      }
+    }
+    offset += d.size();
+  }
+  if (offset != set.size())
+    throw std::invalid_argument("training set: the demos do not match the set's rows");
+  return relabelled;
+}
+
 int weight_grasp_frames(TrainingSet& set, const std::vector<EmbeddedEpisode>& demos, int weight) {
   if (set.actions.cols() < 4)
     throw std::invalid_argument("training set: grasp frames need [dx, dy, dz, gripper] actions");

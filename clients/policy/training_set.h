@@ -35,6 +35,16 @@ struct TrainingSet {
 int drop_idle_samples(TrainingSet& set, const std::vector<EmbeddedEpisode>& demos,
                       double min_displacement);
 
+/// Moves each grasp of the demonstrations `lead` frames earlier in the labels: the `lead` frames
+/// before one where the gripper command turns from open (<= 0) to closed (> 0) get that closed
+/// command (within the same demonstration, never across an earlier closed frame). The
+/// demonstrator closes only when the end-effector is within a few millimetres of the handle; a
+/// policy that stops a centimetre or two short never sees "close" there, while the sim grasps
+/// anywhere within KitchenEnv::kGraspRadius. Call before drop_idle_samples and
+/// weight_grasp_frames (the grasp frame they find is the new, earlier one). Returns the number of
+/// frames relabelled (0 for lead <= 0). Throws std::invalid_argument as drop_idle_samples.
+int lead_grasp_labels(TrainingSet& set, const std::vector<EmbeddedEpisode>& demos, int lead);
+
 /// Makes the frames at which the demonstrator closes its gripper (the command turns from open,
 /// <= 0, to closed, > 0: grasping a handle) `weight` times as likely in a batch: each such sample
 /// row gets weight - 1 more entries in set.samples (every row counts as a sample if set.samples

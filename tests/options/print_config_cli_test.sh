@@ -46,7 +46,10 @@ diff -u "$dir/policy_run.toml" "$dir/policy_run_lean.toml" ||
 [[ $(toml_value "$dir/policy_evaluate.toml" seed) == 1000000 ]] ||
   { echo "evaluate: seed default"; exit 1; }
 # table's own defaults (the configuration of the README's Table I).
-[[ $(toml_value "$dir/policy_table.toml" steps) == 3000 ]] || { echo "table: steps default"; exit 1; }
+[[ $(toml_value "$dir/policy_table.toml" steps) == 4500 ]] || { echo "table: steps default"; exit 1; }
+[[ $(toml_value "$dir/policy_table.toml" delta) == 1 ]] || { echo "table: delta default"; exit 1; }
+[[ $(toml_value "$dir/policy_evaluate.toml" delta) == 3 ]] ||
+  { echo "evaluate: delta took table's default (uvdd's is 3)"; exit 1; }
 [[ $(toml_value "$dir/policy_table.toml" timing) == regular ]] ||
   { echo "table: timing default"; exit 1; }
 [[ $(toml_value "$dir/policy_table.toml" input-dim) == 64 ]] ||

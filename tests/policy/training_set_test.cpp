@@ -1,6 +1,6 @@
 /// @file The training set's levers: idle steps left out of the samples (still goals), the frames
-/// where the gripper closes drawn more often, and the trainer's fixed PCA input projection (real
-/// libtorch).
+/// where the gripper closes drawn more often or labelled earlier, and the trainer's fixed PCA input
+/// projection (real libtorch).
 
 #include "clients/policy/training_set.h"
 
@@ -79,6 +79,34 @@ TEST(TrainingSet, FramesWhereTheGripperClosesAreDrawnWeightTimesAsOften) {
   EXPECT_EQ(draws(75), 1);
   EXPECT_EQ(draws(40), 1);
   EXPECT_EQ(draws(15), 0);
+}
+
+TEST(TrainingSet, GraspsAreLabelledLeadFramesEarlierWithinTheirDemo) {
+  std::vector<EmbeddedEpisode> demos = {demo_with_pause(40, 4), demo_with_pause(40, 4)};
+  // The first demo lets go at 36. The second closes at 1 for one frame (its lead must not reach
+  // back into the first demo), and lets go at 35 and closes again at 38 (that lead stops at 34,
+  // closed already).
+  for (int t = 36; t < 40; ++t) demos[0].actions(t, 3) = -1.0f;
+  demos[1].actions(1, 3) = 1.0f;
+  for (int t = 35; t < 38; ++t) demos[1].actions(t, 3) = -1.0f;
+  TrainingSet set = make_training_set(demos, parse_label_method("final", "--labels"), {}, 0);
+  EXPECT_EQ(lead_grasp_labels(set, demos, 0), 0);
+  EXPECT_EQ(set.actions(29, 3), -1.0f);
+  EXPECT_EQ(lead_grasp_labels(set, demos, 4), 4 + 1 + 4 + 3);
+  const auto closed = [&](int row) { return set.actions(row, 3) > 0; };
+  for (int row = 26; row < 30; ++row) EXPECT_TRUE(closed(row)) << row;
+  EXPECT_FALSE(closed(25));
+  EXPECT_TRUE(closed(40));
+  for (int row = 36; row < 40; ++row) EXPECT_FALSE(closed(row)) << row << ": across demos";
+  for (int row = 66; row < 70; ++row) EXPECT_TRUE(closed(row)) << row;
+  EXPECT_FALSE(closed(65));
+  for (int row = 75; row < 78; ++row) EXPECT_TRUE(closed(row)) << row;
+  EXPECT_EQ(set.actions(26, 0), 0.01f) << "only the gripper entry changes";
+  // The grasp frames weight_grasp_frames finds are the new, earlier ones.
+  // 26 and 66: 40 is a demo's first frame, and 75 follows the closed 74 now.
+  EXPECT_EQ(weight_grasp_frames(set, demos, 3), 2);
+  EXPECT_EQ(std::count(set.samples.begin(), set.samples.end(), 26), 3);
+  EXPECT_EQ(std::count(set.samples.begin(), set.samples.end(), 30), 1);
 }
 
 TEST(Trainer, APolicyWithAnInputProjectionTrainsOnSamplesOnlyAndKeepsItsShape) {

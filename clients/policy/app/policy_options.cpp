@@ -29,6 +29,10 @@ constexpr const char* kProprioIgnoreDoc =
 constexpr const char* kGraspWeightDoc =
     "Frames where the demonstrator closes its gripper on a handle are drawn this many times as "
     "often as the others (1 = as often)";
+constexpr const char* kDeltaDoc = "Goal relay: budget tolerance (steps)";
+constexpr const char* kGraspLeadDoc =
+    "Label each grasp this many frames earlier: the frames before the demonstrator closes its "
+    "gripper say \"close\" too (0 = as recorded)";
 
 options::OptionTable<PolicyConfig> build_table() {
   using options::flag;
@@ -66,6 +70,7 @@ options::OptionTable<PolicyConfig> build_table() {
                  "before the network (0 = none)"),
           text("proprio-ignore", &C::proprio_ignore, "", "entries", kProprioIgnoreDoc),
           number("grasp-weight", &C::grasp_weight, train.grasp_weight, 1, 10000, kGraspWeightDoc),
+          number("grasp-lead", &C::grasp_lead, train.grasp_lead, 0, 100, kGraspLeadDoc),
       },
       options::decompose_options(kDecomposeFields),
       {
@@ -80,8 +85,7 @@ options::OptionTable<PolicyConfig> build_table() {
           // Bounds as uvdd's --epsilon and --delta.
           number("epsilon", &C::epsilon, relay.epsilon, 1e-9, 10.0,
                  "Goal relay: normalised distance under which a subgoal is reached"),
-          number("delta", &C::delta, relay.delta, 0, 1000000,
-                 "Goal relay: budget tolerance (steps)"),
+          number("delta", &C::delta, relay.delta, 0, 1000000, kDeltaDoc),
           number("threads", &C::threads, 0, 0, 256, "Torch threads (0 = one per core)"),
           text("json", &C::json, "", "path", "Also write the result as JSON here"),
           text("lcm-url", &C::lcm_url, proto::default_lcm_url(), "LCM URL",
@@ -133,10 +137,11 @@ std::vector<CommandOptions> build_commands() {
   using options::number;
   return {
       {"train",
-       {"data",       "out",       "labels",         "encoder",       "steps",
-        "batch-size", "lr",        "weight-decay",   "max-grad-norm", "seed",
-        "drop-idle",  "input-dim", "proprio-ignore", "grasp-weight",  "min-interval",
-        "gamma",      "window",    "normalize",      "threads",       "quiet"},
+       {"data",         "out",       "labels",         "encoder",       "steps",
+        "batch-size",   "lr",        "weight-decay",   "max-grad-norm", "seed",
+        "drop-idle",    "input-dim", "proprio-ignore", "grasp-weight",  "grasp-lead",
+        "min-interval", "gamma",     "window",         "normalize",     "threads",
+        "quiet"},
        {}},
       {"evaluate",
        {"model", "data", "goals", "encoder", "rollouts", "start", "seed", "max-steps",
@@ -146,22 +151,32 @@ std::vector<CommandOptions> build_commands() {
        {number("seed", &C::seed, std::uint64_t{1000000}, 0, kMaxSeed,
                "Initial state of the first rollout (then +1 each)")}},
       {"table",
-       {"out",          "tasks",           "methods",      "partitions",
-        "held-out",     "demos-per-order", "rollouts",     "new-start-rollouts",
-        "encoder",      "width",           "height",       "timing",
-        "dart-noise",   "steps",           "batch-size",   "lr",
-        "weight-decay", "max-grad-norm",   "seed",         "drop-idle",
-        "input-dim",    "proprio-ignore",  "grasp-weight", "min-interval",
-        "gamma",        "window",          "normalize",    "max-steps",
-        "epsilon",      "delta",           "threads",      "quiet",
-        "cell",         "summarize",       "list-cells"},
+       {"out",          "tasks",
+        "methods",      "partitions",
+        "held-out",     "demos-per-order",
+        "rollouts",     "new-start-rollouts",
+        "encoder",      "width",
+        "height",       "timing",
+        "dart-noise",   "steps",
+        "batch-size",   "lr",
+        "weight-decay", "max-grad-norm",
+        "seed",         "drop-idle",
+        "input-dim",    "proprio-ignore",
+        "grasp-weight", "grasp-lead",
+        "min-interval", "gamma",
+        "window",       "normalize",
+        "max-steps",    "epsilon",
+        "delta",        "threads",
+        "quiet",        "cell",
+        "summarize",    "list-cells"},
        // The configuration of the README's table. The policy's recipe is the one the ablation
        // of docs/results.md found on one order's validation demos (never a held-out order):
-       // idle steps left out, a 64-d principal-component input (a step ~6x cheaper, so 3000
-       // steps fit), more demonstrations, DART, no end-effector velocity in the input (the
-       // paper's proprioception is positions only) and grasp frames drawn 20x as often. lr 1e-3
-       // (above the paper's 3e-4: our schedule is ~50x shorter) and regular timing were chosen
-       // on the light-switch task alone.
+       // idle steps left out, a 64-d principal-component input (a step ~6x cheaper), more
+       // demonstrations, DART, no end-effector velocity in the input (the paper's
+       // proprioception is positions only), grasp frames drawn 20x as often and the relay's
+       // budget tolerance 1 step instead of uvdd's 3. lr 1e-3 (above the paper's 3e-4: our
+       // schedule is ~50x shorter) and regular timing were chosen on the light-switch task
+       // alone. 4500 steps: as long as the rollouts of the cell before take (they overlap).
        // 96 x 96 frames suffice for the 32 x 32 pixel encoder; regular demos of 4 subtasks take
        // ~190 steps, so 400 is twice that.
        {number("rollouts", &C::rollouts, 3, 1, 899,
@@ -169,7 +184,7 @@ std::vector<CommandOptions> build_commands() {
                "demonstrations' initial state, following its subgoals; <= --demos-per-order)"),
         number("demos-per-order", &C::demos_per_order, 10, 1, 899,
                "Demonstrations recorded per order (those of training orders are trained on)"),
-        number("steps", &C::steps, 3000, 1, 10000000, "Optimiser steps per model"),
+        number("steps", &C::steps, 4500, 1, 10000000, "Optimiser steps per model"),
         number("batch-size", &C::batch_size, 256, 2, 65536, "Samples per step"),
         number("lr", &C::learning_rate, 1e-3, 1e-12, 10.0,
                "Initial AdamW learning rate (cosine decay to 0)"),
@@ -182,6 +197,8 @@ std::vector<CommandOptions> build_commands() {
         options::text("proprio-ignore", &C::proprio_ignore, "ee_vx,ee_vy,ee_vz", "entries",
                       kProprioIgnoreDoc),
         number("grasp-weight", &C::grasp_weight, 20, 1, 10000, kGraspWeightDoc),
+        number("grasp-lead", &C::grasp_lead, 0, 0, 100, kGraspLeadDoc),
+        number("delta", &C::delta, 1, 0, 1000000, kDeltaDoc),
         number("width", &C::width, 96, 16, 1024, "Camera image width (pixels)"),
         number("height", &C::height, 96, 16, 1024, "Camera image height (pixels)"),
         options::choice("timing", &C::timing, "regular", {"human", "regular"},
@@ -237,6 +254,7 @@ TrainOptions train_options(const PolicyConfig& config) {
   train.drop_idle = config.drop_idle;
   train.input_dim = config.input_dim;
   train.grasp_weight = config.grasp_weight;
+  train.grasp_lead = config.grasp_lead;
   return train;
 }
 

@@ -31,6 +31,7 @@ struct PolicyConfig {
   int input_dim = 0;           ///< PCA input width of the policy (0 = none).
   std::string proprio_ignore;  ///< Proprioception entries the policy does not see (names/indices).
   int grasp_weight = 1;        ///< Frames where the gripper closes drawn this many x as often.
+  int grasp_lead = 0;          ///< Each grasp labelled this many frames earlier.
   std::uint64_t seed = 0;      ///< train: weights, batches, labels; evaluate: first initial state.
   int min_interval = 0;        ///< Decomposition: minimal frames between subgoals.
   double gamma = 0;            ///< Decomposition: RBF bandwidth.

@@ -160,15 +160,16 @@ void run(const PolicyConfig& config) {
   std::printf(
       "table: %d orders, %d held out per partition, %d partitions, %d demos per order (%s "
       "timing, DART %.3g m), %zu methods, %d steps x batch %d (input %d-d, idle < %.3g m left "
-      "out, %zu proprioception entries ignored, grasp frames x%d), %d rollout(s) per order from "
+      "out, %zu proprioception entries ignored, grasp frames x%d, lead %d), %d rollout(s) per "
+      "order from "
       "its demos' starts + %d from new states, max %d steps, "
       "encoder %s, %dx%d, %d threads%s\n",
       static_cast<int>(sim::all_orders(spec.task_set).size()), spec.held_out, spec.partitions,
       spec.demos_per_order, config.timing.c_str(), spec.dart_noise, spec.methods.size(),
       spec.train.steps, spec.train.batch_size, spec.train.input_dim, spec.train.drop_idle,
-      spec.train.proprio_ignore.size(), spec.train.grasp_weight, spec.rollouts_per_order,
-      spec.new_start_rollouts, spec.rollout_max_steps, encoder->name().c_str(), spec.width,
-      spec.height, threads,
+      spec.train.proprio_ignore.size(), spec.train.grasp_weight, spec.train.grasp_lead,
+      spec.rollouts_per_order, spec.new_start_rollouts, spec.rollout_max_steps,
+      encoder->name().c_str(), spec.width, spec.height, threads,
       spec.only_cell < 0 ? "" : fmt::format("; cell {} only", spec.only_cell).c_str());
   std::fflush(stdout);
 

@@ -118,6 +118,7 @@ nlohmann::json table_json(const SweepSpec& spec, const SweepResult& r, const Tab
           {"input_dim", spec.train.input_dim},
           {"proprio_ignored", spec.train.proprio_ignore},
           {"grasp_weight", spec.train.grasp_weight},
+          {"grasp_lead", spec.train.grasp_lead},
           {"learning_rate", spec.train.learning_rate},
           {"timing", labels.timing},
           {"width", spec.width},

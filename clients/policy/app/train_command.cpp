@@ -81,6 +81,10 @@ void run(const PolicyConfig& config) {
                 static_cast<long long>(no_truth), loaded);
   }
   TrainingSet data = make_training_set(demos, labels, decompose, train.seed);
+  const int lead_frames = lead_grasp_labels(data, demos, train.grasp_lead);
+  if (train.grasp_lead > 0)
+    std::printf("train: %d frames before the grasps relabelled \"close\" (lead %d)\n", lead_frames,
+                train.grasp_lead);
   const int dropped_idle = drop_idle_samples(data, demos, train.drop_idle);
   if (dropped_idle > 0)
     std::printf(
@@ -144,6 +148,7 @@ void run(const PolicyConfig& config) {
   card.dropped_idle = dropped_idle;
   card.proprio_ignored = train.proprio_ignore;
   card.grasp_weight = train.grasp_weight;
+  card.grasp_lead = train.grasp_lead;
   card.final_loss = final_loss(result.losses);
   card.train_seconds = result.seconds;
   card.threads = threads;
