@@ -106,4 +106,20 @@ std::vector<EmbeddedEpisode> load_dataset(const std::string& dir, encode::Encode
   return demos;
 }
 
+void attach_subgoal_embeddings(std::vector<EmbeddedEpisode>& demos, const std::string& dir,
+                               encode::Encoder& encoder, const LoadProgress& progress) {
+  std::vector<EmbeddedEpisode> again = load_dataset(dir, encoder, progress);
+  // Demos may have been dropped since (failed ones): match by folder.
+  std::size_t next = 0;
+  for (EmbeddedEpisode& demo : demos) {
+    while (next < again.size() && again[next].folder != demo.folder) ++next;
+    if (next == again.size() || again[next].size() != demo.size()) {
+      throw std::invalid_argument("--subgoal-encoder: " + demo.folder + " is not an episode of " +
+                                  dir + " with the same frames");
+    }
+    demo.subgoal_embeddings = std::move(again[next].embeddings);
+    ++next;
+  }
+}
+
 }  // namespace uvd::policy

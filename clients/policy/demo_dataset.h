@@ -30,9 +30,12 @@ struct EmbeddedEpisode {
   std::vector<std::string> order;  ///< Task order (subtask names).
   std::uint64_t seed = 0;          ///< Episode seed (initial state).
   Embeddings embeddings;           ///< T x D frame embeddings.
-  FrameMatrix actions;             ///< T x A, the action taken after frame t.
-  FrameMatrix proprio;             ///< T x P.
-  std::vector<int> completions;    ///< Ground-truth completion frames (evaluation only).
+  /// T x D' embeddings of the same frames by another encoder, the one UVD decomposes
+  /// (attach_subgoal_embeddings); empty: UVD decomposes `embeddings`.
+  Embeddings subgoal_embeddings;
+  FrameMatrix actions;           ///< T x A, the action taken after frame t.
+  FrameMatrix proprio;           ///< T x P.
+  std::vector<int> completions;  ///< Ground-truth completion frames (evaluation only).
   /// Whether the completions are known (the sim's data); a lab's own data has none, so
   /// `completions` is empty and says nothing about success.
   bool has_ground_truth = true;
@@ -44,6 +47,10 @@ struct EmbeddedEpisode {
 
   /// Number of frames T.
   int size() const { return static_cast<int>(embeddings.rows()); }
+  /// What UVD decomposes: subgoal_embeddings if attached, else embeddings.
+  const Embeddings& decomposed() const {
+    return subgoal_embeddings.rows() > 0 ? subgoal_embeddings : embeddings;
+  }
   /// Order as "a,b,c".
   std::string order_text() const;
   /// Whether the demonstrator completed every subtask of its order (false without ground
@@ -68,5 +75,12 @@ using LoadProgress = std::function<void(int done, int total)>;
 /// frames to embed instead).
 std::vector<EmbeddedEpisode> load_dataset(const std::string& dir, encode::Encoder& encoder,
                                           const LoadProgress& progress = {});
+
+/// Embeds the demos of dataset DIR (as load_dataset loaded them) with `encoder` too, into each
+/// one's subgoal_embeddings: UVD then finds subgoals in that encoder's embeddings while the policy
+/// keeps seeing `embeddings` (e.g. a progress encoder for the subgoals, pixels for control).
+/// Throws std::invalid_argument as load_dataset, or if DIR's episodes are not `demos`.
+void attach_subgoal_embeddings(std::vector<EmbeddedEpisode>& demos, const std::string& dir,
+                               encode::Encoder& encoder, const LoadProgress& progress = {});
 
 }  // namespace uvd::policy

@@ -57,7 +57,7 @@ std::vector<int> demo_subgoals(const EmbeddedEpisode& demo, const LabelMethod& m
     case LabelKind::kFinal:
       return final_goal_subgoals(frames);
     case LabelKind::kUvd:
-      return decompose(demo.embeddings, params);
+      return decompose(demo.decomposed(), params);
     case LabelKind::kUniform:
       return near_future_subgoals(frames, method.window);
     case LabelKind::kRandom: {

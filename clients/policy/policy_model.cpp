@@ -20,6 +20,7 @@ constexpr const char* kLossCurve = "loss_curve.png";
 nlohmann::json to_json(const ModelCard& c) {
   return {{"encoder", c.encoder},
           {"encoder_fingerprint", c.encoder_fingerprint},
+          {"subgoal_encoder", c.subgoal_encoder},
           {"embedding_dim", c.dims.embedding_dim},
           {"proprio_dim", c.dims.proprio_dim},
           {"action_dim", c.dims.action_dim},
@@ -54,6 +55,7 @@ ModelCard from_json(const nlohmann::json& j) {
   ModelCard c;
   c.encoder = j.at("encoder").get<std::string>();
   c.encoder_fingerprint = j.at("encoder_fingerprint").get<std::string>();
+  c.subgoal_encoder = j.value("subgoal_encoder", std::string());
   c.dims.embedding_dim = j.at("embedding_dim").get<int>();
   c.dims.proprio_dim = j.at("proprio_dim").get<int>();
   c.dims.action_dim = j.at("action_dim").get<int>();

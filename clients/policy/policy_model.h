@@ -15,6 +15,7 @@ namespace uvd::policy {
 struct ModelCard {
   std::string encoder;                       ///< Encoder spec, e.g. "pixel".
   std::string encoder_fingerprint;           ///< The encoder's fingerprint (16 hex digits).
+  std::string subgoal_encoder;               ///< Encoder UVD's labels came from (empty: encoder).
   PolicyDims dims;                           ///< Input and output sizes.
   std::int64_t parameters = 0;               ///< Trainable parameters.
   std::string labels;                        ///< Label method name, e.g. "uvd".

@@ -68,3 +68,9 @@ set_tests_properties(policy_dataset_import_batch_and_train PROPERTIES TIMEOUT 30
 add_test(NAME policy_train_output_agrees
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_output_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(policy_train_output_agrees PROPERTIES TIMEOUT 300)
+
+# `--subgoal-encoder`: UVD's subgoals from another encoder's embeddings (recorded in the card,
+# followed by evaluate), the policy's input unchanged.
+add_test(NAME policy_subgoal_encoder_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/subgoal_encoder_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(policy_subgoal_encoder_cli PROPERTIES TIMEOUT 300)

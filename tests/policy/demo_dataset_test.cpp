@@ -1,6 +1,7 @@
 /// @file load_dataset: a hand-written dataset (no index.json) embedded from its frames; stored
 /// embeddings used only for the encoder that made them; labels that need ground truth refused
-/// without it; every problem named; and the sim's own episode folders read as before.
+/// without it; every problem named; another encoder's embeddings attached for UVD's subgoals; and
+/// the sim's own episode folders read as before.
 
 #include "clients/policy/demo_dataset.h"
 
@@ -148,6 +149,37 @@ TEST(LoadDataset, EveryProblemOfTheDatasetIsNamed) {
             std::string::npos)
       << error;
   EXPECT_NE(error.find("uvd-policy dataset check"), std::string::npos) << error;
+}
+
+TEST(LoadDataset, AttachedSubgoalEmbeddingsOfAnotherEncoderAreWhatUvdDecomposes) {
+  TempDir tmp("uvd_load_subgoal");
+  write_hand_episode(tmp.path, "a", 30, 4, 2, Frames::kPng);
+  write_hand_episode(tmp.path, "b", 40, 4, 2, Frames::kPng);
+  auto pixel = encode::make_encoder("pixel");
+  auto kitchen = encode::make_encoder("kitchen");
+  std::vector<EmbeddedEpisode> demos = load_dataset(tmp.path.string(), *pixel);
+  const std::vector<EmbeddedEpisode> by_kitchen = load_dataset(tmp.path.string(), *kitchen);
+  ASSERT_EQ(demos.size(), 2u);
+  EXPECT_EQ(&demos[1].decomposed(), &demos[1].embeddings) << "nothing attached yet";
+  DecomposeParams params;
+  params.min_interval = 3;
+  ASSERT_NE(decompose(demos[1].embeddings, params), decompose(by_kitchen[1].embeddings, params))
+      << "the two encoders must disagree for this test to mean anything";
+
+  demos.erase(demos.begin());  // dropped (train drops failed demos): the rest match by folder
+  attach_subgoal_embeddings(demos, tmp.path.string(), *kitchen);
+  ASSERT_EQ(demos.size(), 1u);
+  EXPECT_EQ(demos[0].embeddings.cols(), pixel->dim()) << "the policy's input is unchanged";
+  EXPECT_EQ(demos[0].subgoal_embeddings.cols(), kitchen->dim());
+  EXPECT_TRUE(demos[0].subgoal_embeddings.isApprox(by_kitchen[1].embeddings));
+  const LabelMethod uvd{LabelKind::kUvd, 0};
+  EXPECT_EQ(demo_subgoals(demos[0], uvd, params, 0), decompose(by_kitchen[1].embeddings, params));
+
+  demos[0].folder = "elsewhere";
+  const std::string error =
+      error_of([&] { attach_subgoal_embeddings(demos, tmp.path.string(), *kitchen); });
+  EXPECT_NE(error.find("--subgoal-encoder: elsewhere is not an episode of"), std::string::npos)
+      << error;
 }
 
 TEST(LoadDataset, OracleLabelsNeedGroundTruth) {

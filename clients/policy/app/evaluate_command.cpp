@@ -56,9 +56,15 @@ void run(const PolicyConfig& config) {
   }
   const bool bars = !config.quiet && term::stderr_is_terminal();
   term::ProgressBar loading("embed", bars, "demos", "demos/s");
-  const std::vector<EmbeddedEpisode> demos = load_dataset(
+  std::vector<EmbeddedEpisode> demos = load_dataset(
       config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
   loading.finish();
+  const std::string subgoal_spec =
+      config.subgoal_encoder.empty() ? model.card.subgoal_encoder : config.subgoal_encoder;
+  if (!subgoal_spec.empty() && goals.kind == LabelKind::kUvd) {
+    auto subgoal_encoder = encode::make_encoder(subgoal_spec);
+    attach_subgoal_embeddings(demos, config.data, *subgoal_encoder);
+  }
 
   // Demonstration i's rollouts start from seeds seed + i * rollouts, ... (or from its own seed);
   // its labels draw from the first.

@@ -52,6 +52,10 @@ options::OptionTable<PolicyConfig> build_table() {
                "Subgoals to relay (empty = the model's label method)"),
           text("encoder", &C::encoder, "pixel", "pixel|kitchen|onnx:PATH|torchscript:PATH",
                "Frozen visual encoder (must match the model's)"),
+          text("subgoal-encoder", &C::subgoal_encoder, "", "pixel|kitchen|onnx:PATH|...",
+               "Encoder whose embeddings UVD decomposes into subgoals (uvd labels and the "
+               "subgoals rollouts follow; the policy still sees --encoder's); empty = --encoder "
+               "(evaluate: the model's)"),
           number("steps", &C::steps, train.steps, 1, 10000000, "Optimiser steps"),
           number("batch-size", &C::batch_size, train.batch_size, 2, 65536, "Samples per step"),
           number("lr", &C::learning_rate, train.learning_rate, 1e-12, 10.0,
@@ -137,16 +141,16 @@ std::vector<CommandOptions> build_commands() {
   using options::number;
   return {
       {"train",
-       {"data",         "out",       "labels",         "encoder",       "steps",
-        "batch-size",   "lr",        "weight-decay",   "max-grad-norm", "seed",
-        "drop-idle",    "input-dim", "proprio-ignore", "grasp-weight",  "grasp-lead",
-        "min-interval", "gamma",     "window",         "normalize",     "threads",
-        "quiet"},
+       {"data",       "out",          "labels",    "encoder",        "subgoal-encoder",
+        "steps",      "batch-size",   "lr",        "weight-decay",   "max-grad-norm",
+        "seed",       "drop-idle",    "input-dim", "proprio-ignore", "grasp-weight",
+        "grasp-lead", "min-interval", "gamma",     "window",         "normalize",
+        "threads",    "quiet"},
        {}},
       {"evaluate",
-       {"model", "data", "goals", "encoder", "rollouts", "start", "seed", "max-steps",
-        "min-interval", "gamma", "window", "normalize", "epsilon", "delta", "threads", "json",
-        "quiet"},
+       {"model", "data", "goals", "encoder", "subgoal-encoder", "rollouts", "start", "seed",
+        "max-steps", "min-interval", "gamma", "window", "normalize", "epsilon", "delta", "threads",
+        "json", "quiet"},
        // Initial states far from the seeds `uvd-sim generate` starts demonstrations from.
        {number("seed", &C::seed, std::uint64_t{1000000}, 0, kMaxSeed,
                "Initial state of the first rollout (then +1 each)")}},

@@ -16,40 +16,41 @@ namespace uvd::policy {
 
 /// Every option of every uvd-policy subcommand (each subcommand declares the ones it uses).
 struct PolicyConfig {
-  std::string data;            ///< Dataset folder (clients/policy/dataset_folder.h).
-  std::string out;             ///< Model folder `train` writes.
-  std::string model;           ///< Model folder `train` wrote.
-  std::string labels;          ///< Goal labels for training.
-  std::string goals;           ///< Subgoals `evaluate` relays (empty = the model's labels).
-  std::string encoder;         ///< Frozen encoder spec: pixel | onnx:PATH | torchscript:PATH.
-  int steps = 0;               ///< Optimiser steps.
-  int batch_size = 0;          ///< Samples per step.
-  double learning_rate = 0;    ///< Initial AdamW learning rate.
-  double weight_decay = 0;     ///< AdamW weight decay.
-  double max_grad_norm = 0;    ///< Gradient norm clipping.
-  double drop_idle = 0;        ///< Leave out idle steps shorter than this (m).
-  int input_dim = 0;           ///< PCA input width of the policy (0 = none).
-  std::string proprio_ignore;  ///< Proprioception entries the policy does not see (names/indices).
-  int grasp_weight = 1;        ///< Frames where the gripper closes drawn this many x as often.
-  int grasp_lead = 0;          ///< Each grasp labelled this many frames earlier.
-  std::uint64_t seed = 0;      ///< train: weights, batches, labels; evaluate: first initial state.
-  int min_interval = 0;        ///< Decomposition: minimal frames between subgoals.
-  double gamma = 0;            ///< Decomposition: RBF bandwidth.
-  int window = 0;              ///< Decomposition: look-back window (0 = none).
-  bool normalize = false;      ///< Decomposition: normalise each distance curve.
-  int rollouts = 0;            ///< Rollouts per conditioning demo (table: per order).
-  std::string start;           ///< evaluate: rollouts start from "new" states or the "demo"'s.
-  int new_start_rollouts = 0;  ///< table: rollouts per order from new initial states.
-  double dart_noise = 0;       ///< table: DART noise of the training demonstrations (m).
-  int max_steps = 0;           ///< Step limit per rollout.
-  double epsilon = 0;          ///< Goal relay: normalised distance threshold.
-  int delta = 0;               ///< Goal relay: budget tolerance (steps).
-  int threads = 0;             ///< Torch intra-op threads (0 = one per core).
-  std::string json;            ///< Also write the result as JSON here.
-  std::string lcm_url;         ///< LCM URL.
-  std::string prefix;          ///< uvdd channel prefix.
-  std::string stream;          ///< Stream whose observations and goals the policy follows.
-  int goal_timeout_ms = 0;     ///< run: wait this long for a goal or the task's subgoals.
+  std::string data;             ///< Dataset folder (clients/policy/dataset_folder.h).
+  std::string out;              ///< Model folder `train` writes.
+  std::string model;            ///< Model folder `train` wrote.
+  std::string labels;           ///< Goal labels for training.
+  std::string goals;            ///< Subgoals `evaluate` relays (empty = the model's labels).
+  std::string encoder;          ///< Frozen encoder spec: pixel | onnx:PATH | torchscript:PATH.
+  std::string subgoal_encoder;  ///< Encoder UVD decomposes (empty: encoder / the model's).
+  int steps = 0;                ///< Optimiser steps.
+  int batch_size = 0;           ///< Samples per step.
+  double learning_rate = 0;     ///< Initial AdamW learning rate.
+  double weight_decay = 0;      ///< AdamW weight decay.
+  double max_grad_norm = 0;     ///< Gradient norm clipping.
+  double drop_idle = 0;         ///< Leave out idle steps shorter than this (m).
+  int input_dim = 0;            ///< PCA input width of the policy (0 = none).
+  std::string proprio_ignore;   ///< Proprioception entries the policy does not see (names/indices).
+  int grasp_weight = 1;         ///< Frames where the gripper closes drawn this many x as often.
+  int grasp_lead = 0;           ///< Each grasp labelled this many frames earlier.
+  std::uint64_t seed = 0;       ///< train: weights, batches, labels; evaluate: first initial state.
+  int min_interval = 0;         ///< Decomposition: minimal frames between subgoals.
+  double gamma = 0;             ///< Decomposition: RBF bandwidth.
+  int window = 0;               ///< Decomposition: look-back window (0 = none).
+  bool normalize = false;       ///< Decomposition: normalise each distance curve.
+  int rollouts = 0;             ///< Rollouts per conditioning demo (table: per order).
+  std::string start;            ///< evaluate: rollouts start from "new" states or the "demo"'s.
+  int new_start_rollouts = 0;   ///< table: rollouts per order from new initial states.
+  double dart_noise = 0;        ///< table: DART noise of the training demonstrations (m).
+  int max_steps = 0;            ///< Step limit per rollout.
+  double epsilon = 0;           ///< Goal relay: normalised distance threshold.
+  int delta = 0;                ///< Goal relay: budget tolerance (steps).
+  int threads = 0;              ///< Torch intra-op threads (0 = one per core).
+  std::string json;             ///< Also write the result as JSON here.
+  std::string lcm_url;          ///< LCM URL.
+  std::string prefix;           ///< uvdd channel prefix.
+  std::string stream;           ///< Stream whose observations and goals the policy follows.
+  int goal_timeout_ms = 0;      ///< run: wait this long for a goal or the task's subgoals.
   std::int64_t max_actions = 0;  ///< run: stop after this many actions (0 = until a signal).
   bool quiet = false;            ///< No progress bars, fewer lines.
   std::string tasks;             ///< table: the task set (every order of it is a task).

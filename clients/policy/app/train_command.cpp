@@ -41,6 +41,15 @@ void run(const PolicyConfig& config) {
   std::vector<EmbeddedEpisode> demos = load_dataset(
       config.data, *encoder, [&](int done, int total) { loading.update(done, total); });
   loading.finish();
+  if (!config.subgoal_encoder.empty() && labels.kind == LabelKind::kUvd) {
+    auto subgoal_encoder = encode::make_encoder(config.subgoal_encoder);
+    term::ProgressBar again("embed for subgoals", bars, "demos", "demos/s");
+    attach_subgoal_embeddings(demos, config.data, *subgoal_encoder,
+                              [&](int done, int total) { again.update(done, total); });
+    again.finish();
+    std::printf("train: UVD decomposes the embeddings of encoder %s; the policy sees %s's\n",
+                subgoal_encoder->name().c_str(), encoder->name().c_str());
+  }
   const std::size_t loaded = demos.size();
   const auto no_truth = std::count_if(demos.begin(), demos.end(),
                                       [](const EmbeddedEpisode& d) { return !d.has_ground_truth; });
@@ -149,6 +158,7 @@ void run(const PolicyConfig& config) {
   card.proprio_ignored = train.proprio_ignore;
   card.grasp_weight = train.grasp_weight;
   card.grasp_lead = train.grasp_lead;
+  if (labels.kind == LabelKind::kUvd) card.subgoal_encoder = config.subgoal_encoder;
   card.final_loss = final_loss(result.losses);
   card.train_seconds = result.seconds;
   card.threads = threads;
