@@ -1,7 +1,8 @@
 # uvdpy: the Python package of uvd (pybind11 over the core and the client library), assembled
 # in build/python/uvdpy/ (PYTHONPATH=build/python):
 #   __init__.py          this folder's uvdpy/__init__.py
-#   _core.*.so           the extension (decompose, Client, read_task); no torch, no `lcm` module
+#   _core.*.so           the extension (decompose, Client, read_task, the message types'
+#                        checked decode()); no torch, no `lcm` module
 #   msg/uvd, msg/bot_core the generated message types (proto_lcm, target uvd_lcm_python)
 # Installed by `cmake --install` into PREFIX/${UVD_PYTHON_INSTALL_DIR}/uvdpy.
 # The Python it is built for: Debian's, the one the tests run (/usr/bin/python3).
@@ -21,7 +22,7 @@ set_target_properties(uvd_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # NO_EXTRAS: no LTO (minutes of linking for nothing measurable here) and no stripping.
 pybind11_add_module(uvdpy_core NO_EXTRAS module.cpp client_binding.cpp decompose_binding.cpp
-                               messages.cpp task_binding.cpp)
+                               messages.cpp task_binding.cpp wire_check_binding.cpp)
 uvd_layer_headers(uvdpy_core PRIVATE clients/python)
 target_link_libraries(uvdpy_core PRIVATE uvd_client uvd_core)
 set_target_properties(uvdpy_core PROPERTIES OUTPUT_NAME _core

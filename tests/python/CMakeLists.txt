@@ -10,5 +10,9 @@ add_test(NAME python_imports_beside_the_authors_uvd
                  ${UVD_PYTHON_DIR} ${python_test_dir}/side_by_side)
 add_test(NAME python_client_waits_release_the_gil
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client_test.py ${UVD_PYTHON_DIR})
+add_test(NAME python_message_decode_checks_counts
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/message_decode_test.py
+                 ${UVD_PYTHON_DIR})
 set_tests_properties(python_decompose_equals_uvd_decompose python_imports_beside_the_authors_uvd
-                     python_client_waits_release_the_gil PROPERTIES LABELS python TIMEOUT 120)
+                     python_client_waits_release_the_gil python_message_decode_checks_counts
+                     PROPERTIES LABELS python TIMEOUT 120)

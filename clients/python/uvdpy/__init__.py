@@ -8,7 +8,9 @@ With a running uvdd, over LCM (the C++ client; no Python `lcm` module needed):
     Client(lcm_url=None, prefix="UVD_"): send_frame, send_embedding, begin_demo, finish_demo,
     follow_task, wait_goal, fetch_tasks, fetch_task_subgoals, ... (help(uvdpy.Client))
 Message types (lcm-gen, encode()/decode() without the `lcm` module): uvdpy.msg.uvd.goal_t, ...,
-uvdpy.msg.bot_core.image_t.
+uvdpy.msg.bot_core.image_t. Their decode() checks the fingerprint and every declared count
+against the bytes first (the extension replaces lcm-gen's on import): ValueError naming the
+message and the field.
 
 The name is not `uvd`, so that the UVD authors' package (`import uvd`, get_uvd_subgoals) and
 this one import side by side in one process.
