@@ -15,6 +15,7 @@ set_tests_properties(docs_links_resolve docs_option_tables_match_programs
 # python: it loads uvdpy; serial: `cmake --install` writes the build's install_manifest.txt.
 add_test(NAME docs_python_install_commands_work_in_a_fresh_shell
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_python_install.py
-                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_install)
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/python_install)
 set_tests_properties(docs_python_install_commands_work_in_a_fresh_shell PROPERTIES
                      LABELS python TIMEOUT 300 RUN_SERIAL TRUE)

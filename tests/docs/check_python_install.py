@@ -108,5 +108,6 @@ for name, lines in variants.items():
 # The root install needs no PYTHONPATH: where it puts uvdpy is on a clean Python's sys.path.
 path = subprocess.run(["env", "-i", "/usr/bin/python3", "-c", "import sys; print(sys.path)"],
                       capture_output=True, text=True).stdout
-check(f"'{root_site}'" in path, f"{root_site} is not on a clean /usr/bin/python3's sys.path: {path}")
+check(f"'{root_site}'" in path, f"{root_site} is not on a clean /usr/bin/python3's sys.path: "
+      f"{path}")
 sys.exit(1 if failures else 0)

@@ -101,8 +101,8 @@ set_tests_properties(python_decomposes_streams_and_follows python_example_embeds
 # uvdpy.Client drops uvdd outputs whose counts exceed their bytes (issue 23, finding 12): real
 # LCM datagrams from this Python process to its own Client, in the namespace (ttl=0).
 add_test(NAME python_client_drops_hostile_outputs
-         COMMAND ${NETNS_RUN} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_hostile_test.py
-                 ${UVD_PYTHON_DIR})
+         COMMAND ${NETNS_RUN} /usr/bin/python3
+                 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_hostile_test.py ${UVD_PYTHON_DIR})
 set_tests_properties(python_client_drops_hostile_outputs PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
                      LABELS python)
 

@@ -52,7 +52,7 @@ def declaring(message, count_from_end, count):
 
 
 def decode_error(type_, data, limit_s=5):
-    """What decode() raises for `data` (None if it decodes), within limit_s seconds, and the time."""
+    """What decode() raises for `data` (None if it decodes) within limit_s seconds, and the time."""
     start = time.monotonic()
     signal.setitimer(signal.ITIMER_REAL, limit_s)
     try:
