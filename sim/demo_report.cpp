@@ -10,6 +10,7 @@
 #include "daemon/report/contact_sheet.h"
 #include "daemon/report/decomposition_report.h"
 #include "daemon/report/plot.h"
+#include "proto_lcm/image_codec.h"
 
 namespace uvd::sim {
 namespace fs = std::filesystem;
@@ -52,7 +53,11 @@ DemoReportFiles write_demo_report(const Episode& demo, const std::vector<int>& s
                                   const std::string& dir) {
   auto encoder = encode::make_encoder("pixel");
   report::DecompositionReport r;
-  r.embeddings = encoder->encode(demo.frames);
+  // The frames as `uvd-sim record` sends them (JPEG) and uvdd decodes them.
+  std::vector<cv::Mat> sent;
+  sent.reserve(demo.frames.size());
+  for (const cv::Mat& frame : demo.frames) sent.push_back(proto::decode(proto::wire_image(frame)));
+  r.embeddings = encoder->encode(sent);
   r.subgoals = subgoals;
   r.thumbnails = demo.frames;
   for (int t = 0; t < demo.size(); ++t) r.times.push_back(t / kControlHz);

@@ -58,9 +58,13 @@ void run(const SimConfig& config) {
   const auto period = std::chrono::duration<double>(config.rate > 0 ? 1.0 / config.rate : 0.0);
   auto next = std::chrono::steady_clock::now();
   const Episode episode = run_expert_episode(env, renderer, spec, [&](int t, const cv::Mat& rgb) {
-    // PNG: lossless, so the daemon embeds exactly the frames the report decomposes offline.
+    // JPEG, as a camera streams it and as the live frames of a rollout arrive: a policy trained
+    // on `uvd-sim generate` data (embedded after the same JPEG round trip) then sees subgoal
+    // embeddings like those it learned from. (Lossless PNG demos moved every subgoal embedding
+    // off the training distribution: the main-job demo's policy completed 0 of 4 subtasks over
+    // the bus where the same model, seed and demo completed 3 in process.)
     client.send_frame(config.stream, episode_id, t, client::Role::kDemo, rgb,
-                      client::Encoding::kPng);
+                      client::Encoding::kJpeg);
     client.handle(0);
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);
