@@ -30,6 +30,14 @@ constexpr const char* kGraspWeightDoc =
     "Frames where the demonstrator closes its gripper on a handle are drawn this many times as "
     "often as the others (1 = as often)";
 constexpr const char* kDeltaDoc = "Goal relay: budget tolerance (steps)";
+constexpr const char* kBatchSizeDoc = "Samples per step";
+constexpr const char* kLearningRateDoc = "Initial AdamW learning rate (cosine decay to 0)";
+constexpr const char* kDropIdleDoc =
+    "Leave out of training the idle steps: displacement under this (m), gripper unchanged (0 = "
+    "keep all)";
+constexpr const char* kInputDimDoc =
+    "Project embeddings to this many principal components of the training frames before the "
+    "network (0 = none)";
 constexpr const char* kGraspLeadDoc =
     "Label each grasp this many frames earlier: the frames before the demonstrator closes its "
     "gripper say \"close\" too (0 = as recorded)";
@@ -57,21 +65,16 @@ options::OptionTable<PolicyConfig> build_table() {
                "subgoals rollouts follow; the policy still sees --encoder's); empty = --encoder "
                "(evaluate: the model's)"),
           number("steps", &C::steps, train.steps, 1, 10000000, "Optimiser steps"),
-          number("batch-size", &C::batch_size, train.batch_size, 2, 65536, "Samples per step"),
-          number("lr", &C::learning_rate, train.learning_rate, 1e-12, 10.0,
-                 "Initial AdamW learning rate (cosine decay to 0)"),
+          number("batch-size", &C::batch_size, train.batch_size, 2, 65536, kBatchSizeDoc),
+          number("lr", &C::learning_rate, train.learning_rate, 1e-12, 10.0, kLearningRateDoc),
           number("weight-decay", &C::weight_decay, train.weight_decay, 0.0, 10.0,
                  "AdamW weight decay"),
           number("max-grad-norm", &C::max_grad_norm, train.max_grad_norm, 1e-12, 1e12,
                  "Gradient norm clipping"),
           number("seed", &C::seed, train.seed, 0, kMaxSeed,
                  "Seed (weights, batches, random labels)"),
-          number("drop-idle", &C::drop_idle, train.drop_idle, 0.0, 1.0,
-                 "Leave out of training the idle steps: displacement under this (m), gripper "
-                 "unchanged (0 = keep all)"),
-          number("input-dim", &C::input_dim, train.input_dim, 0, 65536,
-                 "Project embeddings to this many principal components of the training frames "
-                 "before the network (0 = none)"),
+          number("drop-idle", &C::drop_idle, train.drop_idle, 0.0, 1.0, kDropIdleDoc),
+          number("input-dim", &C::input_dim, train.input_dim, 0, 65536, kInputDimDoc),
           text("proprio-ignore", &C::proprio_ignore, "", "entries", kProprioIgnoreDoc),
           number("grasp-weight", &C::grasp_weight, train.grasp_weight, 1, 10000, kGraspWeightDoc),
           number("grasp-lead", &C::grasp_lead, train.grasp_lead, 0, 100, kGraspLeadDoc),
@@ -90,7 +93,7 @@ options::OptionTable<PolicyConfig> build_table() {
           number("epsilon", &C::epsilon, relay.epsilon, 1e-9, 10.0,
                  "Goal relay: normalised distance under which a subgoal is reached"),
           number("delta", &C::delta, relay.delta, 0, 1000000, kDeltaDoc),
-          number("threads", &C::threads, 0, 0, 256, "Torch threads (0 = one per core)"),
+          number("threads", &C::threads, 0, 0, 256, "Torch threads (0 = libtorch's default)"),
           text("json", &C::json, "", "path", "Also write the result as JSON here"),
           text("lcm-url", &C::lcm_url, proto::default_lcm_url(), "LCM URL",
                "LCM provider URL (keep ttl=0 on one host)"),
@@ -189,15 +192,10 @@ std::vector<CommandOptions> build_commands() {
         number("demos-per-order", &C::demos_per_order, 10, 1, 899,
                "Demonstrations recorded per order (those of training orders are trained on)"),
         number("steps", &C::steps, 4500, 1, 10000000, "Optimiser steps per model"),
-        number("batch-size", &C::batch_size, 256, 2, 65536, "Samples per step"),
-        number("lr", &C::learning_rate, 1e-3, 1e-12, 10.0,
-               "Initial AdamW learning rate (cosine decay to 0)"),
-        number("drop-idle", &C::drop_idle, 0.001, 0.0, 1.0,
-               "Leave out of training the idle steps: displacement under this (m), gripper "
-               "unchanged (0 = keep all)"),
-        number("input-dim", &C::input_dim, 64, 0, 65536,
-               "Project embeddings to this many principal components of the training frames "
-               "before the network (0 = none)"),
+        number("batch-size", &C::batch_size, 256, 2, 65536, kBatchSizeDoc),
+        number("lr", &C::learning_rate, 1e-3, 1e-12, 10.0, kLearningRateDoc),
+        number("drop-idle", &C::drop_idle, 0.001, 0.0, 1.0, kDropIdleDoc),
+        number("input-dim", &C::input_dim, 64, 0, 65536, kInputDimDoc),
         options::text("proprio-ignore", &C::proprio_ignore, "ee_vx,ee_vy,ee_vz", "entries",
                       kProprioIgnoreDoc),
         number("grasp-weight", &C::grasp_weight, 20, 1, 10000, kGraspWeightDoc),
