@@ -6,20 +6,15 @@ import pathlib
 import re
 import sys
 
+from markdown_lines import markdown_lines
+
 LINK = re.compile(r"\[(?:[^\]\\]|\\.)*\]\(([^)\s]+)\)")
 HEADING = re.compile(r"^(#{1,6})\s+(.*?)\s*#*\s*$")
-FENCE = re.compile(r"^\s*(```|~~~)")
 
 
 def prose_lines(path):
     """(line number, text) of every line outside fenced code blocks."""
-    inside = False
-    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
-        if FENCE.match(line):
-            inside = not inside
-            continue
-        if not inside:
-            yield number, line
+    return ((number, line) for number, line, block in markdown_lines(path) if block is None)
 
 
 def anchors(path):

@@ -10,24 +10,20 @@ import pathlib
 import re
 import sys
 
-FENCE = re.compile(r"^\s*```(\S*)")
+from markdown_lines import markdown_lines
+
 SHELL_BLOCKS = {"sh", "bash", "shell", "console", ""}  # "": a block without a language
 ASSIGNMENT = re.compile(r"""[A-Za-z_][A-Za-z0-9_]*=(?:"[^"]*"|'[^']*'|\$\([^)]*\)|[^\s;&|])*""")
 
 
 def shell_lines(path):
     """(line number, logical line) of every line in a shell block, continuations joined."""
-    in_block = shell = False
-    pending, start = "", 0
-    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
-        fence = FENCE.match(line)
-        if fence:
-            in_block = not in_block
-            shell = in_block and fence.group(1) in SHELL_BLOCKS
-            pending = ""
+    pending, start, pending_block = "", 0, None
+    for number, line, block in markdown_lines(path):
+        if block is None or block[0] not in SHELL_BLOCKS:
             continue
-        if not shell:
-            continue
+        if block != pending_block:
+            pending, pending_block = "", block  # a continuation never crosses a fence
         if not pending:
             start = number
         if line.rstrip().endswith("\\"):
