@@ -6,9 +6,9 @@
 #                       checking, importing `uvd batch` outputs), demonstrations, goal labels,
 #                       the training set, training, rollouts in the kitchen and the table sweep.
 #                       Links uvd_sim.
-# Programs: uvd-policy (train, evaluate, run, table, dataset) and uvd-policy-run (the same `run` alone,
+# Programs: uvd-policy (train, evaluate, run, table, rl, dataset) and uvd-policy-run (the same `run` alone,
 # for the robot side: its direct dependencies are checked by the test policy_run_links_no_sim).
-# Only policy.cpp and trainer.cpp include torch; every other file sees the torch-free policy.h.
+# Only policy.cpp, trainer.cpp and ppo.cpp include torch; every other file sees the torch-free policy.h.
 find_package(Torch REQUIRED)
 find_package(fmt REQUIRED)
 
@@ -35,6 +35,11 @@ add_library(uvd_policy
   trainer.cpp
   rollout.cpp
   table_sweep.cpp
+  rl_task.cpp
+  rl_envs.cpp
+  ppo.cpp
+  rl_run.cpp
+  rl_checkpoint.cpp
 )
 uvd_layer_headers(uvd_policy PUBLIC clients/policy)  # the same root: one folder, one layer
 target_link_libraries(uvd_policy
@@ -54,6 +59,8 @@ add_executable(uvd-policy
   app/table_command.cpp
   app/table_report.cpp
   app/dataset_command.cpp
+  app/rl_command.cpp
+  app/rl_report.cpp
 )
 target_link_libraries(uvd-policy PRIVATE uvd_policy_cli uvd_policy uvd_report uvd_term uvd_options uvd_proto CLI11::CLI11 fmt::fmt)
 

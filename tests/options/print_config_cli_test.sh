@@ -34,7 +34,7 @@ grep -qx 'bot-core = \[\]' "$dir/uvdd.toml"
 for sub in render generate quality record rollout expert; do
   round_trip "sim_$sub" "$bin/uvd-sim" "$sub"
 done
-for sub in train evaluate run table; do
+for sub in train evaluate run table rl; do
   round_trip "policy_$sub" "$bin/uvd-policy" "$sub"
 done
 # The lean uvd-policy-run is `uvd-policy run`: the same options, the same file.

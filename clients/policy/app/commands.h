@@ -19,6 +19,9 @@ void add_run_options(CLI::App& app);
 /// `uvd-policy table`: the paper's Table I (in-domain / out-of-domain) in the kitchen.
 void add_table_command(CLI::App& app);
 
+/// `uvd-policy rl`: PPO in the kitchen with the UVD reward of one task demonstration.
+void add_rl_command(CLI::App& app);
+
 /// `uvd-policy dataset check DIR` and `dataset import`: datasets of a lab's own.
 void add_dataset_command(CLI::App& app);
 

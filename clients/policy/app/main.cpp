@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
     uvd::policy::add_evaluate_command(app);
     uvd::policy::add_run_command(app);
     uvd::policy::add_table_command(app);
+    uvd::policy::add_rl_command(app);
     uvd::policy::add_dataset_command(app);
     uvd::options::add_help_markdown(app, "uvd-policy", std::cout);
     try {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "daemon/core/reward.h"
 #include "daemon/options/decompose_options.h"
 #include "daemon/options/option_table.h"
 #include "proto_lcm/channels.h"
@@ -36,6 +37,7 @@ options::OptionTable<PolicyConfig> build_table() {
   using options::text;
   const TrainOptions train;
   const RelayParams relay;
+  const PpoParams ppo;
   return options::join_tables<PolicyConfig>({
       {
           text("data", &C::data, "", "folder",
@@ -119,6 +121,39 @@ options::OptionTable<PolicyConfig> build_table() {
                  "Training demonstrations: DART noise added to the executed displacement (m, "
                  "std; the expert's own action is recorded)"),
       },
+      {
+          text("task-demo", &C::task_demo, "", "folder",
+               "The task: one demonstration, an episode folder as `uvd-sim generate` writes it "
+               "(its frames only: actions are never read)"),
+          options::choice("reward", &C::reward, "uvd", {"uvd", "final"},
+                          "Reward: uvd (Eq. 8 on the demo's UVD subgoals) or final (the same "
+                          "formula with the last frame as the only goal: the GCRL baseline)"),
+          number("envs", &C::envs, 8, 1, 256, "In-process kitchen environments, stepped in turn"),
+          number("env-steps", &C::env_steps, std::int64_t{200000}, std::int64_t{1},
+                 std::int64_t{1} << 40,
+                 "Environment steps in all, over every environment (whole rollouts)"),
+          number("rollout-steps", &C::rollout_steps, ppo.rollout_steps, 1, 100000,
+                 "Steps per environment between two PPO updates"),
+          number("epochs", &C::epochs, ppo.epochs, 1, 1000, "PPO passes over each rollout"),
+          number("minibatches", &C::minibatches, ppo.minibatches, 1, 100000,
+                 "Minibatches per PPO pass"),
+          number("discount", &C::discount, ppo.discount, 1e-6, 1.0, "Discount of the return"),
+          number("gae-lambda", &C::gae_lambda, ppo.gae_lambda, 0.0, 1.0,
+                 "Lambda of generalised advantage estimation"),
+          number("clip", &C::clip, ppo.clip, 1e-6, 10.0, "PPO ratio clipping"),
+          number("value-coef", &C::value_coef, ppo.value_coef, 0.0, 1000.0,
+                 "Weight of the value loss"),
+          number("entropy-coef", &C::entropy_coef, ppo.entropy_coef, 0.0, 1000.0,
+                 "Weight of the entropy bonus"),
+          number("hidden", &C::hidden, ppo.hidden, 1, 65536,
+                 "Width of the two hidden layers of actor and critic"),
+          number("eval-episodes", &C::eval_episodes, 8, 1, 10000,
+                 "Greedy evaluation episodes before and after training (fixed initial states)"),
+          number("checkpoint-every", &C::checkpoint_every, 10, 1, 1000000,
+                 "PPO updates between two checkpoints (OUT/checkpoint; one at the end too)"),
+          flag("resume", &C::resume, false,
+               "Go on from OUT/checkpoint until --env-steps (same settings)"),
+      },
   });
 }
 
@@ -192,6 +227,62 @@ std::vector<CommandOptions> build_commands() {
        {"model", "stream", "encoder", "lcm-url", "prefix", "threads", "goal-timeout-ms",
         "max-actions", "quiet"},
        {}},
+      {"rl",
+       {"task-demo",
+        "out",
+        "reward",
+        "encoder",
+        "tasks",
+        "envs",
+        "env-steps",
+        "max-steps",
+        "width",
+        "height",
+        "rollout-steps",
+        "epochs",
+        "minibatches",
+        "lr",
+        "discount",
+        "gae-lambda",
+        "clip",
+        "value-coef",
+        "entropy-coef",
+        "max-grad-norm",
+        "hidden",
+        "epsilon",
+        "min-interval",
+        "gamma",
+        "window",
+        "normalize",
+        "seed",
+        "eval-episodes",
+        "checkpoint-every",
+        "resume",
+        "threads",
+        "quiet"},
+       // PPO's usual continuous-control settings (CleanRL); small frames: the pixel encoder
+       // sees 32 x 32 of them.
+       {options::text("out", &C::out, "", "folder",
+                      "Run folder to write: checkpoint/ (agent.pt, progress.json), curves.png, "
+                      "card.json"),
+        number("lr", &C::learning_rate, PpoParams{}.learning_rate, 1e-12, 10.0,
+               "Initial Adam learning rate (linear decay to 0 over --env-steps)"),
+        number("max-grad-norm", &C::max_grad_norm, PpoParams{}.max_grad_norm, 1e-12, 1e12,
+               "Gradient norm clipping"),
+        number("width", &C::width, 64, 16, 1024, "Camera image width (pixels)"),
+        number("height", &C::height, 64, 16, 1024, "Camera image height (pixels)"),
+        number("max-steps", &C::max_steps, 100, 1, 100000, "Control steps per episode"),
+        options::text("tasks", &C::tasks, "", "subtask names",
+                      "Subtasks whose completion is reported, ground truth never rewarded "
+                      "(empty = the task demo's order)"),
+        number("epsilon", &C::epsilon, RewardParams{}.epsilon, 1e-9, 10.0,
+               "Reward: normalised distance under which a subgoal counts as reached (bonus; the "
+               "next subgoal follows)"),
+        number("seed", &C::seed, std::uint64_t{0}, 0, kMaxSeed,
+               "Seed (weights, sampling, the training episodes' initial states)"),
+        // The networks are small: a second thread gains little, and on a shared machine
+        // libtorch's threads wait for each other (measured: docs/rl.md#speed).
+        number("threads", &C::threads, 1, 0, 256, "Torch threads (0 = one per core)")}},
   };
 }
 
@@ -238,6 +329,22 @@ TrainOptions train_options(const PolicyConfig& config) {
   train.input_dim = config.input_dim;
   train.grasp_weight = config.grasp_weight;
   return train;
+}
+
+PpoParams ppo_params(const PolicyConfig& config) {
+  PpoParams ppo;
+  ppo.learning_rate = config.learning_rate;
+  ppo.discount = config.discount;
+  ppo.gae_lambda = config.gae_lambda;
+  ppo.clip = config.clip;
+  ppo.epochs = config.epochs;
+  ppo.minibatches = config.minibatches;
+  ppo.value_coef = config.value_coef;
+  ppo.entropy_coef = config.entropy_coef;
+  ppo.max_grad_norm = config.max_grad_norm;
+  ppo.hidden = config.hidden;
+  ppo.rollout_steps = config.rollout_steps;
+  return ppo;
 }
 
 RelayParams relay_params(const PolicyConfig& config) {

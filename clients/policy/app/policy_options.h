@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "clients/policy/ppo_params.h"
 #include "clients/policy/trainer.h"
 #include "daemon/core/decompose.h"
 #include "daemon/core/goal_relay.h"
@@ -62,6 +63,22 @@ struct PolicyConfig {
   int cell = -1;                 ///< table: run only this cell (-1 = all).
   bool summarize = false;        ///< table: make the table of the cells' files.
   bool list_cells = false;       ///< table: list the cells and exit.
+  std::string task_demo;         ///< rl: the task's demonstration (an episode folder).
+  std::string reward;            ///< rl: uvd | final.
+  int envs = 0;                  ///< rl: in-process environments.
+  std::int64_t env_steps = 0;    ///< rl: environment steps in all.
+  int rollout_steps = 0;         ///< rl: steps per environment between updates.
+  int epochs = 0;                ///< rl: PPO epochs per update.
+  int minibatches = 0;           ///< rl: minibatches per epoch.
+  double discount = 0;           ///< rl: discount of the return.
+  double gae_lambda = 0;         ///< rl: GAE lambda.
+  double clip = 0;               ///< rl: ratio clipping.
+  double value_coef = 0;         ///< rl: weight of the value loss.
+  double entropy_coef = 0;       ///< rl: weight of the entropy bonus.
+  int hidden = 0;                ///< rl: hidden width of actor and critic.
+  int eval_episodes = 0;         ///< rl: greedy evaluation episodes.
+  int checkpoint_every = 0;      ///< rl: updates between checkpoints.
+  bool resume = false;           ///< rl: go on from OUT/checkpoint.
 };
 
 /// Every option, in --help order (a subcommand may give an option its own default: see
@@ -78,6 +95,9 @@ DecomposeParams decompose_params(const PolicyConfig& config);
 /// idle steps, input width), except proprio_ignore (see proprio_entries(): it needs the sim's
 /// names, which the robot-side programs do not link).
 TrainOptions train_options(const PolicyConfig& config);
+/// PPO's hyperparameters of `config` (rl: lr, discount, gae-lambda, clip, epochs, minibatches,
+/// value-coef, entropy-coef, max-grad-norm, hidden, rollout-steps).
+PpoParams ppo_params(const PolicyConfig& config);
 /// The goal relay settings of `config` (epsilon, delta; budgeted, as uvdd by default).
 RelayParams relay_params(const PolicyConfig& config);
 
