@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every program's --print-config is TOML (Python's tomllib reads it) that --config reads back to
 # the same configuration: uvdd and each uvd-sim and uvd-policy subcommand (train, evaluate, run,
-# table), at their defaults and with strings holding `"` and `\`.
+# table, rl), at their defaults and with strings holding `"` and `\`.
 # Usage: print_config_cli_test.sh BIN_DIR
 set -euo pipefail
 bin=$1
