@@ -68,3 +68,10 @@ set_tests_properties(policy_dataset_import_batch_and_train PROPERTIES TIMEOUT 30
 add_test(NAME policy_train_output_agrees
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_output_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(policy_train_output_agrees PROPERTIES TIMEOUT 300)
+
+# PPO with the UVD reward of one light-switch demonstration raises the greedy return of the
+# network well above the untrained network's on the same initial states (real MuJoCo, EGL, the
+# pixel encoder and libtorch; a few minutes on 2 cores).
+add_test(NAME policy_rl_learns
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rl_learns_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(policy_rl_learns PROPERTIES TIMEOUT 900)
