@@ -25,7 +25,8 @@ void write_rl_curves(const std::string& path, const std::vector<CurvePoint>& cur
   fractions.title = title + ": training episodes (ground truth, never in the reward)";
   fractions.x_label = "environment steps";
   fractions.y_label = "fraction";
-  fractions.y_range = std::make_pair(0.0, 1.0);
+  // A little beyond [0, 1], so lines at 0 or 1 are not hidden by the axes.
+  fractions.y_range = std::make_pair(-0.05, 1.05);
   fractions.series = {success, completion};
   fractions.size = {1600, 700};
   report::LinePlot returns;
