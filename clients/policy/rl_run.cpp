@@ -48,8 +48,14 @@ void train_ppo(PpoAgent& agent, const RlSpec& spec, encode::Encoder& encoder,
   validate(spec);
   RlEnvSpec env_spec = spec.env;
   env_spec.first_episode = progress.episodes;
-  KitchenEnvs envs(env_spec, encoder, subgoals);
   const EnvTimes times_before = progress.env_times;
+  // Building the environments resets and renders each one: counted with the training time, as
+  // its physics, render and encoder times are.
+  const auto build_start = Clock::now();
+  const double build_cpu_start = process_cpu_seconds();
+  KitchenEnvs envs(env_spec, encoder, subgoals);
+  progress.seconds += seconds_since(build_start);
+  progress.cpu_seconds += process_cpu_seconds() - build_cpu_start;
   const int n = envs.count();
   std::vector<float> rewards, dones;
   while (progress.env_steps < spec.env_steps) {
