@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every program's --print-config is TOML (Python's tomllib reads it) that --config reads back to
 # the same configuration: uvdd and each uvd-sim and uvd-policy subcommand (train, evaluate, run,
-# table), at their defaults and with strings holding `"` and `\`.
+# table, rl), at their defaults and with strings holding `"` and `\`.
 # Usage: print_config_cli_test.sh BIN_DIR
 set -euo pipefail
 bin=$1
@@ -34,7 +34,7 @@ grep -qx 'bot-core = \[\]' "$dir/uvdd.toml"
 for sub in render generate quality record rollout expert; do
   round_trip "sim_$sub" "$bin/uvd-sim" "$sub"
 done
-for sub in train evaluate run table; do
+for sub in train evaluate run table rl; do
   round_trip "policy_$sub" "$bin/uvd-policy" "$sub"
 done
 # The lean uvd-policy-run is `uvd-policy run`: the same options, the same file.
