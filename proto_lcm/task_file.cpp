@@ -4,9 +4,11 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <limits>
 #include <vector>
 
 #include "proto_lcm/ids.h"
@@ -68,8 +70,16 @@ void validate_task(const uvd::task_t& r) {
 uvd::task_t read_task_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw TaskFileError(fmt::format("{}: cannot open", path));
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
-                                std::istreambuf_iterator<char>());
+  // Read at its size: growing a buffer while reading would take up to twice the file.
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw TaskFileError(fmt::format("{}: cannot read: {}", path, ec.message()));
+  if (size > static_cast<std::uintmax_t>(std::numeric_limits<int>::max()))
+    throw TaskFileError(fmt::format("{}: {} bytes is beyond the largest task file", path, size));
+  std::vector<char> bytes(static_cast<std::size_t>(size));
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())) ||
+      in.peek() != std::char_traits<char>::eof())
+    throw TaskFileError(fmt::format("{}: changed size while read", path));
   // decode() allocates what the counts declare and trusts string lengths: check them first.
   if (const WireProblem problem =
           task_wire_problem(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()))
@@ -84,6 +94,115 @@ uvd::task_t read_task_file(const std::string& path) {
     throw TaskFileError(fmt::format("{}: {}", path, e.what()));
   }
   return record;
+}
+
+namespace {
+
+// Reads the big-endian fields of an LCM encoding from a file, checking every length against
+// the file's size.
+class SummaryReader {
+ public:
+  SummaryReader(const std::string& path, std::uintmax_t size)
+      : path_(path), in_(path, std::ios::binary), size_(size) {
+    if (!in_) fail("cannot open");
+  }
+  [[noreturn]] void fail(const std::string& why) const {
+    throw TaskFileError(fmt::format("{}: not a uvd.task_t file: {}", path_, why));
+  }
+  std::uint64_t unsigned_of(int bytes, const char* field) {
+    std::uint8_t b[8];
+    read(b, bytes, field);
+    std::uint64_t v = 0;
+    for (int k = 0; k < bytes; ++k) v = (v << 8) | b[k];
+    return v;
+  }
+  std::int32_t int32(const char* field) {
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(unsigned_of(4, field)));
+  }
+  std::string string(const char* field, std::size_t max_length) {
+    const std::int32_t length = int32(field);  // with its terminating NUL
+    if (length < 1 || static_cast<std::size_t>(length) > max_length + 1)
+      fail(fmt::format("{}: length {} is not in 1 .. {}", field, length - 1, max_length));
+    std::string text(static_cast<std::size_t>(length), '\0');
+    read(reinterpret_cast<std::uint8_t*>(text.data()), length, field);
+    if (text.back() != '\0') fail(fmt::format("{}: not terminated", field));
+    text.pop_back();
+    return text;
+  }
+  void skip(std::uintmax_t bytes, const char* field) {
+    need(bytes, field);
+    at_ += bytes;
+    in_.seekg(static_cast<std::streamoff>(at_));
+  }
+  std::vector<std::int32_t> int32s(std::int32_t count, const char* field) {
+    need(static_cast<std::uintmax_t>(count) * 4, field);
+    std::vector<std::int32_t> out(static_cast<std::size_t>(count));
+    for (auto& v : out) v = int32(field);
+    return out;
+  }
+  std::uintmax_t left() const { return size_ - at_; }
+
+ private:
+  void need(std::uintmax_t bytes, const char* field) const {
+    if (bytes > left())
+      fail(fmt::format("{}: {} bytes declared, {} left in the file", field, bytes, left()));
+  }
+  void read(std::uint8_t* out, int bytes, const char* field) {
+    need(static_cast<std::uintmax_t>(bytes), field);
+    if (!in_.read(reinterpret_cast<char*>(out), bytes)) fail(fmt::format("{}: cannot read", field));
+    at_ += static_cast<std::uintmax_t>(bytes);
+  }
+
+  std::string path_;
+  std::ifstream in_;
+  std::uintmax_t size_;
+  std::uintmax_t at_ = 0;
+};
+
+}  // namespace
+
+uvd::task_info_t read_task_summary(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw TaskFileError(fmt::format("{}: cannot read: {}", path, ec.message()));
+  SummaryReader r(path, size);
+  if (static_cast<std::int64_t>(r.unsigned_of(8, "fingerprint")) != uvd::task_t::getHash())
+    r.fail("its LCM fingerprint is not uvd.task_t's");
+  uvd::task_info_t info{};
+  info.created_utime = static_cast<std::int64_t>(r.unsigned_of(8, "created_utime"));
+  info.id = r.string("id", kMaxTaskIdLength);
+  info.encoder = r.string("encoder", kMaxEncoderFingerprintLength);
+  r.skip(4 + 8 + 4 + 1, "min_interval/gamma/window/normalize");
+  info.num_frames = r.int32("num_frames");
+  info.dim = r.int32("dim");
+  if (info.num_frames < 1 || info.dim < 1)
+    r.fail(fmt::format("num_frames {} and dim {}: not >= 1", info.num_frames, info.dim));
+  const auto frames = static_cast<std::uintmax_t>(info.num_frames);
+  r.skip(frames * static_cast<std::uintmax_t>(info.dim) * 4, "embeddings");
+  r.skip(frames * (4 + 4), "frame_indices/labels");
+  info.num_subgoals = r.int32("num_subgoals");
+  if (info.num_subgoals < 1) r.fail("num_subgoals: must be >= 1");
+  info.subgoals = r.int32s(info.num_subgoals, "subgoals");
+  info.budgets = r.int32s(info.num_subgoals, "budgets");
+  // Each thumbnail takes at least its 17-byte header, and num_missing follows.
+  if (r.left() < static_cast<std::uintmax_t>(info.num_subgoals) * 17 + 4)
+    r.fail("thumbnails: the file ends before them");
+  try {
+    if (auto problem = task_id_problem(info.id)) throw std::invalid_argument("id: " + *problem);
+    require(!info.encoder.empty(), "encoder: is empty");
+    if (auto problem = printable_text_problem(info.encoder, kMaxEncoderFingerprintLength))
+      throw std::invalid_argument("encoder: " + *problem);
+    for (int k = 0; k < info.num_subgoals; ++k) {
+      require(
+          info.subgoals[k] >= 0 && info.subgoals[k] < info.num_frames,
+          fmt::format("subgoals[{}]: {} is outside [0, {})", k, info.subgoals[k], info.num_frames));
+      require(k == 0 || info.subgoals[k] > info.subgoals[k - 1],
+              fmt::format("subgoals[{}]: not increasing", k));
+    }
+  } catch (const std::invalid_argument& e) {
+    throw TaskFileError(fmt::format("{}: {}", path, e.what()));
+  }
+  return info;
 }
 
 }  // namespace uvd::proto

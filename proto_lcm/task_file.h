@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "uvd/task_info_t.hpp"
 #include "uvd/task_t.hpp"
 
 namespace uvd::proto {
@@ -35,5 +36,13 @@ void validate_task(const uvd::task_t& record);
 /// Reads and validates one task file. Its length fields are checked against the file's size
 /// before decoding, so a corrupt file never allocates what it claims. Throws TaskFileError.
 uvd::task_t read_task_file(const std::string& path);
+
+/// Reads the summary of one task file (what uvd.task_info_t holds: ids, encoder, sizes,
+/// subgoals, budgets) without its embeddings: the header, then, past the embedding rows, frame
+/// indices and labels, the subgoal rows and budgets; a few KB of a file of any size. Checks the
+/// LCM fingerprint, the file's size against the declared counts, and the ids, encoder and
+/// subgoal rows as validate_task() does; the rest (labels, thumbnails) is checked when the
+/// whole file is read. Throws TaskFileError naming the file and the reason.
+uvd::task_info_t read_task_summary(const std::string& path);
 
 }  // namespace uvd::proto

@@ -62,6 +62,12 @@ options::OptionTable<Config> build_table() {
           text("data-dir", &C::data_dir, proto::default_data_dir(), "path",
                "task library root; tasks live in DATA_DIR/tasks and survive restarts (default: "
                "$XDG_DATA_HOME/uvd, else ~/.local/share/uvd)"),
+          // Loaded tasks take about their file's size; their number was unbounded.
+          number("max-task-memory", &C::max_task_memory, std::int64_t{1} << 30,
+                 std::int64_t{1} << 20, std::int64_t{1} << 40,
+                 "bytes of loaded tasks kept in memory; a task is loaded when first needed "
+                 "(SET_TASK, GET_TASK), and beyond this the least recently used ones no stream "
+                 "follows are unloaded, to be read from their files again when next needed"),
           text("encoder", &C::encoder, "pixel", "pixel|kitchen|onnx:PATH|torchscript:PATH",
                "frozen visual encoder"),
           number("encoder-threads", &C::encoder_threads, 0, 0, 256,

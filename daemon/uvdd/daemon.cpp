@@ -164,7 +164,8 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
       library_(tasks, outputs_,
                LibraryLimits{config.library_request_rate, config.library_total_rate,
                              config.library_output_rate,
-                             static_cast<std::size_t>(config.max_output_bytes)}),
+                             static_cast<std::size_t>(config.max_output_bytes)},
+               answers_library(config)),
       services_(make_services(config_, encoder, tasks, outputs_, demos_)),
       queue_(config.live_queue, config.demo_queue, config.workers, {}, config.stream_queue_bytes),
       started_(std::chrono::steady_clock::now()),
@@ -204,7 +205,7 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
                  proto::format_shard(shard_), config_.streams.empty() ? "" : " matching ",
                  fmt::join(config_.streams, " "));
   if (answers_library_)
-    publish_tasks();
+    publish_tasks();  // tasks other daemons store or delete: Library refreshes every second
   else
     spdlog::info("uvdd: leaving the task library's commands to another daemon (answer-library)");
 }
@@ -496,7 +497,7 @@ void Daemon::request_task_subgoals(const uvd::control_t& control, const bus::Rec
   library_.request(control, where);
 }
 
-void Daemon::publish_tasks() { outputs_.tasks(task_list(tasks_)); }
+void Daemon::publish_tasks() { library_.announce(); }
 
 void Daemon::close_idle_demos() {
   const std::int64_t now = steady_ns();
@@ -598,8 +599,6 @@ void Daemon::publish_status() {
 void Daemon::poll(int timeout_ms) {
   bus_.handle(timeout_ms);
   if (std::chrono::steady_clock::now() - last_status_ >= std::chrono::seconds(1)) {
-    // Tasks other daemons sharing the data directory stored or deleted.
-    if (tasks_.refresh() && answers_library_) publish_tasks();
     close_idle_demos();
     evict_idle_streams();
     publish_status();

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <utility>
 
 #include "daemon/uvdd/subgoal_list.h"
@@ -20,13 +21,16 @@ using bus::steady_ns;
 // Requesters remembered at once; beyond it those whose bucket is full again are forgotten.
 constexpr std::size_t kMaxRequesters = 1024;
 constexpr double kRequestBurstS = 2.0;
+// How often the data directory is checked for other daemons' changes.
+constexpr auto kRefreshPeriod = std::chrono::seconds(1);
 
 }  // namespace
 
-Library::Library(TaskStore& tasks, Outputs& outputs, LibraryLimits limits)
+Library::Library(TaskStore& tasks, Outputs& outputs, LibraryLimits limits, bool announces)
     : tasks_(tasks),
       outputs_(outputs),
       limits_(limits),
+      announces_(announces),
       total_(TokenBucket::full(limits.total_rate * kRequestBurstS, steady_ns())),
       output_(TokenBucket::full(limits.output_rate, steady_ns())),
       thread_([this] { run(); }) {}
@@ -115,21 +119,47 @@ void Library::request(const uvd::control_t& control, const bus::Received& where)
   wake_.notify_one();
 }
 
+void Library::announce() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    announce_asked_ = true;
+  }
+  wake_.notify_one();
+}
+
+void Library::refresh_and_announce(bool asked) {
+  const bool changed = tasks_.refresh();
+  if (announces_ && (changed || asked)) outputs_.tasks(task_list(tasks_));
+}
+
 void Library::run() {
+  auto next_refresh = std::chrono::steady_clock::now() + kRefreshPeriod;
   for (;;) {
-    Request request;
+    std::optional<Request> request;
+    bool asked = false;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return stopping_ || !pending_.empty(); });
+      wake_.wait_until(lock, next_refresh,
+                       [this] { return stopping_ || announce_asked_ || !pending_.empty(); });
       if (stopping_) return;
-      request = std::move(pending_.front());
-      pending_.pop_front();
+      asked = std::exchange(announce_asked_, false);
+      if (!pending_.empty()) {
+        request = std::move(pending_.front());
+        pending_.pop_front();
+      }
     }
     try {
-      answer(request);
+      if (asked || std::chrono::steady_clock::now() >= next_refresh) {
+        next_refresh = std::chrono::steady_clock::now() + kRefreshPeriod;
+        refresh_and_announce(asked);
+      }
+      if (request) answer(*request);
     } catch (const std::exception& e) {
-      outputs_.error({request.control.stream, request.control.task_id, -1, request.channel},
-                     ErrorCode::kInternalError, e.what());
+      if (request)
+        outputs_.error({request->control.stream, request->control.task_id, -1, request->channel},
+                       ErrorCode::kInternalError, e.what());
+      else
+        spdlog::error("tasks: refreshing the library failed: {}", e.what());
     }
   }
 }
@@ -171,7 +201,7 @@ void Library::answer(const Request& request) {
     return;
   }
   const std::vector<uvd::subgoals_t> pages =
-      proto::split_pages(stored_task_subgoals(task->record, c.stream), limits_.max_page_bytes);
+      proto::split_pages(stored_task_subgoals(*task, c.stream), limits_.max_page_bytes);
   for (const uvd::subgoals_t& page : pages) {
     const auto bytes = static_cast<std::size_t>(page.getEncodedSize());
     if (bytes <= limits_.max_page_bytes) continue;

@@ -1,7 +1,9 @@
 #pragma once
 /// @file The task library's requests (LIST_TASKS, GET_TASK): admitted on the bus thread within
 /// rate limits, answered on a thread of their own within a byte rate, so that a flood of
-/// 45-byte requests for megabytes of answers never stalls the streams.
+/// 45-byte requests for megabytes of answers never stalls the streams. The same thread takes in
+/// what other daemons sharing the data directory changed (TaskStore::refresh(), every second)
+/// and announces the task list: task files are never read on the bus thread.
 
 #include <condition_variable>
 #include <cstddef>
@@ -37,7 +39,9 @@ struct LibraryLimits {
 /// answer whose single subgoal does not fit in max_page_bytes is refused with too_large.
 class Library {
  public:
-  Library(TaskStore& tasks, Outputs& outputs, LibraryLimits limits);
+  /// `announces`: this daemon publishes the task list when the library changes (the one
+  /// daemon of a fleet answering library commands); every daemon refreshes its store.
+  Library(TaskStore& tasks, Outputs& outputs, LibraryLimits limits, bool announces);
   /// Stops the answering thread (pending requests are dropped).
   ~Library();
   Library(const Library&) = delete;
@@ -48,6 +52,8 @@ class Library {
   /// True if a DELETE_TASK (answered on the bus thread) from this requester is within the rates;
   /// else publishes rate_limited. Bus thread.
   bool admit_delete(const uvd::control_t& control, const bus::Received& where);
+  /// Publishes the task list soon, off the bus thread (if `announces`). Any thread.
+  void announce();
   /// Stops the answering thread after the answer in progress (idempotent).
   void stop();
 
@@ -60,6 +66,8 @@ class Library {
   bool admit(const uvd::control_t& control, const std::string& channel, std::int64_t now_ns);
   void run();
   void answer(const Request& request);
+  // Takes in the data directory's changes; announces the list if it changed or was asked to.
+  void refresh_and_announce(bool asked);
   // Publishes `pages` one by one within the byte rate; false if stopped meanwhile.
   template <typename Page, typename Publish>
   bool publish_paced(const std::vector<Page>& pages, const Publish& publish);
@@ -68,6 +76,7 @@ class Library {
   TaskStore& tasks_;
   Outputs& outputs_;
   LibraryLimits limits_;
+  bool announces_;
   // Bus thread only.
   std::map<std::string, TokenBucket> per_requester_;
   TokenBucket total_;
@@ -76,6 +85,7 @@ class Library {
   std::condition_variable wake_;
   std::deque<Request> pending_;
   bool stopping_ = false;
+  bool announce_asked_ = false;
   TokenBucket output_;  // answering thread only
   std::thread thread_;  // last: started once the rest is ready
 };

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
         std::cerr << "uvdd: error: " << e.what() << "\n";
         return 2;
       }
-      TaskStore tasks(config.data_dir);
+      TaskStore tasks(config.data_dir, static_cast<std::size_t>(config.max_task_memory));
       auto bus = uvd::bus::make_lcm_bus(config.lcm_url);
       Daemon daemon(config, *bus, *encoder, tasks);
       spdlog::info("uvdd: serving on {}", config.lcm_url);

@@ -382,7 +382,7 @@ bool StreamProcessor::repeat_stored_demo(const ControlJob& job) {
   // see it (a long demo takes a while): that publication answers it. Without this, repeats
   // queued behind a long demo would each send all its pages again.
   if (job.recv_ns != 0 && job.recv_ns < last_list_published_ns_) return true;
-  publish_final_list(stored_task_subgoals(task->record, stream_));
+  publish_final_list(stored_task_subgoals(*task, stream_));
   spdlog::info("stream {}: END_DEMO '{}' repeated: the stored task's subgoals sent again", stream_,
                job.control.episode);
   return true;

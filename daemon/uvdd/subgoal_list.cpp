@@ -6,7 +6,10 @@
 
 namespace uvd::uvdd {
 
-uvd::subgoals_t subgoal_list(const uvd::task_t& task) {
+namespace {
+
+// subgoal_list() without the embeddings.
+uvd::subgoals_t subgoal_list_without_embeddings(const uvd::task_t& task) {
   uvd::subgoals_t out{};
   out.episode = task.id;
   out.encoder = task.encoder;
@@ -19,18 +22,26 @@ uvd::subgoals_t subgoal_list(const uvd::task_t& task) {
   out.num_subgoals = task.num_subgoals;
   out.subgoals = task.subgoals;
   out.budgets = task.budgets;
-  for (const int row : task.subgoals) {
-    out.subgoal_frames.push_back(task.frame_indices[row]);
-    out.embeddings.push_back(task.embeddings[row]);
-  }
+  for (const int row : task.subgoals) out.subgoal_frames.push_back(task.frame_indices[row]);
   out.thumbnails = task.thumbnails;
   out.num_missing = task.num_missing;
   out.missing_frames = task.missing_frames;
   return out;
 }
 
-uvd::subgoals_t stored_task_subgoals(const uvd::task_t& task, const std::string& stream) {
-  uvd::subgoals_t out = subgoal_list(task);
+}  // namespace
+
+uvd::subgoals_t subgoal_list(const uvd::task_t& task) {
+  uvd::subgoals_t out = subgoal_list_without_embeddings(task);
+  for (const int row : task.subgoals) out.embeddings.push_back(task.embeddings[row]);
+  return out;
+}
+
+uvd::subgoals_t stored_task_subgoals(const StoredTask& task, const std::string& stream) {
+  uvd::subgoals_t out = subgoal_list_without_embeddings(task.record);
+  for (int k = 0; k < task.subgoals.rows(); ++k)
+    out.embeddings.emplace_back(task.subgoals.row(k).data(),
+                                task.subgoals.row(k).data() + task.subgoals.cols());
   out.utime = bus::now_utime();
   out.stream = stream;
   out.is_final = true;

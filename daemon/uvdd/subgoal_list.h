@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "daemon/uvdd/task_store.h"
 #include "uvd/subgoals_t.hpp"
 #include "uvd/task_t.hpp"
 
@@ -15,8 +16,9 @@ namespace uvd::uvdd {
 /// decompose_ms (left 0 / empty / false). `task` must be valid (validate_task).
 uvd::subgoals_t subgoal_list(const uvd::task_t& task);
 
-/// The answer to GET_TASK: the final list of stored task `task`, echoing `stream`
-/// (is_final and stored true, num_dropped -1 since a task does not keep it, decompose_ms 0).
-uvd::subgoals_t stored_task_subgoals(const uvd::task_t& task, const std::string& stream);
+/// The answer to GET_TASK: the final list of stored task `task` (its subgoal embeddings from
+/// its matrix: its record keeps no embedding rows), echoing `stream` (is_final and stored true,
+/// num_dropped -1 since a task does not keep it, decompose_ms 0).
+uvd::subgoals_t stored_task_subgoals(const StoredTask& task, const std::string& stream);
 
 }  // namespace uvd::uvdd

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -98,8 +99,12 @@ void remove_quietly(const fs::path& path) {
 std::shared_ptr<const StoredTask> make_stored_task(uvd::task_t record) {
   auto task = std::make_shared<StoredTask>();
   task->frames.resize(record.num_frames, record.dim);
-  for (int t = 0; t < record.num_frames; ++t)
+  for (int t = 0; t < record.num_frames; ++t) {
     for (int j = 0; j < record.dim; ++j) task->frames(t, j) = record.embeddings[t][j];
+    std::vector<float>().swap(record.embeddings[t]);  // each row is held once
+  }
+  record.embeddings.clear();
+  record.embeddings.shrink_to_fit();
   task->subgoals.resize(record.num_subgoals, record.dim);
   for (int k = 0; k < record.num_subgoals; ++k)
     task->subgoals.row(k) = task->frames.row(record.subgoals[k]);
@@ -107,6 +112,14 @@ std::shared_ptr<const StoredTask> make_stored_task(uvd::task_t record) {
   task->labels.assign(record.labels.begin(), record.labels.end());
   task->record = std::move(record);
   return task;
+}
+
+std::size_t StoredTask::memory_bytes() const {
+  std::size_t bytes = sizeof(StoredTask) + sizeof(float) * (frames.size() + subgoals.size());
+  for (const auto& thumbnail : record.thumbnails) bytes += thumbnail.data.size();
+  bytes += sizeof(int) * (record.frame_indices.size() + record.labels.size() + labels.size() +
+                          record.missing_frames.size());
+  return bytes;
 }
 
 uvd::task_info_t task_info(const uvd::task_t& r) {
@@ -130,9 +143,10 @@ uvd::task_list_t task_list(const TaskStore& store) {
   return list;
 }
 
-TaskStore::TaskStore(const fs::path& data_dir)
+TaskStore::TaskStore(const fs::path& data_dir, std::size_t max_loaded_bytes)
     : directory_(data_dir / proto::kTasksSubdir),
-      temporary_tag_(fmt::format("{}-{}", host_name(), ::getpid())) {
+      temporary_tag_(fmt::format("{}-{}", host_name(), ::getpid())),
+      max_loaded_bytes_(max_loaded_bytes) {
   const std::optional<std::string> read_only = write_problem(directory_);
   // A read-only data directory may have no tasks directory: then it has no tasks.
   std::error_code ec;
@@ -141,7 +155,8 @@ TaskStore::TaskStore(const fs::path& data_dir)
     refresh();
   }
   if (ec) throw StorageError(fmt::format("{}: cannot open: {}", directory_.string(), ec.message()));
-  spdlog::info("tasks: {} loaded from {}", tasks_.size(), fs::absolute(directory_).string());
+  spdlog::info("tasks: {} in {} (each loaded when first needed; up to {} MiB kept loaded)",
+               tasks_.size(), fs::absolute(directory_).string(), max_loaded_bytes_ >> 20);
   if (read_only)
     spdlog::warn(
         "tasks: {} is read-only ({}): serving its {} tasks; new tasks cannot be stored "
@@ -171,18 +186,32 @@ void TaskStore::handle_temporaries(bool remove_temporaries) {
   if (ec) throw StorageError(fmt::format("{}: cannot list: {}", directory_.string(), ec.message()));
 }
 
-std::optional<TaskStore::Loaded> TaskStore::load(const std::string& id) const {
+std::optional<TaskStore::Entry> TaskStore::read_summary(const std::string& id) const {
   const fs::path path = path_of(id);
   const std::optional<FileStamp> stamp = stamp_of(path);
   if (!stamp) return std::nullopt;  // not there (or removed meanwhile)
   try {
-    uvd::task_t record = read_file(path);
-    if (record.id != id)
-      throw StorageError(fmt::format("{}: holds task '{}'", path.string(), record.id));
-    return Loaded{make_stored_task(std::move(record)), *stamp};
+    uvd::task_info_t info = proto::read_task_summary(path.string());
+    if (info.id != id)
+      throw StorageError(fmt::format("{}: holds task '{}'", path.string(), info.id));
+    return Entry{*stamp, std::move(info), nullptr, 0};
   } catch (const std::exception& e) {
     spdlog::error("tasks: skipping {}: {}", path.string(), e.what());
     return std::nullopt;
+  }
+}
+
+std::shared_ptr<const StoredTask> TaskStore::load(const std::string& id) const {
+  const fs::path path = path_of(id);
+  if (!stamp_of(path)) return nullptr;  // not there (or removed meanwhile)
+  try {
+    uvd::task_t record = read_file(path);
+    if (record.id != id)
+      throw StorageError(fmt::format("{}: holds task '{}'", path.string(), record.id));
+    return make_stored_task(std::move(record));
+  } catch (const std::exception& e) {
+    spdlog::error("tasks: cannot load {}: {}", path.string(), e.what());
+    return nullptr;
   }
 }
 
@@ -193,8 +222,9 @@ bool TaskStore::refresh() {
   std::map<std::string, FileStamp> known;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    unload_over_budget("");  // what streams stopped holding since
     if (mtime == scanned_mtime_ns_ && !scanned_recent_change_) return false;
-    for (const auto& [id, loaded] : tasks_) known[id] = loaded.stamp;
+    for (const auto& [id, entry] : tasks_) known[id] = entry.stamp;
   }
   const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                std::chrono::system_clock::now().time_since_epoch())
@@ -212,15 +242,19 @@ bool TaskStore::refresh() {
     spdlog::warn("tasks: cannot list {}: {}", directory_.string(), ec.message());
     return false;
   }
-  std::map<std::string, Loaded> fresh;
+  std::map<std::string, Entry> fresh;
   for (const auto& [id, stamp] : on_disk) {
     const auto it = known.find(id);
     if (it != known.end() && it->second == stamp) continue;
-    if (auto loaded = load(id)) fresh[id] = std::move(*loaded);
+    if (auto summary = read_summary(id)) fresh[id] = std::move(*summary);
   }
   std::lock_guard<std::mutex> lock(mutex_);
   bool changed = !fresh.empty();
-  for (auto& [id, loaded] : fresh) tasks_[id] = std::move(loaded);
+  for (auto& [id, entry] : fresh) {
+    Entry& slot = tasks_[id];
+    if (slot.stamp == entry.stamp && slot.task) continue;  // put() here meanwhile
+    slot = std::move(entry);  // new, or rewritten: the old version is unloaded
+  }
   for (auto it = tasks_.begin(); it != tasks_.end();) {
     // A task put() after the listing is kept: only one whose file is gone is forgotten.
     if (on_disk.count(it->first) != 0 || fs::exists(path_of(it->first))) {
@@ -279,7 +313,8 @@ std::shared_ptr<const StoredTask> TaskStore::put(uvd::task_t record) {
   const FileStamp stamp = stamp_of(final_path).value_or(FileStamp{});
   auto task = make_stored_task(std::move(record));
   std::lock_guard<std::mutex> lock(mutex_);
-  tasks_[task->record.id] = {task, stamp};
+  tasks_[task->record.id] = {stamp, task_info(task->record), task, ++use_clock_};
+  unload_over_budget(task->record.id);
   return task;
 }
 
@@ -319,22 +354,65 @@ void TaskStore::create_from(const fs::path& temporary, const fs::path& final_pat
 }
 
 std::shared_ptr<const StoredTask> TaskStore::get(const std::string& id) {
+  if (proto::task_id_problem(id)) return nullptr;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto it = tasks_.find(id);
-    if (it != tasks_.end()) return it->second.task;
+    if (it != tasks_.end() && it->second.task) {
+      it->second.last_used = ++use_clock_;
+      return it->second.task;
+    }
   }
-  // Stored by another daemon sharing the directory since the last refresh()?
-  if (proto::task_id_problem(id)) return nullptr;
-  std::optional<Loaded> loaded = load(id);
-  if (!loaded) return nullptr;
+  // Not loaded (or stored by another daemon sharing the directory since the last refresh()):
+  // read outside the lock.
+  const std::optional<FileStamp> stamp = stamp_of(path_of(id));
+  std::shared_ptr<const StoredTask> task = load(id);
+  if (!task || !stamp) return nullptr;
   std::lock_guard<std::mutex> lock(mutex_);
-  Loaded& slot = tasks_[id];
-  if (!slot.task) slot = std::move(*loaded);
-  return slot.task;
+  Entry& entry = tasks_[id];
+  if (!entry.task) {  // else another thread loaded it meanwhile: one copy is kept
+    entry.stamp = *stamp;
+    entry.info = task_info(task->record);
+    entry.task = std::move(task);
+  }
+  entry.last_used = ++use_clock_;
+  unload_over_budget(id);
+  return entry.task;
 }
 
-bool TaskStore::contains(const std::string& id) { return get(id) != nullptr; }
+bool TaskStore::contains(const std::string& id) {
+  if (proto::task_id_problem(id)) return false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (tasks_.count(id) != 0) return true;
+  }
+  // Stored by another daemon sharing the directory since the last refresh()?
+  std::optional<Entry> summary = read_summary(id);
+  if (!summary) return false;
+  std::lock_guard<std::mutex> lock(mutex_);
+  tasks_.emplace(id, std::move(*summary));  // unless get() or refresh() took it in meanwhile
+  return true;
+}
+
+void TaskStore::unload_over_budget(const std::string& keep) {
+  std::size_t loaded = 0;
+  for (const auto& [id, entry] : tasks_)
+    if (entry.task) loaded += entry.task->memory_bytes();
+  while (loaded > max_loaded_bytes_) {
+    // The least recently used task only the store holds (use_count 1: no stream follows it,
+    // no answer is being built from it).
+    Entry* oldest = nullptr;
+    for (auto& [id, entry] : tasks_)
+      if (entry.task && id != keep && entry.task.use_count() == 1 &&
+          (oldest == nullptr || entry.last_used < oldest->last_used))
+        oldest = &entry;
+    if (oldest == nullptr) return;  // the rest is in use
+    loaded -= oldest->task->memory_bytes();
+    spdlog::debug("tasks: unloading '{}' (max loaded bytes {})", oldest->info.id,
+                  max_loaded_bytes_);
+    oldest->task.reset();
+  }
+}
 
 bool TaskStore::remove(const std::string& id) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -352,13 +430,27 @@ bool TaskStore::remove(const std::string& id) {
 std::vector<uvd::task_info_t> TaskStore::list() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<uvd::task_info_t> out;
-  for (const auto& [id, loaded] : tasks_) out.push_back(task_info(loaded.task->record));
+  for (const auto& [id, entry] : tasks_) out.push_back(entry.info);
   return out;
 }
 
 int TaskStore::size() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return static_cast<int>(tasks_.size());
+}
+
+std::size_t TaskStore::loaded_bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::size_t bytes = 0;
+  for (const auto& [id, entry] : tasks_)
+    if (entry.task) bytes += entry.task->memory_bytes();
+  return bytes;
+}
+
+int TaskStore::loaded_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(std::count_if(tasks_.begin(), tasks_.end(),
+                                        [](const auto& kv) { return kv.second.task != nullptr; }));
 }
 
 }  // namespace uvd::uvdd

@@ -31,16 +31,20 @@ struct TaskExistsError : StorageError {
   using StorageError::StorageError;
 };
 
-/// A stored task with its matrices ready for the core.
+/// A stored task with its matrices ready for the core. Its embeddings are held once, in
+/// `frames`: `record` keeps everything else of the file but not its embedding rows (empty).
 struct StoredTask {
-  uvd::task_t record;        ///< What is on disk.
+  uvd::task_t record;        ///< What is on disk, less `embeddings`.
   Embeddings frames;         ///< Embedding of every demo frame (num_frames x dim).
   Embeddings subgoals;       ///< Embeddings of the subgoal frames (num_subgoals x dim).
   std::vector<int> budgets;  ///< Budget of each subgoal.
   std::vector<int> labels;   ///< Subgoal index of every demo frame.
+  /// Bytes it holds in memory (matrices, thumbnails and the per-frame arrays).
+  std::size_t memory_bytes() const;
 };
 
-/// Builds the matrices of a validated record (proto::validate_task).
+/// Builds the matrices of a validated record (proto::validate_task), moving its embedding rows
+/// into them one by one (so that they are never held twice for long).
 std::shared_ptr<const StoredTask> make_stored_task(uvd::task_t record);
 
 /// The summary of a task published on the TASKS channel.
@@ -53,16 +57,27 @@ uvd::task_list_t task_list(const TaskStore& store);
 /// Tasks on disk, one `<id>.task` file each (the LCM encoding of uvd::task_t). Thread-safe.
 /// Several daemons may share one data directory (on one host, or on several through a shared
 /// file system): each sees the others' tasks through get() and refresh().
+///
+/// The store knows every task by its summary (read from the file's header and subgoal rows, a
+/// few KB whatever the file's size) and loads a task's embeddings only when get() first needs
+/// them. Loaded tasks are kept up to `max_loaded_bytes` in all: beyond it, the least recently
+/// used ones that nobody holds (no stream follows them, no answer is being sent) are unloaded,
+/// to be read again when next needed. A task somebody holds is never unloaded, so the budget
+/// may be exceeded by the tasks in use.
 class TaskStore {
  public:
+  /// Loaded tasks kept by default: 1 GiB.
+  static constexpr std::size_t kDefaultMaxLoadedBytes = std::size_t{1} << 30;
+
   /// Opens (creating if needed) `data_dir`/tasks, removes leftover temporary files (those
-  /// older than a minute: a younger one may be another daemon's write in progress) and loads
-  /// every task; unreadable ones are logged and skipped. A directory that cannot be written
-  /// (read-only file system, no permission) is served read-only: its tasks (none if a
-  /// read-only data directory has no tasks directory) are loaded, its leftover temporaries
-  /// left in place (they are never loaded), and a warning is logged. Throws StorageError if
-  /// the directory cannot be created (other than read-only) or read.
-  explicit TaskStore(const std::filesystem::path& data_dir);
+  /// older than a minute: a younger one may be another daemon's write in progress) and reads
+  /// the summary of every task (not its embeddings); unreadable ones are logged and skipped. A
+  /// directory that cannot be written (read-only file system, no permission) is served read-only:
+  /// its tasks (none if a read-only data directory has no tasks directory) are loaded, its leftover
+  /// temporaries left in place (they are never loaded), and a warning is logged. Throws
+  /// StorageError if the directory cannot be created (other than read-only) or read.
+  explicit TaskStore(const std::filesystem::path& data_dir,
+                     std::size_t max_loaded_bytes = kDefaultMaxLoadedBytes);
 
   /// Writes a new task atomically (temporary file, fsync, a rename that never replaces, fsync
   /// of the directory) and makes it visible. An existing task is never overwritten, even one
@@ -74,23 +89,29 @@ class TaskStore {
   /// file is removed at once, so a full disk gets its space back) or if the directory is
   /// read-only (the message names the directory and says "read-only").
   std::shared_ptr<const StoredTask> put(uvd::task_t record);
-  /// The task with this id, or null. One stored by another process since the last refresh()
-  /// is read from its file.
+  /// The task with this id, or null; read from its file if it is not loaded (one stored by
+  /// another process since the last refresh() too, and one unloaded meanwhile), which takes
+  /// as long as the file is big: never call it on the bus thread.
   std::shared_ptr<const StoredTask> get(const std::string& id);
-  /// True if a task with this id exists.
+  /// True if a task with this id exists: known, or a valid file is there (of which only the
+  /// summary is read, a few KB).
   bool contains(const std::string& id);
   /// Deletes a task (file and memory); false if there was none. Throws StorageError on I/O or
   /// if the directory is read-only (the task stays).
   bool remove(const std::string& id);
-  /// Takes in what other processes changed in the directory since the last call (new and
-  /// rewritten task files are read, removed ones forgotten); true if the library changed. One
-  /// stat of the directory when nothing changed (its modification time), so it can run every
-  /// second.
+  /// Takes in what other processes changed in the directory since the last call: new and
+  /// rewritten task files become known (their summaries are read, never their embeddings;
+  /// a rewritten one loaded is unloaded), removed ones forgotten; true if the library
+  /// changed. One stat of the directory when nothing changed (its modification time), so it
+  /// can run every second. Then unloads what the budget requires.
   bool refresh();
   /// Summaries of every task, sorted by id.
   std::vector<uvd::task_info_t> list() const;
   /// Number of tasks.
   int size() const;
+  /// Bytes of the tasks loaded now (StoredTask::memory_bytes()), and how many are loaded.
+  std::size_t loaded_bytes() const;
+  int loaded_count() const;
   /// The directory holding the task files.
   const std::filesystem::path& directory() const { return directory_; }
 
@@ -107,9 +128,12 @@ class TaskStore {
       return inode == o.inode && mtime_ns == o.mtime_ns && size == o.size;
     }
   };
-  struct Loaded {
-    std::shared_ptr<const StoredTask> task;
+  /// What the store knows of one task file.
+  struct Entry {
     FileStamp stamp;
+    uvd::task_info_t info;
+    std::shared_ptr<const StoredTask> task;  ///< Null while not loaded.
+    std::uint64_t last_used = 0;             ///< use_clock_ at its last get() or put()
   };
 
   /// The stamp of the file at `path`, or nullopt if there is none.
@@ -121,13 +145,21 @@ class TaskStore {
   /// Removes (if `remove_temporaries`) or leaves the leftover temporaries of the directory
   /// (constructor only).
   void handle_temporaries(bool remove_temporaries);
-  /// Reads the task file of `id`; nullopt if there is none, or if it is unreadable (logged).
-  std::optional<Loaded> load(const std::string& id) const;
+  /// Reads the summary of the task file of `id`; nullopt if there is none, or if it is
+  /// unreadable (logged).
+  std::optional<Entry> read_summary(const std::string& id) const;
+  /// Reads the whole task file of `id`; null if there is none, or if it is unreadable (logged).
+  std::shared_ptr<const StoredTask> load(const std::string& id) const;
+  /// Unloads the least recently used tasks nobody else holds until the loaded ones fit in
+  /// max_loaded_bytes_; `keep` stays. Called with mutex_ held.
+  void unload_over_budget(const std::string& keep);
 
   std::filesystem::path directory_;
   std::string temporary_tag_;  // HOST-PID: temporaries of daemons sharing it never collide
   mutable std::mutex mutex_;
-  std::map<std::string, Loaded> tasks_;
+  std::size_t max_loaded_bytes_;
+  std::map<std::string, Entry> tasks_;
+  std::uint64_t use_clock_ = 0;
   std::int64_t scanned_mtime_ns_ = -1;  // the directory's at the last refresh()
   bool scanned_recent_change_ = true;   // that change was under 2 s old (may hide another)
   std::atomic<std::uint64_t> write_counter_{0};

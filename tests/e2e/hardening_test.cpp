@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -26,6 +27,7 @@
 #include "daemon/bus/bus.h"
 #include "proto_lcm/channels.h"
 #include "proto_lcm/image_codec.h"
+#include "proto_lcm/shard.h"
 #include "proto_lcm/task_file.h"
 #include "tests/e2e/e2e_fixture.h"
 #include "tests/proto_lcm/wire_bytes.h"
@@ -1032,6 +1034,133 @@ TEST_F(Hardening, AFloodOfGetTaskRequestsLeavesAGoodStreamServed) {
   // An honest client (one request a second until the answer) still gets the task.
   client::Client late({kUrl, prefix_});
   EXPECT_EQ(late.fetch_task_subgoals("wide", std::chrono::seconds(10)).num_subgoals, 14);
+}
+
+// The first stream id of the form `base`0, `base`1, ... that shard `index` of 2 serves.
+std::string stream_of_shard(const std::string& base, int index) {
+  for (int k = 0;; ++k)
+    if (proto::shard_of(base + std::to_string(k), 2) == index) return base + std::to_string(k);
+}
+
+// Issue 23, finding 5: after a big task was written, the bus thread read the new file in
+// refresh() (on every other daemon sharing the data directory, and on the daemon that stored
+// it when its heartbeat's refresh came before the store had registered the task): for a 262 MB
+// task the good stream on the same daemon had a 4.5 s gap, the other shard's 2.96 s. Task files
+// are now read only when a task is first needed, never on the bus thread; a rescan reads a new
+// file's summary (a few KB) on the library's thread.
+TEST_F(Hardening, StoringABigTaskLeavesTheGoodStreamsOfBothShardsServed) {
+  // Two daemons on one data directory; a good stream on each follows a small task while a big
+  // demo recorded on the first is stored.
+  const std::vector<std::string> options = {"--max-stream-rate",        "100000",
+                                            "--provisional-interval",   "0",
+                                            "--live-frame-deadline-ms", "0"};
+  std::vector<std::string> first = options;
+  first.insert(first.end(), {"--shard", "0/2"});
+  start_daemon(first);
+  std::vector<std::string> second_argv = {UVDD_BIN,
+                                          "--lcm-url",
+                                          kUrl,
+                                          "--prefix",
+                                          prefix_,
+                                          "--data-dir",
+                                          (dir_ / "data").string(),
+                                          "--shard",
+                                          "1/2",
+                                          "--live-queue",
+                                          "64",
+                                          "--log-level",
+                                          "info"};
+  second_argv.insert(second_argv.end(), options.begin(), options.end());
+  Process second(second_argv, (dir_ / "uvdd1.log").string());
+  const std::array<std::string, 2> good = {stream_of_shard("good", 0), stream_of_shard("good", 1)};
+  const std::string big_stream = stream_of_shard("big", 0);
+  const std::string demo = write_frames("demo", range(3 * kStage));
+  ASSERT_EQ(
+      run(cli("stream --frames " + demo + " --stream " + good[0] + " --demo t --fps 60 --wait"))
+          .first,
+      0);
+  client::Client client({kUrl, prefix_});
+  client.on_error([this](const uvd::error_t& e) { errors_.push_back(e); });
+  std::map<std::string, std::vector<Clock::time_point>> goals;
+  client.on_goal([&](const uvd::goal_t& g) { goals[g.stream].push_back(Clock::now()); });
+  bool stored = false;
+  client.on_subgoals([&](const uvd::subgoals_t& s) {
+    stored = stored || (s.episode == "big" && s.is_final && s.stored);
+  });
+  int embedded = 0;
+  client.on_embedding([&](const uvd::embedding_t& e) { embedded += e.episode == "big"; });
+  for (const auto& stream : good) client.follow_task(stream, "t");
+
+  // The big demo's frames first (200 frames of 65,536-d embeddings: a 52 MB task file), at 60
+  // a second; its END_DEMO comes while the good streams run.
+  constexpr int kBigFrames = 200;
+  constexpr int kDim = 65536;
+  std::vector<float> values(kDim);
+  cv::RNG rng(5);
+  client.begin_demo(big_stream, "big");
+  const auto sending = Clock::now();
+  for (int t = 0; t < kBigFrames; ++t) {
+    const auto due = sending + std::chrono::microseconds(16667) * t;
+    while (Clock::now() < due) client.handle(1);
+    for (float& v : values) v = static_cast<float>(rng.uniform(-1.0, 1.0));
+    client.send_embedding(big_stream, "big", t, client::Role::kDemo, "big-test-encoder", values);
+  }
+  for (auto until = Clock::now() + std::chrono::seconds(20);
+       embedded < kBigFrames && Clock::now() < until;)
+    client.handle(50);
+  ASSERT_EQ(embedded, kBigFrames) << "the big demo's frames were not all recorded";
+
+  // 30 Hz, END_DEMO after 1 s, until 4 s after the task was stored (the other shard takes in
+  // the directory's change within a second), at most 60 s.
+  constexpr int kMaxGoodFrames = 1800;
+  int good_frames = 0;
+  int stored_at = kMaxGoodFrames;
+  const auto start = Clock::now();
+  for (; good_frames < std::min(kMaxGoodFrames, stored_at + 120); ++good_frames) {
+    const auto due = start + std::chrono::microseconds(33333) * good_frames;
+    while (Clock::now() < due) client.handle(1);
+    for (const auto& stream : good)
+      client.send_frame(stream, "g", good_frames, client::Role::kLive,
+                        scene(good_frames % (3 * kStage)));
+    if (good_frames == 30) client.end_demo(big_stream, "big", kBigFrames);
+    if (stored && stored_at == kMaxGoodFrames) stored_at = good_frames;
+  }
+  const auto expected = static_cast<std::size_t>(good_frames);
+  const auto deadline = Clock::now() + std::chrono::seconds(5);
+  while ((goals[good[0]].size() < expected || goals[good[1]].size() < expected) &&
+         Clock::now() < deadline)
+    client.handle(50);
+  const auto longest_gap_s = [&](const std::string& stream) {
+    double gap = 0;
+    const std::vector<Clock::time_point>& at = goals[stream];
+    for (std::size_t k = 1; k < at.size(); ++k)
+      gap = std::max(gap, std::chrono::duration<double>(at[k] - at[k - 1]).count());
+    return gap;
+  };
+  std::error_code ec;
+  const std::uintmax_t big_bytes = fs::file_size(dir_ / "data" / "tasks" / "big.task", ec);
+  std::printf(
+      "a task of %.1f MB stored on shard 0 after %.1f s: its good stream %zu of %d goals, "
+      "longest gap %.3f s; shard 1's %zu of %d, longest gap %.3f s\n",
+      ec ? 0.0 : static_cast<double>(big_bytes) / 1e6, (stored_at - 30) / 30.0,
+      goals[good[0]].size(), good_frames, longest_gap_s(good[0]), goals[good[1]].size(),
+      good_frames, longest_gap_s(good[1]));
+  ASSERT_TRUE(stored) << errors_with("storage_failed");
+  for (const auto& stream : good) {
+    EXPECT_EQ(goals[stream].size(), expected) << stream;
+    // 30 Hz frames: a goal every 33 ms; the bound leaves room for this shared machine.
+    EXPECT_LT(longest_gap_s(stream), 0.5) << stream;
+  }
+  // The other shard reads the big task when a stream of its own first follows it (on a worker:
+  // 52 MB take seconds on this shared machine).
+  const auto asked = Clock::now();
+  EXPECT_EQ(client
+                .follow_task(good[1], "big", client::GoalMode::kDefault,
+                             client::RewardMode::kDefault, std::chrono::seconds(30))
+                .task_id,
+            "big");
+  std::printf("shard 1 followed the big task after %.2f s\n",
+              std::chrono::duration<double>(Clock::now() - asked).count());
 }
 
 }  // namespace

@@ -67,7 +67,7 @@ TEST(DaemonEmbeddings, SentEmbeddingsGiveTheSubgoalsAndGoalsOfTheFrames) {
   EXPECT_EQ(from_embeddings.subgoals, from_frames.subgoals);
   EXPECT_EQ(from_embeddings.budgets, from_frames.budgets);
   EXPECT_EQ(from_embeddings.embeddings, from_frames.embeddings);
-  EXPECT_EQ(h.store->get("emb")->record.embeddings, h.store->get("img")->record.embeddings);
+  EXPECT_EQ(h.store->get("emb")->frames, h.store->get("img")->frames);
   // No images: no thumbnails.
   for (const auto& t : from_embeddings.thumbnails) EXPECT_EQ(t.size, 0);
 

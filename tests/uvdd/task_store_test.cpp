@@ -19,9 +19,13 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "proto_lcm/task_file.h"
 
 namespace uvd::uvdd {
 namespace {
@@ -230,6 +234,77 @@ TEST(TaskStore, AnExistingTaskIsNeverOverwrittenByAnotherStore) {
     ++files;
   }
   EXPECT_EQ(files, 1);
+}
+
+// The summary of a task file is read from its header and subgoal rows only, and agrees with
+// the whole file; a file cut short is refused naming the field that runs past its end.
+TEST(TaskStore, ATaskFilesSummaryIsReadWithoutItsEmbeddings) {
+  TempDir dir;
+  TaskStore(dir.path).put(make_task("whole", 300, 64));
+  const fs::path file = dir.path / "tasks" / "whole.task";
+  const uvd::task_info_t summary = proto::read_task_summary(file.string());
+  const uvd::task_info_t expected = task_info(TaskStore::read_file(file));
+  EXPECT_EQ(summary.id, expected.id);
+  EXPECT_EQ(summary.encoder, expected.encoder);
+  EXPECT_EQ(summary.created_utime, expected.created_utime);
+  EXPECT_EQ(summary.num_frames, 300);
+  EXPECT_EQ(summary.dim, 64);
+  EXPECT_EQ(summary.subgoals, expected.subgoals);
+  EXPECT_EQ(summary.budgets, expected.budgets);
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir.path / "cut.task", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  try {
+    proto::read_task_summary((dir.path / "cut.task").string());
+    ADD_FAILURE() << "a file cut in half was summarized";
+  } catch (const proto::TaskFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("embeddings"), std::string::npos) << e.what();
+  }
+}
+
+// Issue 23, finding 9: every task was loaded at start and kept, at 2.4-5x its file's size.
+// Tasks are now loaded when first needed (get()), hold their embeddings once (about the file's
+// size), and beyond max-task-memory the least recently used one nobody holds is unloaded; one a
+// stream follows (held) stays, and an unloaded one is read again when next needed.
+TEST(TaskStore, TasksAreLoadedWhenNeededAndTheLeastRecentlyUsedUnloadedBeyondTheBudget) {
+  TempDir dir;
+  constexpr int kFrames = 64;
+  constexpr int kDim = 1024;  // 256 KiB of embeddings a task
+  {
+    TaskStore writer(dir.path);
+    for (int k = 0; k < 3; ++k) writer.put(make_task("t" + std::to_string(k), kFrames, kDim));
+  }
+  const std::uintmax_t file_bytes = fs::file_size(dir.path / "tasks" / "t0.task");
+  const std::size_t budget = 600 << 10;  // two tasks fit, not three
+  TaskStore store(dir.path, budget);
+  EXPECT_EQ(store.size(), 3);
+  EXPECT_EQ(store.loaded_count(), 0);  // summaries only
+  ASSERT_EQ(store.list().size(), 3u);
+  EXPECT_EQ(store.list()[2].num_frames, kFrames);
+
+  std::shared_ptr<const StoredTask> followed = store.get("t0");  // as a stream holds it
+  ASSERT_NE(followed, nullptr);
+  EXPECT_TRUE(followed->record.embeddings.empty());  // held once, in the matrix
+  const std::size_t bytes = followed->memory_bytes();
+  EXPECT_GT(static_cast<double>(bytes), 0.9 * static_cast<double>(file_bytes));
+  EXPECT_LT(static_cast<double>(bytes), 1.1 * static_cast<double>(file_bytes));
+  ASSERT_NE(store.get("t1"), nullptr);
+  EXPECT_EQ(store.loaded_count(), 2);
+  ASSERT_NE(store.get("t2"), nullptr);  // over the budget: t1 goes, t0 is held
+  EXPECT_EQ(store.loaded_count(), 2);
+  EXPECT_LE(store.loaded_bytes(), budget);
+  EXPECT_EQ(store.get("t0"), followed);  // the same copy, never unloaded while held
+
+  followed.reset();  // the stream follows another task now
+  // Read again; t2, the least recently used now, goes.
+  const std::shared_ptr<const StoredTask> again = store.get("t1");
+  ASSERT_NE(again, nullptr);
+  EXPECT_EQ(again->frames(5, 0), 5.0F);
+  EXPECT_EQ(again->frames.rows(), kFrames);
+  EXPECT_EQ(store.loaded_count(), 2);
+  EXPECT_LE(store.loaded_bytes(), budget);
+  EXPECT_EQ(store.size(), 3);  // unloaded, not forgotten
+  EXPECT_TRUE(store.contains("t0"));
 }
 
 std::vector<std::string> files_in(const fs::path& directory) {
