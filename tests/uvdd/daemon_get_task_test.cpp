@@ -172,12 +172,14 @@ TEST(DaemonGetTask, AnAnswerThatCannotBeSplitIntoPagesOfMaxOutputBytesIsRefused)
   Harness h("get_task_wide");
   const uvd::subgoals_t demo = record_demo_with_gaps(h, "demo-1");
   ASSERT_TRUE(demo.stored);
-  // The stored task again under another id, its embeddings 20,000-d (80 KB a subgoal).
+  // The stored task again under another id, its embeddings 20,000-d (80 KB a subgoal); a
+  // loaded task's record keeps no embedding rows (they are in its matrix).
   uvd::task_t wide = h.store->get("demo-1")->record;
   wide.id = "wide";
   wide.encoder = "wide-test-encoder";
   wide.dim = 20000;
-  for (auto& row : wide.embeddings) row.assign(20000, 0.5F);
+  wide.embeddings.assign(static_cast<std::size_t>(wide.num_frames),
+                         std::vector<float>(20000, 0.5F));
   h.store->put(wide);
   std::vector<uvd::subgoals_t> answers;
   h.client->on_subgoals([&](const uvd::subgoals_t& s) { answers.push_back(s); });

@@ -296,7 +296,7 @@ TEST(Daemon, BotCoreJpegStreamIsServedLikeNativeFrames) {
 TEST(Daemon, TaskOfAnotherEncoderIsRefusedForFramesOfThisOne) {
   Harness h("mismatch");
   record_demo(h, "cam0", "mine");
-  uvd::task_t foreign = h.store->get("mine")->record;
+  uvd::task_t foreign = TaskStore::read_file(h.store->directory() / "mine.task");
   foreign.id = "foreign";
   foreign.encoder = "ffffffffffffffff";
   h.store->put(foreign);
