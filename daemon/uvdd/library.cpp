@@ -98,11 +98,13 @@ void Library::request(const uvd::control_t& control, const bus::Received& where)
     return r.control.command == control.command && r.control.stream == control.stream &&
            r.control.task_id == control.task_id;
   };
+  // A repeat counts against the requester's rate before it is merged with the one pending, so a
+  // flood of the same request is told rate_limited whether or not its answer is still on the way.
+  if (!admit(control, where.channel, steady_ns())) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (std::any_of(pending_.begin(), pending_.end(), same)) return;  // answered by that one
   }
-  if (!admit(control, where.channel, steady_ns())) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stopping_) return;
