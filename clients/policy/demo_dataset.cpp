@@ -30,7 +30,7 @@ Embeddings embed_as_on_the_wire(const std::vector<cv::Mat>& frames, encode::Enco
 }  // namespace
 
 EmbeddedEpisode embed_episode(const sim::Episode& episode, const std::string& name,
-                              encode::Encoder& encoder) {
+                              encode::Encoder& encoder, encode::Encoder* subgoal_encoder) {
   if (episode.size() == 0) throw std::invalid_argument(name + ": empty episode");
   EmbeddedEpisode demo;
   demo.folder = name;
@@ -42,6 +42,9 @@ EmbeddedEpisode embed_episode(const sim::Episode& episode, const std::string& na
   demo.width = episode.frames.front().cols;
   demo.height = episode.frames.front().rows;
   demo.embeddings = embed_as_on_the_wire(episode.frames, encoder);
+  if (subgoal_encoder) {
+    demo.subgoal_embeddings = embed_as_on_the_wire(episode.frames, *subgoal_encoder);
+  }
   return demo;
 }
 

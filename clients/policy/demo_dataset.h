@@ -59,9 +59,10 @@ struct EmbeddedEpisode {
 };
 
 /// An episode recorded in-process (run_expert_episode), embedded like load_dataset would embed
-/// its saved frames; `name` stands in for the folder in messages.
+/// its saved frames; `name` stands in for the folder in messages. With `subgoal_encoder`, its
+/// embeddings of the same frames become subgoal_embeddings (as attach_subgoal_embeddings).
 EmbeddedEpisode embed_episode(const sim::Episode& episode, const std::string& name,
-                              encode::Encoder& encoder);
+                              encode::Encoder& encoder, encode::Encoder* subgoal_encoder = nullptr);
 
 /// Called after each demo is loaded with (loaded, total).
 using LoadProgress = std::function<void(int done, int total)>;

@@ -55,7 +55,8 @@ struct DemoSet {
 };
 
 DemoSet record_demos(const SweepSpec& spec, const std::vector<std::vector<sim::Subtask>>& orders,
-                     encode::Encoder& encoder, SweepResult& result, const SweepProgress& progress) {
+                     encode::Encoder& encoder, encode::Encoder* subgoal_encoder,
+                     SweepResult& result, const SweepProgress& progress) {
   sim::KitchenEnv env;
   sim::Renderer renderer(env.model(), spec.width, spec.height);
   const bool conditions = spec.new_start_rollouts > 0;
@@ -82,8 +83,8 @@ DemoSet record_demos(const SweepSpec& spec, const std::vector<std::vector<sim::S
         ++result.demos;
         result.demo_frames += episode.size();
         if (episode.success()) {
-          EmbeddedEpisode demo =
-              embed_episode(episode, sim::default_episode_id(orders[o], episode.seed), encoder);
+          EmbeddedEpisode demo = embed_episode(
+              episode, sim::default_episode_id(orders[o], episode.seed), encoder, subgoal_encoder);
           (conditioning ? set.conditioning : set.training[o]).push_back(std::move(demo));
           break;
         }
@@ -186,16 +187,17 @@ void evaluate_cell(const SweepSpec& spec, const std::vector<std::vector<sim::Sub
       add(o, demos.conditioning[o], std::move(seeds), true);
     }
   }
-  evaluate_rollouts(
-      encoder, policy, items, spec.rollout_max_steps, spec.relay,
-      [&](std::size_t i, std::uint64_t seed, const RolloutResult& r) {
-        const bool id = in_domain.count(tags[i].order) > 0;
-        RolloutTally& tally = tags[i].new_start ? (id ? cell.in_domain_new : cell.out_of_domain_new)
+  evaluate_rollouts(encoder, policy, items, spec.rollout_max_steps, spec.relay,
+                    [&](std::size_t i, std::uint64_t seed, const RolloutResult& r) {
+                      const bool id = in_domain.count(tags[i].order) > 0;
+                      RolloutTally& tally = tags[i].new_start
+                                                ? (id ? cell.in_domain_new : cell.out_of_domain_new)
                                                 : (id ? cell.in_domain : cell.out_of_domain);
-        tally.add(r);
-        cell.rollouts.push_back({tags[i].order, seed, tags[i].new_start, r.completed, r.steps});
-        policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
-      });
+                      tally.add(r);
+                      cell.rollouts.push_back({tags[i].order, seed, tags[i].new_start, r.completed,
+                                               r.steps, items[i].subgoals});
+                      policy_ms.insert(policy_ms.end(), r.policy_ms.begin(), r.policy_ms.end());
+                    });
 }
 
 SweepRow summarize_method(const std::string& method, const std::vector<SweepCell>& cells) {
@@ -232,13 +234,14 @@ std::vector<SweepRow> summarize_cells(const std::vector<LabelMethod>& methods,
 }
 
 SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
-                      const SweepProgress& progress, const CellDone& cell_done) {
+                      const SweepProgress& progress, const CellDone& cell_done,
+                      encode::Encoder* subgoal_encoder) {
   validate(spec);
   const std::int64_t start = bus::steady_ns();
   const std::vector<std::vector<sim::Subtask>> orders = sim::all_orders(spec.task_set);
   const int num_orders = static_cast<int>(orders.size());
   SweepResult result;
-  const DemoSet demos = record_demos(spec, orders, encoder, result, progress);
+  const DemoSet demos = record_demos(spec, orders, encoder, subgoal_encoder, result, progress);
   result.demo_seconds = bus::seconds_since(start);
 
   const EmbeddedEpisode* any = nullptr;

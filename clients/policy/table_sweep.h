@@ -65,11 +65,12 @@ void validate(const SweepSpec& spec);
 
 /// One rollout of a cell.
 struct SweepRollout {
-  int order = 0;           ///< Index into all_orders(task_set).
-  std::uint64_t seed = 0;  ///< Initial state.
-  bool new_start = false;  ///< From a new initial state (else from its demonstration's).
-  int completed = 0;       ///< Subtasks completed.
-  int steps = 0;           ///< Control steps taken.
+  int order = 0;              ///< Index into all_orders(task_set).
+  std::uint64_t seed = 0;     ///< Initial state.
+  bool new_start = false;     ///< From a new initial state (else from its demonstration's).
+  int completed = 0;          ///< Subtasks completed.
+  int steps = 0;              ///< Control steps taken.
+  std::vector<int> subgoals;  ///< Frames of its conditioning demonstration it relayed through.
 };
 
 /// One method trained and evaluated on one partition.
@@ -133,8 +134,11 @@ using CellDone = std::function<void(const SweepCell& cell)>;
 /// Runs the sweep in-process (the same rollout code as `uvd-policy evaluate`). Progress reports
 /// "demos" (demonstrations recorded) and then "train" (optimiser steps over all cells); a cell's
 /// rollouts run on a second thread while the next cell trains. `encoder` must allow concurrent
-/// encode() calls (every encoder does).
+/// encode() calls (every encoder does). With a `subgoal_encoder`, UVD (labels and rollout
+/// subgoals) decomposes that encoder's embeddings of each demonstration, while the policy sees
+/// `encoder`'s (as `uvd-policy train --subgoal-encoder`); the other methods do not use it.
 SweepResult run_sweep(const SweepSpec& spec, encode::Encoder& encoder,
-                      const SweepProgress& progress = {}, const CellDone& cell_done = {});
+                      const SweepProgress& progress = {}, const CellDone& cell_done = {},
+                      encode::Encoder* subgoal_encoder = nullptr);
 
 }  // namespace uvd::policy

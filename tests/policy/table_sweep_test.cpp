@@ -123,5 +123,39 @@ TEST(TableSweep, WithoutNewStateRolloutsNoConditioningDemoIsRecorded) {
   EXPECT_EQ(r.cells[0].rollouts.size(), 2u);
 }
 
+TEST(TableSweep, ASubgoalEncoderChangesOnlyTheUvdSubgoals) {
+  SweepSpec spec;
+  spec.task_set = {sim::Subtask::kLightSwitch, sim::Subtask::kMicrowave};
+  spec.partitions = 1;
+  spec.held_out = 1;
+  spec.demos_per_order = 1;
+  spec.rollouts_per_order = 1;
+  spec.new_start_rollouts = 0;
+  spec.methods = {parse_label_method("final", "--methods"), parse_label_method("uvd", "--methods")};
+  spec.train.steps = 1;
+  spec.train.batch_size = 8;
+  spec.width = spec.height = 64;
+  spec.rollout_max_steps = 3;
+  auto pixel = encode::make_encoder("pixel");
+  auto kitchen = encode::make_encoder("kitchen");
+  const SweepResult plain = run_sweep(spec, *pixel);
+  const SweepResult other = run_sweep(spec, *pixel, {}, {}, kitchen.get());
+  ASSERT_EQ(plain.cells.size(), 2u);
+  ASSERT_EQ(other.cells.size(), 2u);
+  const auto subgoals = [](const SweepCell& cell) {
+    std::vector<std::vector<int>> of_rollouts;
+    for (const SweepRollout& r : cell.rollouts) of_rollouts.push_back(r.subgoals);
+    return of_rollouts;
+  };
+  // final relays the last frame whatever the subgoal encoder; uvd decomposes the kitchen
+  // encoder's embeddings of the same demonstrations, not the pixel ones.
+  EXPECT_EQ(plain.cells[0].method, "final");
+  EXPECT_EQ(subgoals(plain.cells[0]), subgoals(other.cells[0]));
+  ASSERT_EQ(plain.cells[1].method, "uvd");
+  EXPECT_NE(subgoals(plain.cells[1]), subgoals(other.cells[1]));
+  EXPECT_EQ(plain.cells[1].rollouts.front().subgoals.back(),
+            other.cells[1].rollouts.front().subgoals.back());  // both end at the last frame
+}
+
 }  // namespace
 }  // namespace uvd::policy

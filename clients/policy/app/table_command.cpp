@@ -141,7 +141,7 @@ void write_table(const SweepSpec& spec, const SweepResult& r, const TableLabels&
 void run(const PolicyConfig& config) {
   require(config.out, "out");
   const SweepSpec spec = sweep_spec(config);
-  const TableLabels labels{config.encoder, config.timing};
+  const TableLabels labels{config.encoder, config.subgoal_encoder, config.timing};
   if (config.list_cells) {
     for (int c = 0; c < cell_count(spec); ++c) {
       std::printf("%d %s %d\n", c, spec.methods[c / spec.partitions].name().c_str(),
@@ -155,6 +155,9 @@ void run(const PolicyConfig& config) {
   }
   const int threads = set_torch_threads(config.threads);
   auto encoder = encode::make_encoder(config.encoder);
+  std::unique_ptr<encode::Encoder> subgoal_encoder;
+  if (!config.subgoal_encoder.empty())
+    subgoal_encoder = encode::make_encoder(config.subgoal_encoder);
   std::filesystem::create_directories(config.out);
 
   std::printf(
@@ -163,13 +166,15 @@ void run(const PolicyConfig& config) {
       "out, %zu proprioception entries ignored, grasp frames x%d, lead %d), %d rollout(s) per "
       "order from "
       "its demos' starts + %d from new states, max %d steps, "
-      "encoder %s, %dx%d, %d threads%s\n",
+      "encoder %s%s, %dx%d, %d threads%s\n",
       static_cast<int>(sim::all_orders(spec.task_set).size()), spec.held_out, spec.partitions,
       spec.demos_per_order, config.timing.c_str(), spec.dart_noise, spec.methods.size(),
       spec.train.steps, spec.train.batch_size, spec.train.input_dim, spec.train.drop_idle,
       spec.train.proprio_ignore.size(), spec.train.grasp_weight, spec.train.grasp_lead,
       spec.rollouts_per_order, spec.new_start_rollouts, spec.rollout_max_steps,
-      encoder->name().c_str(), spec.width, spec.height, threads,
+      encoder->name().c_str(),
+      subgoal_encoder ? (" (UVD on " + subgoal_encoder->name() + ")").c_str() : "", spec.width,
+      spec.height, threads,
       spec.only_cell < 0 ? "" : fmt::format("; cell {} only", spec.only_cell).c_str());
   std::fflush(stdout);
 
@@ -190,7 +195,8 @@ void run(const PolicyConfig& config) {
         // Every cell's line, --quiet too: a run of hours shows its results as they come.
         if (bars) std::fprintf(stderr, "\r\033[K");
         print_cell(cell);
-      });
+      },
+      subgoal_encoder.get());
   train_bar.finish();
   if (spec.only_cell < 0) {
     write_table(spec, r, labels, config.out);

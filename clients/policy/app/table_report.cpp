@@ -62,7 +62,8 @@ nlohmann::json cell_json(const SweepSpec& spec, const SweepCell& cell) {
                         {"seed", rollout.seed},
                         {"new_start", rollout.new_start},
                         {"completed", rollout.completed},
-                        {"steps", rollout.steps}});
+                        {"steps", rollout.steps},
+                        {"subgoals", rollout.subgoals}});
   }
   nlohmann::json j = {{"method", cell.method},
                       {"partition", cell.partition},
@@ -97,7 +98,8 @@ SweepCell cell_from_json(const nlohmann::json& j, const std::string& source) {
                              field<std::uint64_t>(r, "seed", source + ": rollouts"),
                              field<bool>(r, "new_start", source + ": rollouts"),
                              field<int>(r, "completed", source + ": rollouts"),
-                             field<int>(r, "steps", source + ": rollouts")});
+                             field<int>(r, "steps", source + ": rollouts"),
+                             field<std::vector<int>>(r, "subgoals", source + ": rollouts")});
   }
   return cell;
 }
@@ -107,34 +109,36 @@ nlohmann::json table_json(const SweepSpec& spec, const SweepResult& r, const Tab
   for (const SweepRow& row : r.rows) rows.push_back(row_json(row));
   nlohmann::json cells = nlohmann::json::array();
   for (const SweepCell& cell : r.cells) cells.push_back(cell_json(spec, cell));
-  return {{"encoder", labels.encoder},
-          {"partitions", spec.partitions},
-          {"held_out", spec.held_out},
-          {"demos_per_order", spec.demos_per_order},
-          {"rollouts_per_order", spec.rollouts_per_order},
-          {"new_start_rollouts", spec.new_start_rollouts},
-          {"dart_noise", spec.dart_noise},
-          {"drop_idle", spec.train.drop_idle},
-          {"input_dim", spec.train.input_dim},
-          {"proprio_ignored", spec.train.proprio_ignore},
-          {"grasp_weight", spec.train.grasp_weight},
-          {"grasp_lead", spec.train.grasp_lead},
-          {"learning_rate", spec.train.learning_rate},
-          {"timing", labels.timing},
-          {"width", spec.width},
-          {"height", spec.height},
-          {"steps", spec.train.steps},
-          {"batch_size", spec.train.batch_size},
-          {"rollout_max_steps", spec.rollout_max_steps},
-          {"demos", r.demos},
-          {"failed_demos", r.failed_demos},
-          {"demo_frames", r.demo_frames},
-          {"demo_seconds", r.demo_seconds},
-          {"train_seconds", r.train_seconds},
-          {"rollout_seconds", r.rollout_seconds},
-          {"wall_seconds", r.wall_seconds},
-          {"rows", rows},
-          {"cells", cells}};
+  return {
+      {"encoder", labels.encoder},
+      {"subgoal_encoder", labels.subgoal_encoder.empty() ? labels.encoder : labels.subgoal_encoder},
+      {"partitions", spec.partitions},
+      {"held_out", spec.held_out},
+      {"demos_per_order", spec.demos_per_order},
+      {"rollouts_per_order", spec.rollouts_per_order},
+      {"new_start_rollouts", spec.new_start_rollouts},
+      {"dart_noise", spec.dart_noise},
+      {"drop_idle", spec.train.drop_idle},
+      {"input_dim", spec.train.input_dim},
+      {"proprio_ignored", spec.train.proprio_ignore},
+      {"grasp_weight", spec.train.grasp_weight},
+      {"grasp_lead", spec.train.grasp_lead},
+      {"learning_rate", spec.train.learning_rate},
+      {"timing", labels.timing},
+      {"width", spec.width},
+      {"height", spec.height},
+      {"steps", spec.train.steps},
+      {"batch_size", spec.train.batch_size},
+      {"rollout_max_steps", spec.rollout_max_steps},
+      {"demos", r.demos},
+      {"failed_demos", r.failed_demos},
+      {"demo_frames", r.demo_frames},
+      {"demo_seconds", r.demo_seconds},
+      {"train_seconds", r.train_seconds},
+      {"rollout_seconds", r.rollout_seconds},
+      {"wall_seconds", r.wall_seconds},
+      {"rows", rows},
+      {"cells", cells}};
 }
 
 void print_tables(const SweepSpec& spec, const std::vector<SweepRow>& rows) {
@@ -161,9 +165,10 @@ void write_table_chart(const std::string& path, const SweepSpec& spec,
                        const std::vector<SweepRow>& rows, const TableLabels& labels) {
   report::BarChart chart;
   chart.title = fmt::format(
-      "GCBC in the kitchen: success and completion ({} encoder, mean +- std "
+      "GCBC in the kitchen: success and completion ({} encoder{}, mean +- std "
       "over {} partitions)",
-      labels.encoder, spec.partitions);
+      labels.encoder, labels.subgoal_encoder.empty() ? "" : ", UVD on " + labels.subgoal_encoder,
+      spec.partitions);
   chart.y_label = "fraction";
   chart.groups = {"in-domain success", "in-domain completion", "out-of-domain success",
                   "out-of-domain completion"};

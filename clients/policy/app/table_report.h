@@ -12,8 +12,9 @@ namespace uvd::policy {
 
 /// How the table was configured, for its files (the options that are not in the spec).
 struct TableLabels {
-  std::string encoder;  ///< --encoder as given.
-  std::string timing;   ///< --timing.
+  std::string encoder;          ///< --encoder as given.
+  std::string subgoal_encoder;  ///< --subgoal-encoder as given (empty: --encoder's).
+  std::string timing;           ///< --timing.
 };
 
 /// One cell: its method, partition, orders, counts per protocol, rollouts, loss and time.
