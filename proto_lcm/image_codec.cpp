@@ -92,6 +92,13 @@ uvd::image_data_t wire_image(const cv::Mat& rgb) {
   return encode(rgb, uvd::image_data_t::ENCODING_JPEG);
 }
 
+std::vector<cv::Mat> as_on_the_wire(const std::vector<cv::Mat>& frames) {
+  std::vector<cv::Mat> decoded;
+  decoded.reserve(frames.size());
+  for (const cv::Mat& frame : frames) decoded.push_back(decode(wire_image(frame)));
+  return decoded;
+}
+
 uvd::image_data_t thumbnail(const cv::Mat& rgb, int size) {
   const double scale = std::min(1.0, static_cast<double>(size) / std::max(rgb.cols, rgb.rows));
   cv::Mat small;

@@ -3,6 +3,7 @@
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 // An installed header: it includes the others by their public names (clients/lib/CMakeLists.txt).
 #include "bot_core/image_t.hpp"
@@ -29,6 +30,10 @@ uvd::image_data_t encode(const cv::Mat& rgb, std::int8_t encoding, int jpeg_qual
 /// Client::send_frame's default): JPEG at the default quality. The policy process and the
 /// in-process evaluator embed exactly these bytes, so both use this one function.
 uvd::image_data_t wire_image(const cv::Mat& rgb);
+
+/// Frames as a receiver of wire_image() sees them: each encoded and decoded again. Whatever
+/// embeds recorded frames to compare with live ones (training, task demos, reports) uses this.
+std::vector<cv::Mat> as_on_the_wire(const std::vector<cv::Mat>& frames);
 
 /// A small JPEG of an RGB image whose longer side is `size` pixels (never upscaled).
 uvd::image_data_t thumbnail(const cv::Mat& rgb, int size);

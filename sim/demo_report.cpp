@@ -54,10 +54,7 @@ DemoReportFiles write_demo_report(const Episode& demo, const std::vector<int>& s
   auto encoder = encode::make_encoder("pixel");
   report::DecompositionReport r;
   // The frames as `uvd-sim record` sends them (JPEG) and uvdd decodes them.
-  std::vector<cv::Mat> sent;
-  sent.reserve(demo.frames.size());
-  for (const cv::Mat& frame : demo.frames) sent.push_back(proto::decode(proto::wire_image(frame)));
-  r.embeddings = encoder->encode(sent);
+  r.embeddings = encoder->encode(proto::as_on_the_wire(demo.frames));
   r.subgoals = subgoals;
   r.thumbnails = demo.frames;
   for (int t = 0; t < demo.size(); ++t) r.times.push_back(t / kControlHz);

@@ -21,10 +21,7 @@ namespace {
 // sends them to uvdd and to the policy process, so training, relabeling and rollouts embed the
 // same images.
 Embeddings embed_as_on_the_wire(const std::vector<cv::Mat>& frames, encode::Encoder& encoder) {
-  std::vector<cv::Mat> decoded;
-  decoded.reserve(frames.size());
-  for (const cv::Mat& frame : frames) decoded.push_back(proto::decode(proto::wire_image(frame)));
-  return encoder.encode(decoded);
+  return encoder.encode(proto::as_on_the_wire(frames));
 }
 
 }  // namespace
