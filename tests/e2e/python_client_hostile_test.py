@@ -10,7 +10,6 @@ wait_status() and fetch_tasks().
 Usage (inside netns_run.sh): python_client_hostile_test.py PYTHON_DIR
 """
 import os
-import resource
 import socket
 import struct
 import sys
@@ -21,29 +20,12 @@ sys.path.insert(0, sys.argv[1])
 import uvdpy  # noqa: E402
 from uvdpy.msg import uvd  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from checks import check, declaring, failures, peak_rss_mib  # noqa: E402
+
 GROUP, PORT = "239.255.76.67", 7667
 URL = f"udpm://{GROUP}:{PORT}?ttl=0"
 PREFIX = "HOSTILE_"
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL", what)
-
-
-def peak_rss_mib():
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-
-
-def declaring(message, count_from_end, count):
-    data = bytearray(message.encode())
-    at = len(data) - count_from_end
-    data[at:at + 4] = struct.pack(">i", count)
-    return bytes(data)
-
-
 sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
 sender.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 0)
 sender.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_LOOP, 1)

@@ -13,15 +13,7 @@ import numpy as np
 
 sys.path.insert(0, sys.argv[1])
 import uvdpy  # noqa: E402
-
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL", what)
-
+from checks import check, failures  # noqa: E402
 
 client = uvdpy.Client("memq://")
 ticks = 0

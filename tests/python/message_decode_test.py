@@ -9,7 +9,6 @@ file-like input are refused or read as documented.
 Usage: message_decode_test.py PYTHON_DIR
 """
 import io
-import resource
 import signal
 import struct
 import sys
@@ -18,18 +17,7 @@ import time
 sys.path.insert(0, sys.argv[1])
 import uvdpy  # noqa: E402
 from uvdpy.msg import bot_core, uvd  # noqa: E402
-
-failures = []
-
-
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL", what)
-
-
-def peak_rss_mib():
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+from checks import check, declaring, failures, peak_rss_mib  # noqa: E402
 
 
 class TookTooLong(Exception):
@@ -41,14 +29,6 @@ def on_alarm(signum, frame):
 
 
 signal.signal(signal.SIGALRM, on_alarm)
-
-
-def declaring(message, count_from_end, count):
-    """`message`'s encoding with the int32 `count_from_end` bytes before its end set to count."""
-    data = bytearray(message.encode())
-    at = len(data) - count_from_end
-    data[at:at + 4] = struct.pack(">i", count)
-    return bytes(data)
 
 
 def decode_error(type_, data, limit_s=5):
