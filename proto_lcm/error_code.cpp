@@ -38,6 +38,7 @@ const std::vector<Entry>& table() {
       {ErrorCode::kNoTask, "no_task"},
       {ErrorCode::kStorageFailed, "storage_failed"},
       {ErrorCode::kShuttingDown, "shutting_down"},
+      {ErrorCode::kOverMemory, "over_memory"},
       {ErrorCode::kInternalError, "internal_error"},
   };
   return entries;

@@ -38,6 +38,7 @@ enum class ErrorCode {
   kNoTask,            ///< a live frame on a stream that follows no task
   kStorageFailed,     ///< the task could not be written or deleted
   kShuttingDown,      ///< the daemon is stopping
+  kOverMemory,        ///< a new demo or a demo frame refused: uvdd holds too much of --max-memory
   kInternalError,     ///< a bug: the daemon's last line of defence
 };
 

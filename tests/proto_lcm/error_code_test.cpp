@@ -68,6 +68,7 @@ TEST(ErrorCode, WireNamesAreFrozen) {
       {ErrorCode::kNoTask, "no_task"},
       {ErrorCode::kStorageFailed, "storage_failed"},
       {ErrorCode::kShuttingDown, "shutting_down"},
+      {ErrorCode::kOverMemory, "over_memory"},
       {ErrorCode::kInternalError, "internal_error"},
   };
   ASSERT_EQ(frozen.size(), every_enumerator().size());
