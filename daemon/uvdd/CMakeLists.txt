@@ -9,6 +9,7 @@ add_library(uvdd_lib
   library.cpp
   live_follower.cpp
   logging.cpp
+  memory_budget.cpp
   outputs.cpp
   stream_processor.cpp
   subgoal_list.cpp

@@ -22,6 +22,9 @@
 namespace uvd::uvdd {
 namespace {
 
+// The least max-memory but 0 (a few demos of large embeddings).
+constexpr std::int64_t kSmallestMaxMemory = std::int64_t{64} << 20;
+
 // Where Config keeps the decomposition parameters: declared once for the table and
 // decompose_params().
 const options::DecomposeFields<Config> kDecomposeFields{&Config::min_interval, &Config::gamma,
@@ -62,12 +65,22 @@ options::OptionTable<Config> build_table() {
           text("data-dir", &C::data_dir, proto::default_data_dir(), "path",
                "task library root; tasks live in DATA_DIR/tasks and survive restarts (default: "
                "$XDG_DATA_HOME/uvd, else ~/.local/share/uvd)"),
+          // 20 demos at once took uvdd from 78 MB to 3.67 GB, then bad_alloc (issue 23,
+          // finding 7): every per-stream limit held, nothing bounded their sum.
+          number("max-memory", &C::max_memory, std::int64_t{0}, std::int64_t{0},
+                 std::int64_t{1} << 44,
+                 "bytes uvdd may hold for its senders: queued jobs, demos being recorded (each "
+                 "counted 4 times: ending one copies it) and loaded tasks; past half of it a new "
+                 "demo is refused, past three quarters a demo frame is dropped (over_memory), "
+                 "live frames are always served (0 = half of the least of this machine's memory "
+                 "and the cgroup and rlimit limits; else at least 64 MiB)"),
           // Loaded tasks take about their file's size; their number was unbounded.
           number("max-task-memory", &C::max_task_memory, std::int64_t{1} << 30,
                  std::int64_t{1} << 20, std::int64_t{1} << 40,
-                 "bytes of loaded tasks kept in memory; a task is loaded when first needed "
-                 "(SET_TASK, GET_TASK), and beyond this the least recently used ones no stream "
-                 "follows are unloaded, to be read from their files again when next needed"),
+                 "bytes of loaded tasks kept in memory, at most a quarter of max-memory; a task "
+                 "is loaded when first needed (SET_TASK, GET_TASK), and beyond this the least "
+                 "recently used ones no stream follows are unloaded, to be read from their files "
+                 "again when next needed"),
           text("encoder", &C::encoder, "pixel", "pixel|kitchen|onnx:PATH|torchscript:PATH",
                "frozen visual encoder"),
           number("encoder-threads", &C::encoder_threads, 0, 0, 256,
@@ -285,6 +298,11 @@ void validate(const Config& config) {
     throw std::invalid_argument(std::string("shard: ") + e.what());
   }
   if (config.data_dir.empty()) throw std::invalid_argument("data-dir: is empty");
+  if (config.max_memory != 0 && config.max_memory < kSmallestMaxMemory)
+    throw std::invalid_argument(fmt::format(
+        "max-memory: {} bytes is less than {} (64 MiB), too little for one demo of large "
+        "embeddings; 0 takes half of this machine's memory",
+        config.max_memory, kSmallestMaxMemory));
   if (config.encoder.empty()) throw std::invalid_argument("encoder: is empty");
   if (config.stream_queue_bytes < config.max_frame_bytes)
     throw std::invalid_argument(fmt::format(

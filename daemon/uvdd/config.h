@@ -24,6 +24,7 @@ struct Config {
   bool any_lcm_provider = false;        ///< Accept an lcm_url of any provider, not only udpm/memq.
   std::string prefix;                   ///< Prefix of every channel name.
   std::string data_dir;                 ///< Task library root.
+  std::int64_t max_memory = 0;          ///< Budget of queues, open demos, loaded tasks (0: auto).
   std::int64_t max_task_memory = 0;     ///< Bytes of loaded tasks kept (LRU unloaded beyond).
   std::string encoder;                  ///< Encoder spec: pixel | onnx:PATH | torchscript:PATH.
   int encoder_threads = 0;              ///< Inference threads of the encoder (0 = one per core).

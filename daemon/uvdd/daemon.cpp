@@ -112,7 +112,7 @@ bool matches_any(const std::vector<std::string>& globs, const std::string& strea
 }
 
 Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tasks,
-                       Outputs& outputs, ActiveDemos& demos) {
+                       Outputs& outputs, ActiveDemos& demos, const MemoryBudget& memory) {
   proto::DecodeLimits limits;
   limits.max_pixels = c.max_pixels;
   const DecomposeParams decompose = decompose_params(c);
@@ -136,6 +136,7 @@ Services make_services(const Config& c, encode::Encoder& encoder, TaskStore& tas
                   tasks,
                   outputs,
                   demos,
+                  memory,
                   decompose,
                   relay,
                   reward,
@@ -166,7 +167,12 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
                              config.library_output_rate,
                              static_cast<std::size_t>(config.max_output_bytes)},
                answers_library(config)),
-      services_(make_services(config_, encoder, tasks, outputs_, demos_)),
+      memory_(effective_max_memory(config.max_memory),
+              [this] {
+                return MemoryUse{queue_.bytes(), demos_.bytes(),
+                                 static_cast<std::int64_t>(tasks_.loaded_bytes())};
+              }),
+      services_(make_services(config_, encoder, tasks, outputs_, demos_, memory_)),
       queue_(config.live_queue, config.demo_queue, config.workers, {}, config.stream_queue_bytes),
       started_(std::chrono::steady_clock::now()),
       last_status_(started_) {
@@ -200,6 +206,12 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
   spdlog::info("uvdd: encoder {} (fingerprint {}, dim {}), {} workers, {} tasks, channels {}*",
                encoder_.name(), encoder_.fingerprint(), encoder_.dim(), config_.workers,
                tasks_.size(), config_.prefix);
+  spdlog::info(
+      "uvdd: max-memory {} MiB{}: new demos refused past {:.0f}% of it, demo frames past {:.0f}% "
+      "(open demos counted {} times)",
+      memory_.max_bytes() >> 20, config_.max_memory > 0 ? "" : " (half of this machine's)",
+      100 * MemoryBudget::kNewDemoShare, 100 * MemoryBudget::kDemoFrameShare,
+      MemoryBudget::kDemoCopies);
   if (shard_.count > 1 || !config_.streams.empty())
     spdlog::info("uvdd {}: serving shard {} of the stream ids{}{}", daemon_id_,
                  proto::format_shard(shard_), config_.streams.empty() ? "" : " matching ",
@@ -385,6 +397,15 @@ void Daemon::enqueue_frame(StreamProcessor& processor, uvd::frame_t frame,
   const std::string episode = frame.episode;
   const int index = frame.frame_index;
   const bool demo = frame.role == uvd::frame_t::ROLE_DEMO;
+  // Past the budget's share for demo frames; live frames are bounded by count and served.
+  if (demo) {
+    if (auto why = memory_.demo_frame_refusal()) {
+      processor.count_dropped_demo(episode, index);
+      outputs_.error({processor.stream(), episode, index, where.channel}, ErrorCode::kOverMemory,
+                     *why);
+      return;
+    }
+  }
   switch (queue_.push(processor.lane(), FrameJob{std::move(frame), where.channel, where.recv_ns,
                                                  waited_ns, std::move(given)})) {
     case PushResult::kQueued:

@@ -16,6 +16,7 @@
 #include "daemon/encode/encoder.h"
 #include "daemon/uvdd/config.h"
 #include "daemon/uvdd/library.h"
+#include "daemon/uvdd/memory_budget.h"
 #include "daemon/uvdd/outputs.h"
 #include "daemon/uvdd/stream_processor.h"
 #include "daemon/uvdd/task_store.h"
@@ -99,6 +100,7 @@ class Daemon {
   Outputs outputs_;
   Library library_;  // after outputs_, which it publishes on
   ActiveDemos demos_;
+  MemoryBudget memory_;  // measures queue_, declared later: asked only once running
   Services services_;
   WorkQueue queue_;
   std::map<std::string, std::unique_ptr<StreamProcessor>> streams_;  // LCM thread only

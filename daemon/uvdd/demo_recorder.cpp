@@ -57,6 +57,7 @@ std::optional<FrameGap> DemoRecorder::add(int frame_index, const std::string& en
   dim_ = dim;
   embeddings_.insert(embeddings_.end(), embedding, embedding + dim_);
   frame_indices_.push_back(frame_index);
+  thumbnail_bytes_ += static_cast<std::int64_t>(thumbnail.data.size());
   thumbnails_.push_back(std::move(thumbnail));
   return gap;
 }
@@ -73,6 +74,13 @@ std::optional<FrameGap> DemoRecorder::close(int num_frames) {
   if (last_known + 1 >= end) return std::nullopt;
   missing_.add(last_known + 1, end - 1);
   return FrameGap{last_known + 1, end - 1};
+}
+
+std::int64_t DemoRecorder::memory_bytes() const {
+  return static_cast<std::int64_t>(sizeof(float) * embeddings_.size() +
+                                   sizeof(int) * frame_indices_.size() +
+                                   sizeof(uvd::image_data_t) * thumbnails_.size()) +
+         thumbnail_bytes_;
 }
 
 double DemoRecorder::missing_fraction() const {

@@ -57,6 +57,9 @@ class DemoRecorder {
   const std::string& episode() const { return episode_; }
   /// Frames recorded.
   int num_frames() const { return static_cast<int>(frame_indices_.size()); }
+  /// Bytes of what it recorded: embeddings, frame indices and thumbnails (not the vectors'
+  /// spare capacity, mostly untouched pages; MemoryBudget's copies cover a reallocation).
+  std::int64_t memory_bytes() const;
 
  private:
   // The record of what was recorded with subgoal rows `rows` (what the lists are built from).
@@ -70,6 +73,7 @@ class DemoRecorder {
   std::vector<float> embeddings_;  // row-major, num_frames x dim
   std::vector<int> frame_indices_;
   std::vector<uvd::image_data_t> thumbnails_;
+  std::int64_t thumbnail_bytes_ = 0;  // their data
   IndexRanges missing_;
   int dropped_ = 0;
   int next_index_ = 0;  // every index below is recorded or missing

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <exception>
 #include <iostream>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "daemon/uvdd/config.h"
 #include "daemon/uvdd/daemon.h"
 #include "daemon/uvdd/logging.h"
+#include "daemon/uvdd/memory_budget.h"
 #include "daemon/uvdd/task_store.h"
 
 int main(int argc, char** argv) {
@@ -35,7 +37,10 @@ int main(int argc, char** argv) {
         std::cerr << "uvdd: error: " << e.what() << "\n";
         return 2;
       }
-      TaskStore tasks(config.data_dir, static_cast<std::size_t>(config.max_task_memory));
+      // Loaded tasks count in max-memory: at most a quarter of it, so that demos fit beside.
+      const std::int64_t task_memory =
+          std::min(config.max_task_memory, effective_max_memory(config.max_memory) / 4);
+      TaskStore tasks(config.data_dir, static_cast<std::size_t>(task_memory));
       auto bus = uvd::bus::make_lcm_bus(config.lcm_url);
       Daemon daemon(config, *bus, *encoder, tasks);
       spdlog::info("uvdd: serving on {}", config.lcm_url);

@@ -84,6 +84,9 @@ void StreamProcessor::run(Job& job) noexcept {
   } catch (...) {
     ++rejected_;
   }
+  // What this stream's demo holds now: a demo that ended during the job (decomposed, its task
+  // stored and counted among the loaded tasks) was counted until here.
+  count_demo_bytes(demo_ ? demo_->memory_bytes() : 0);
 }
 
 StreamProcessor::AutoFrame StreamProcessor::next_auto_frame() {
@@ -336,6 +339,11 @@ void StreamProcessor::begin_demo(const ControlJob& job) {
           fmt::format("episode: demo '{}' is already being recorded", episode));
     return;
   }
+  // Before the budget is hit: the demos already open can still end, live frames are served.
+  if (auto why = services_.memory.new_demo_refusal()) {
+    refuse_demo(where, ErrorCode::kOverMemory, *why);
+    return;
+  }
   if (!services_.demos.claim(episode)) {
     refuse_demo(where, ErrorCode::kDemoActive,
                 fmt::format("episode: demo '{}' is being recorded on another stream", episode));
@@ -457,6 +465,9 @@ void StreamProcessor::end_demo(const ControlJob& job) {
                       "{} frames received",
                       list.num_missing, list.num_dropped, list.num_frames));
   }
+  // Its task is stored (and counted among the loaded tasks): what the recorder held is given
+  // back before its sender hears of it and begins another demo.
+  count_demo_bytes(0);
   publish_final_list(list);
   if (list.stored && services_.announce_tasks) services_.outputs.tasks(task_list(services_.tasks));
   spdlog::info("stream {}: demo '{}' ended: {} frames, {} subgoals{}", stream_, episode,
@@ -594,7 +605,13 @@ void StreamProcessor::abandon_demo(const std::string& why) {
                demo_->num_frames(), why);
   services_.demos.release(demo_->episode());
   demo_.reset();
+  count_demo_bytes(0);
   set_open_demo(std::nullopt);
+}
+
+void StreamProcessor::count_demo_bytes(std::int64_t bytes) {
+  services_.demos.add_bytes(bytes - demo_bytes_);
+  demo_bytes_ = bytes;
 }
 
 uvd::stream_status_t StreamProcessor::status(int queue_depth, double period_s) {

@@ -18,6 +18,7 @@
 #include "daemon/uvdd/demo_recorder.h"
 #include "daemon/uvdd/latency_stats.h"
 #include "daemon/uvdd/live_follower.h"
+#include "daemon/uvdd/memory_budget.h"
 #include "daemon/uvdd/outputs.h"
 #include "daemon/uvdd/task_store.h"
 #include "daemon/uvdd/token_bucket.h"
@@ -34,10 +35,15 @@ class ActiveDemos {
   bool claim(const std::string& episode);
   /// Releases `episode`.
   void release(const std::string& episode);
+  /// Adds `delta` to the bytes the demos being recorded or ended hold (for MemoryBudget).
+  void add_bytes(std::int64_t delta) { bytes_ += delta; }
+  /// The bytes the demos being recorded or ended hold; never waits for a lock.
+  std::int64_t bytes() const { return bytes_.load(std::memory_order_relaxed); }
 
  private:
   std::mutex mutex_;
   std::set<std::string> episodes_;
+  std::atomic<std::int64_t> bytes_{0};
 };
 
 /// What every stream shares.
@@ -48,6 +54,7 @@ struct Services {
   TaskStore& tasks;                                       ///< The task library.
   Outputs& outputs;                                       ///< Publishing.
   ActiveDemos& demos;                                     ///< Demo ids in progress.
+  const MemoryBudget& memory;                             ///< Admission of new demos.
   DecomposeParams decompose;                              ///< Decomposition parameters.
   RelayParams relay;                ///< Relay parameters (mode is per stream).
   RewardParams reward;              ///< Reward parameters (mode is per stream).
@@ -167,6 +174,8 @@ class StreamProcessor {
   // stored last; false if it is not that.
   bool repeat_stored_demo(const ControlJob& job);
   void error(const ErrorContext& where, ErrorCode code, const std::string& text);
+  // Counts `bytes` as what this stream's demo holds (in services_.demos, for MemoryBudget).
+  void count_demo_bytes(std::int64_t bytes);
 
   std::string stream_;
   Services& services_;
@@ -193,6 +202,7 @@ class StreamProcessor {
   // once the workers have stopped, so the slow work on it (decomposing, storing, publishing)
   // holds no lock.
   std::optional<DemoRecorder> demo_;
+  std::int64_t demo_bytes_ = 0;  // what this stream counts in services_.demos (set after each job)
   std::optional<LiveFollower> follower_;
   std::int64_t last_provisional_ns_ = 0;
   std::string last_stored_demo_;  // the demo this stream stored last, until its next BEGIN_DEMO

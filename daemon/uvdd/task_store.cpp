@@ -266,6 +266,7 @@ bool TaskStore::refresh() {
   }
   scanned_mtime_ns_ = mtime;
   scanned_recent_change_ = now - mtime < kRecentChangeNs;
+  if (changed) unload_over_budget("");  // counts what was replaced or forgotten no more
   return changed;
 }
 
@@ -406,12 +407,13 @@ void TaskStore::unload_over_budget(const std::string& keep) {
       if (entry.task && id != keep && entry.task.use_count() == 1 &&
           (oldest == nullptr || entry.last_used < oldest->last_used))
         oldest = &entry;
-    if (oldest == nullptr) return;  // the rest is in use
+    if (oldest == nullptr) break;  // the rest is in use
     loaded -= oldest->task->memory_bytes();
     spdlog::debug("tasks: unloading '{}' (max loaded bytes {})", oldest->info.id,
                   max_loaded_bytes_);
     oldest->task.reset();
   }
+  loaded_bytes_.store(loaded, std::memory_order_relaxed);
 }
 
 bool TaskStore::remove(const std::string& id) {
@@ -424,6 +426,7 @@ bool TaskStore::remove(const std::string& id) {
     throw StorageError(fmt::format("{}: cannot delete: {}", path.string(), errno_text()));
   fsync_path(directory_, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   tasks_.erase(it);
+  unload_over_budget("");  // counts it no more
   return true;
 }
 
@@ -437,14 +440,6 @@ std::vector<uvd::task_info_t> TaskStore::list() const {
 int TaskStore::size() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return static_cast<int>(tasks_.size());
-}
-
-std::size_t TaskStore::loaded_bytes() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  std::size_t bytes = 0;
-  for (const auto& [id, entry] : tasks_)
-    if (entry.task) bytes += entry.task->memory_bytes();
-  return bytes;
 }
 
 int TaskStore::loaded_count() const {

@@ -110,7 +110,8 @@ class TaskStore {
   /// Number of tasks.
   int size() const;
   /// Bytes of the tasks loaded now (StoredTask::memory_bytes()), and how many are loaded.
-  std::size_t loaded_bytes() const;
+  /// loaded_bytes() never waits for the store's lock (MemoryBudget asks it on the bus thread).
+  std::size_t loaded_bytes() const { return loaded_bytes_.load(std::memory_order_relaxed); }
   int loaded_count() const;
   /// The directory holding the task files.
   const std::filesystem::path& directory() const { return directory_; }
@@ -151,7 +152,7 @@ class TaskStore {
   /// Reads the whole task file of `id`; null if there is none, or if it is unreadable (logged).
   std::shared_ptr<const StoredTask> load(const std::string& id) const;
   /// Unloads the least recently used tasks nobody else holds until the loaded ones fit in
-  /// max_loaded_bytes_; `keep` stays. Called with mutex_ held.
+  /// max_loaded_bytes_; `keep` stays. Sets loaded_bytes_. Called with mutex_ held.
   void unload_over_budget(const std::string& keep);
 
   std::filesystem::path directory_;
@@ -160,8 +161,9 @@ class TaskStore {
   std::size_t max_loaded_bytes_;
   std::map<std::string, Entry> tasks_;
   std::uint64_t use_clock_ = 0;
-  std::int64_t scanned_mtime_ns_ = -1;  // the directory's at the last refresh()
-  bool scanned_recent_change_ = true;   // that change was under 2 s old (may hide another)
+  std::atomic<std::size_t> loaded_bytes_{0};  // the sum over tasks_, set by unload_over_budget()
+  std::int64_t scanned_mtime_ns_ = -1;        // the directory's at the last refresh()
+  bool scanned_recent_change_ = true;         // that change was under 2 s old (may hide another)
   std::atomic<std::uint64_t> write_counter_{0};
   std::atomic<bool> warned_no_renameat2_{false};  // each fallback of put() is logged once
   std::atomic<bool> warned_no_link_{false};

@@ -96,6 +96,7 @@ PushResult WorkQueue::push(Lane& lane, Job job) {
         continue;
       }
       lane.bytes -= job_bytes(*it);
+      bytes_ -= job_bytes(*it);
       it = lane.jobs.erase(it);
       --lane.live_frames;
       result = PushResult::kQueuedDroppedOldest;
@@ -104,6 +105,7 @@ PushResult WorkQueue::push(Lane& lane, Job job) {
     ++lane.live_frames;
   }
   lane.bytes += bytes;
+  bytes_ += bytes;
   lane.jobs.push_back(std::move(job));
   if (!lane.scheduled) {
     lane.scheduled = true;
@@ -124,6 +126,7 @@ bool WorkQueue::take_locked(Lane*& lane, Job& job) {
   job = std::move(lane->jobs.front());
   lane->jobs.pop_front();
   lane->bytes -= job_bytes(job);
+  bytes_ -= job_bytes(job);
   if (is_demo(job)) {
     --lane->demo_frames;
   } else if (is_live(job)) {
@@ -145,6 +148,7 @@ void WorkQueue::discard(Lane& lane) {
   lane.jobs.clear();
   lane.live_frames = 0;
   lane.demo_frames = 0;
+  bytes_ -= lane.bytes;
   lane.bytes = 0;
 }
 

@@ -3,6 +3,7 @@
 /// order and on one worker at a time; streams share the workers fairly by the worker time
 /// they used lately, so a stream of expensive frames cannot crowd out a cheap one.
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -118,6 +119,8 @@ class WorkQueue {
   std::pair<std::int64_t, std::int64_t> discarded() const;
   /// Jobs waiting in `lane`.
   int depth(const Lane& lane) const;
+  /// Bytes of the jobs waiting in every lane (job_bytes()); never waits for the queue's lock.
+  std::int64_t bytes() const { return bytes_.load(std::memory_order_relaxed); }
   /// True if `lane` has no job waiting or running (only the pushing thread can change that).
   bool idle(const Lane& lane) const;
 
@@ -146,6 +149,7 @@ class WorkQueue {
   std::int64_t discard_at_ns_ = kUnbounded;  // after stop(): when the grace ends
   std::int64_t discarded_ = 0;
   std::int64_t discarded_demo_ = 0;
+  std::atomic<std::int64_t> bytes_{0};  // the sum of every lane's bytes, for bytes()
 };
 
 }  // namespace uvd::uvdd

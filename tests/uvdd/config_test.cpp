@@ -289,5 +289,17 @@ TEST(Config, AStreamQueueSmallerThanTheLargestFrameIsRefused) {
   EXPECT_TRUE(parse({"--stream-queue-bytes", "3000000", "--max-frame-bytes", "3000000"}).config);
 }
 
+// A budget below 64 MiB holds no demo of large embeddings; 0 takes the machine's default.
+TEST(Config, AMaxMemoryBelow64MiBIsRefusedAndZeroIsTheMachinesDefault) {
+  std::string err;
+  const ParseOutcome outcome = parse({"--max-memory", "1000000"}, nullptr, &err);
+  EXPECT_EQ(outcome.exit_code, 2);
+  EXPECT_NE(err.find("max-memory: 1000000 bytes is less than 67108864 (64 MiB)"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(parse({"--max-memory", "67108864"}).config->max_memory, 67108864);
+  EXPECT_EQ(parse({}).config->max_memory, 0);
+}
+
 }  // namespace
 }  // namespace uvd::uvdd
