@@ -456,14 +456,15 @@ void StreamProcessor::end_demo(const ControlJob& job) {
   if (too_incomplete) {
     error(where, ErrorCode::kDemoIncomplete,
           fmt::format("demo refused, not stored: {} of {} frames ({:.1f}%) are missing ({} dropped "
-                      "on a full queue), more than max-missing-fraction = {}",
+                      "on a full queue or past max-memory), more than max-missing-fraction = {}",
                       list.num_missing, list.num_missing + list.num_frames, 100 * missing,
                       list.num_dropped, services_.max_missing_fraction));
   } else if (list.num_missing > 0) {
     error(where, ErrorCode::kDemoIncomplete,
-          fmt::format("{} frame(s) missing ({} dropped on a full queue); the subgoals use the "
-                      "{} frames received",
-                      list.num_missing, list.num_dropped, list.num_frames));
+          fmt::format(
+              "{} frame(s) missing ({} dropped on a full queue or past max-memory); the subgoals "
+              "use the {} frames received",
+              list.num_missing, list.num_dropped, list.num_frames));
   }
   // Its task is stored (and counted among the loaded tasks): what the recorder held is given
   // back before its sender hears of it and begins another demo.
