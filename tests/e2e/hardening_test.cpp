@@ -1163,5 +1163,81 @@ TEST_F(Hardening, StoringABigTaskLeavesTheGoodStreamsOfBothShardsServed) {
               std::chrono::duration<double>(Clock::now() - asked).count());
 }
 
+// Issue 23, finding 7: 20 demos at once of 8,192-d embeddings at 230 frames/s each, within every
+// per-stream limit, took uvdd from 78 MB to 3.67 GB in 50 s, then internal_error (bad_alloc)
+// x143; the good stream's p99 was 5.7 s, the heartbeat's longest gap 42 s. One budget,
+// --max-memory, now covers the queues, the open demos (counted 4 times: ending one copies it)
+// and the loaded tasks: past half of it a new demo is refused (over_memory), past three quarters
+// the open demos' frames are dropped (over_memory, recorded missing), and live frames are served
+// throughout. Scaled to this machine: a budget of 128 MiB, 20 demos at 40 frames/s for 10 s
+// (262 MB sent), 4 more demos begun after 5 s.
+TEST_F(Hardening, ManyLargeDemosAtOnceStayWithinMaxMemoryAndLaterDemosAreRefused) {
+  constexpr std::int64_t kBudget = std::int64_t{128} << 20;
+  start_daemon({"--max-memory", std::to_string(kBudget), "--max-stream-rate", "100000"});
+  client::Client client({kUrl, prefix_});
+  record_task_and_follow(client);
+  std::vector<Clock::time_point> heartbeats;
+  client.on_status([&](const uvd::status_t&) { heartbeats.push_back(Clock::now()); });
+  const double rss_before = daemon_rss_mib();
+  constexpr int kDemos = 20;
+  constexpr int kLateDemos = 4;
+  constexpr int kDim = 8192;
+  std::vector<float> values(kDim);
+  cv::RNG rng(3);
+  for (int d = 0; d < kDemos; ++d)
+    client.begin_demo("big" + std::to_string(d), "demo" + std::to_string(d));
+  double rss_peak = rss_before;
+  int sent = 0;  // frames of each demo
+  const int served = serve_good_stream(client, 300, [&](int i) {
+    if (i == 150)
+      for (int d = 0; d < kLateDemos; ++d)
+        client.begin_demo("late" + std::to_string(d), "late" + std::to_string(d));
+    // 40 frames a second per demo: 4 every 3 good frames.
+    const int frames_now = (i + 1) * 4 / 3 - i * 4 / 3;
+    for (int k = 0; k < frames_now; ++k, ++sent)
+      for (int d = 0; d < kDemos; ++d) {
+        for (int j = 0; j < kDim; j += 64) values[j] = static_cast<float>(rng.uniform(-1.0, 1.0));
+        client.send_embedding("big" + std::to_string(d), "demo" + std::to_string(d), sent,
+                              client::Role::kDemo, "wide-test-encoder", values);
+      }
+    if (i >= 150 && i % 3 == 0)
+      for (int d = 0; d < kLateDemos; ++d)
+        client.send_embedding("late" + std::to_string(d), "late" + std::to_string(d), (i - 150) / 3,
+                              client::Role::kDemo, "wide-test-encoder", values);
+    if (i % 10 == 0) rss_peak = std::max(rss_peak, daemon_rss_mib());
+  });
+  rss_peak = std::max(rss_peak, daemon_rss_mib());
+  int frames_refused = 0;
+  for (const auto& e : errors_)
+    frames_refused += e.code == "over_memory" && e.text.find("frame dropped") != std::string::npos;
+  std::vector<double> latencies_ms = good_latencies_ms_;
+  std::sort(latencies_ms.begin(), latencies_ms.end());
+  const double p50 = latencies_ms.empty() ? -1 : latencies_ms[latencies_ms.size() / 2];
+  const double p99 = latencies_ms.empty() ? -1 : latencies_ms[latencies_ms.size() * 99 / 100];
+  double heartbeat_gap_s = 0;
+  for (std::size_t k = 1; k < heartbeats.size(); ++k)
+    heartbeat_gap_s = std::max(
+        heartbeat_gap_s, std::chrono::duration<double>(heartbeats[k] - heartbeats[k - 1]).count());
+  std::printf(
+      "%d demos x %d frames of %d-d sent (%.0f MB): uvdd RSS %.0f -> peak %.0f MiB (max-memory "
+      "%lld MiB); good stream %d of 300 goals, longest gap %.3f s, latency p50 %.1f ms p99 %.1f "
+      "ms; heartbeat longest gap %.2f s; over_memory errors on frames: %d\n",
+      kDemos, sent, kDim, kDemos * static_cast<double>(sent) * kDim * 4 / 1e6, rss_before, rss_peak,
+      static_cast<long long>(kBudget >> 20), served, longest_good_gap_s(), p50, p99,
+      heartbeat_gap_s, frames_refused);
+  EXPECT_EQ(served, 300);
+  EXPECT_LT(longest_good_gap_s(), 1.0);
+  EXPECT_LT(p99, 250.0);
+  EXPECT_LT(heartbeat_gap_s, 3.0);
+  // The budget, and a slack for what it does not count (decoding, LCM's buffers, the heap's
+  // fragmentation).
+  EXPECT_LT(rss_peak - rss_before, static_cast<double>(kBudget >> 20) + 64.0);
+  EXPECT_EQ(errors_with("internal_error"), "");
+  EXPECT_GT(frames_refused, 0) << errors_with("over_memory");
+  for (int d = 0; d < kLateDemos; ++d)
+    EXPECT_TRUE(wait_error(client, "over_memory", "late" + std::to_string(d), "demo refused"))
+        << "late" << d << errors_with("over_memory");
+}
+
 }  // namespace
 }  // namespace uvd::e2e
