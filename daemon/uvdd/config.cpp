@@ -67,13 +67,13 @@ options::OptionTable<Config> build_table() {
                "$XDG_DATA_HOME/uvd, else ~/.local/share/uvd)"),
           // 20 demos at once took uvdd from 78 MB to 3.67 GB, then bad_alloc (issue 23,
           // finding 7): every per-stream limit held, nothing bounded their sum.
-          number("max-memory", &C::max_memory, std::int64_t{0}, std::int64_t{0},
-                 std::int64_t{1} << 44,
-                 "bytes uvdd may hold for its senders: queued jobs, demos being recorded (each "
-                 "counted 4 times: ending one copies it) and loaded tasks; past half of it a new "
-                 "demo is refused, past three quarters a demo frame is dropped (over_memory), "
-                 "live frames are always served (0 = half of the least of this machine's memory "
-                 "and the cgroup and rlimit limits; else at least 64 MiB)"),
+          number(
+              "max-memory", &C::max_memory, std::int64_t{0}, std::int64_t{0}, std::int64_t{1} << 44,
+              "bytes uvdd may hold for its senders: queued jobs and demos being recorded "
+              "(counted 4 times: ending a demo copies it) and loaded tasks; past half of it a new "
+              "demo is refused, past three quarters a demo frame is dropped (over_memory), "
+              "live frames are always served (0 = half of the least of this machine's memory "
+              "and the cgroup and rlimit limits; else at least 64 MiB)"),
           // Loaded tasks take about their file's size; their number was unbounded.
           number("max-task-memory", &C::max_task_memory, std::int64_t{1} << 30,
                  std::int64_t{1} << 20, std::int64_t{1} << 40,

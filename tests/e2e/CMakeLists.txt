@@ -85,6 +85,10 @@ add_executable(bench_streams bench_streams.cpp)
 target_link_libraries(bench_streams PRIVATE uvd_client uvd_bus uvd_test_media benchmark::benchmark)
 target_compile_definitions(bench_streams PRIVATE UVDD_BIN="$<TARGET_FILE:uvdd>")
 add_dependencies(bench_streams uvdd)
+# Memory benchmark (not part of ctest), issue 23 finding 7: see the header of bench_memory.cpp.
+add_executable(bench_memory bench_memory.cpp)
+target_link_libraries(bench_memory PRIVATE uvd_client uvd_bus uvd_test_media CLI11::CLI11)
+add_dependencies(bench_memory uvdd)
 
 # The Python package uvdpy (clients/python) from one Python process against a live uvdd, beside
 # a module named `uvd`; and the README's PyTorch example as written, on the CPU. Label python: Debian's
