@@ -21,6 +21,8 @@ expect_config_error() {
 }
 
 expect_config_error "an option out of bounds" "--min-interval" --min-interval -1
+expect_config_error "a memory budget below 64 MiB" \
+  "uvdd: error: max-memory: 1000000 bytes is less than 67108864 (64 MiB)" --max-memory 1000000
 expect_config_error "an unknown encoder" \
   "uvdd: error: encoder 'vip': unknown kind; expected 'pixel', 'kitchen', 'onnx:PATH'" \
   --encoder vip
