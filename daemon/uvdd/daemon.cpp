@@ -209,7 +209,8 @@ Daemon::Daemon(const Config& config, bus::Bus& bus, encode::Encoder& encoder, Ta
   spdlog::info(
       "uvdd: max-memory {} MiB{}: new demos refused past {:.0f}% of it, demo frames past {:.0f}% "
       "(open demos counted {} times)",
-      memory_.max_bytes() >> 20, config_.max_memory > 0 ? "" : " (half of this machine's)",
+      memory_.max_bytes() >> 20,
+      config_.max_memory > 0 ? "" : " (half of this machine's least memory limit)",
       100 * MemoryBudget::kNewDemoShare, 100 * MemoryBudget::kDemoFrameShare,
       MemoryBudget::kDemoCopies);
   if (shard_.count > 1 || !config_.streams.empty())
