@@ -1,3 +1,5 @@
+#include <dlfcn.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -28,11 +30,24 @@ torch::Tensor row(const Eigen::Ref<const Eigen::VectorXf>& v, int expected, cons
   return torch::from_blob(const_cast<float*>(v.data()), {1, expected}, torch::kFloat32);
 }
 
+// Debian's libtorch does its matrix products in OpenBLAS, whose thread pool
+// torch::set_num_threads leaves alone: a 8 x 64 product was split over every core, and on a
+// loaded machine the main thread waited for a starved BLAS worker (docs/rl.md#speed). Looked up
+// at run time, as a libtorch built on another BLAS has no such function.
+void set_openblas_threads(int threads) {
+  using SetThreads = void (*)(int);
+  if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(threads);
+}
+
 }  // namespace
 
 int set_torch_threads(int threads) {
   if (threads < 0) throw std::invalid_argument("threads: must be >= 0");
-  if (threads > 0) torch::set_num_threads(threads);
+  if (threads > 0) {
+    torch::set_num_threads(threads);
+    set_openblas_threads(threads);
+  }
   return torch::get_num_threads();
 }
 

@@ -11,8 +11,8 @@
 
 namespace uvd::policy {
 
-/// Sets libtorch's intra-op threads for the whole process (0 keeps its default, one per core);
-/// returns the number in use.
+/// Sets libtorch's intra-op threads, and those of the OpenBLAS under it, for the whole process
+/// (0 keeps their defaults, one per core); returns the number in use.
 int set_torch_threads(int threads);
 
 /// Sizes of the policy's inputs and output.
