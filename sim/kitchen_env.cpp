@@ -185,19 +185,12 @@ const std::vector<std::string>& object_state_fields() {
 }
 
 KitchenEnv::KitchenEnv(RandomizationParams randomization) : randomization_(randomization) {
-  const std::string& xml = kitchen_xml();
-  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
-  mj_defaultVFS(vfs.get());
-  const char* file = "kitchen.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(xml.size())) != 0) {
-    throw std::runtime_error("kitchen scene: cannot create the virtual file");
-  }
-  const int slot = mj_findFileVFS(vfs.get(), file);
-  std::memcpy(vfs->filedata[slot], xml.data(), xml.size());
-  char error[1000] = "";
-  model_.reset(mj_loadXML(file, vfs.get(), error, sizeof(error)));
-  vfs.reset();
-  if (!model_) throw std::runtime_error(std::string("kitchen scene: ") + error);
+  // Compiling the scene costs far more than copying it: a process compiles it once (N
+  // environments of reinforcement learning spent a quarter of a short run here). Each
+  // environment has its own copy, as reset() moves bodies in it.
+  static const std::unique_ptr<mjModel, ModelDeleter> compiled(compile_kitchen_model());
+  model_.reset(mj_copyModel(nullptr, compiled.get()));
+  if (!model_) throw std::runtime_error("kitchen scene: cannot copy the MuJoCo model");
   data_.reset(mj_makeData(model_.get()));
   if (!data_) throw std::runtime_error("kitchen scene: cannot allocate the MuJoCo data");
 
@@ -236,6 +229,22 @@ KitchenEnv::KitchenEnv(RandomizationParams randomization) : randomization_(rando
     joint_offset_[i] = data_->site_xpos[3 * ee_site_ + i] - data_->qpos[robot_qpos_[i]];
   }
   reset(0);
+}
+
+mjModel* KitchenEnv::compile_kitchen_model() {
+  const std::string& xml = kitchen_xml();
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  const char* file = "kitchen.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error("kitchen scene: cannot create the virtual file");
+  }
+  const int slot = mj_findFileVFS(vfs.get(), file);
+  std::memcpy(vfs->filedata[slot], xml.data(), xml.size());
+  char error[1000] = "";
+  mjModel* model = mj_loadXML(file, vfs.get(), error, sizeof(error));
+  if (!model) throw std::runtime_error(std::string("kitchen scene: ") + error);
+  return model;
 }
 
 int KitchenEnv::id(mjtObj type, const std::string& name) const {

@@ -130,6 +130,8 @@ class KitchenEnv {
     void operator()(mjData* data) const { mj_deleteData(data); }
   };
 
+  /// The scene, compiled from kitchen_xml(); throws std::runtime_error with MuJoCo's error.
+  static mjModel* compile_kitchen_model();
   int id(mjtObj type, const std::string& name) const;
   void update_visual_state();
   void update_completion();
