@@ -36,6 +36,10 @@ add_library(uvd_policy
   rollout.cpp
   table_sweep.cpp
   rl_task.cpp
+  rl_rewards.cpp
+  rl_bus_rewards.cpp
+  rl_reward_trace.cpp
+  ordered_pipeline.cpp
   rl_envs.cpp
   ppo.cpp
   rl_run.cpp

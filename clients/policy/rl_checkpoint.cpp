@@ -45,14 +45,12 @@ nlohmann::json evaluation_json(const RlEvaluation& e) {
 }
 
 nlohmann::json times_json(const RlProgress& p) {
-  return {{"physics_seconds", p.env_times.physics},
-          {"render_seconds", p.env_times.render},
-          {"encoder_seconds", p.env_times.encode},
-          {"reward_seconds", p.env_times.reward},
-          {"act_seconds", p.act_seconds},
-          {"update_seconds", p.update_seconds},
-          {"train_seconds", p.seconds},
-          {"train_cpu_seconds", p.cpu_seconds}};
+  return {
+      {"physics_seconds", p.env_times.physics}, {"physics_wait_seconds", p.env_times.physics_wait},
+      {"render_seconds", p.env_times.render},   {"encoder_seconds", p.env_times.encode},
+      {"reward_seconds", p.env_times.reward},   {"act_seconds", p.act_seconds},
+      {"update_seconds", p.update_seconds},     {"train_seconds", p.seconds},
+      {"train_cpu_seconds", p.cpu_seconds}};
 }
 
 void save_checkpoint(const std::string& out, const PpoAgent& agent, const RlCheckpoint& state) {
@@ -94,8 +92,11 @@ RlCheckpoint load_checkpoint(const std::string& out, PpoAgent& agent,
     p.updates = j.at("updates").get<int>();
     p.episodes = j.at("episodes").get<std::uint64_t>();
     const nlohmann::json& t = j.at("times");
-    p.env_times = {t.at("physics_seconds").get<double>(), t.at("render_seconds").get<double>(),
-                   t.at("encoder_seconds").get<double>(), t.at("reward_seconds").get<double>()};
+    p.env_times.physics = t.at("physics_seconds").get<double>();
+    p.env_times.physics_wait = t.value("physics_wait_seconds", 0.0);  // absent before its time
+    p.env_times.render = t.at("render_seconds").get<double>();
+    p.env_times.encode = t.at("encoder_seconds").get<double>();
+    p.env_times.reward = t.at("reward_seconds").get<double>();
     p.act_seconds = t.at("act_seconds").get<double>();
     p.update_seconds = t.at("update_seconds").get<double>();
     p.seconds = t.at("train_seconds").get<double>();

@@ -1,14 +1,17 @@
 #pragma once
-/// @file The kitchen as N in-process environments for reinforcement learning, stepped in turn:
-/// physics, an EGL render, the wire codec and the frozen encoder per step, the UVD reward
-/// (daemon/core/reward.h) against the task's subgoals, and ground-truth completion for the
-/// report only (never in the reward or the inputs).
+/// @file The kitchen as N in-process environments for reinforcement learning, stepped together:
+/// the physics on worker threads while the calling thread renders (EGL) each environment whose
+/// physics is done and sends its frame through the wire codec, the frozen encoder on the N frames
+/// in one call, the reward and goal of each observation (clients/policy/rl_rewards.h: in process
+/// or from uvdd), and ground-truth completion for the report only (never in the reward or the
+/// inputs).
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "clients/policy/rl_rewards.h"
 #include "daemon/core/embeddings.h"
 #include "daemon/core/reward.h"
 #include "daemon/encode/encoder.h"
@@ -25,6 +28,7 @@ struct RlEnvSpec {
   int width = 64;                   ///< Camera image width.
   int height = 64;                  ///< Camera image height.
   int max_steps = 100;              ///< Control steps per episode (then a new one starts).
+  int physics_threads = 1;          ///< Threads stepping the physics (0: the caller, in turn).
   std::vector<sim::Subtask> order;  ///< Subtasks whose completion is reported.
   RewardParams reward;              ///< Eq. 8 constants; final_goal_only: the GCRL baseline.
   std::uint64_t seed_stream = 0;    ///< Episode k of the run starts from seed hash(stream, k).
@@ -40,21 +44,23 @@ struct EpisodeEnd {
 
 /// Seconds spent, summed over every step of every environment.
 struct EnvTimes {
-  double physics = 0;  ///< KitchenEnv::reset and step.
-  double render = 0;   ///< The EGL render.
-  double encode = 0;   ///< The wire codec (JPEG) and the encoder.
-  double reward = 0;   ///< The reward shaper.
+  double physics = 0;       ///< KitchenEnv::reset and step (on the physics threads).
+  double physics_wait = 0;  ///< The calling thread waiting for the physics.
+  double render = 0;        ///< The EGL render.
+  double encode = 0;        ///< The wire codec (JPEG) and the encoder.
+  double reward = 0;        ///< The rewards (in process, or the round trip to uvdd).
 };
 
 /// N kitchens with one renderer. The policy input of an environment is
-/// [phi(o), phi(g_i), proprioception], g_i its current subgoal; i starts at 0 and advances when
-/// the normalised distance dn(o; g_i) falls under epsilon (the last subgoal stays). An action
-/// row [dx, dy, dz, gripper] is clipped to [-1, 1] and the displacement scaled by
-/// KitchenEnv::kMaxDisplacement.
+/// [phi(o), phi(g_i), proprioception], g_i its current subgoal as `rewards` gives it (the last
+/// alone for the final-goal baseline). An action row [dx, dy, dz, gripper] is clipped to
+/// [-1, 1] and the displacement scaled by KitchenEnv::kMaxDisplacement.
 class KitchenEnvs {
  public:
-  /// Resets every environment. Throws std::invalid_argument for a bad spec or no subgoals.
-  KitchenEnvs(const RlEnvSpec& spec, encode::Encoder& encoder, const Embeddings& subgoals);
+  /// Resets every environment. `rewards` (null: in process, make_in_process_rewards) must
+  /// outlive this. Throws std::invalid_argument for a bad spec or no subgoals.
+  KitchenEnvs(const RlEnvSpec& spec, encode::Encoder& encoder, const Embeddings& subgoals,
+              EnvRewards* rewards = nullptr);
   ~KitchenEnvs();
   KitchenEnvs(const KitchenEnvs&) = delete;
   KitchenEnvs& operator=(const KitchenEnvs&) = delete;
@@ -65,9 +71,9 @@ class KitchenEnvs {
   int input_dim() const;
   /// The current inputs, count() x input_dim().
   const EnvMatrix& inputs() const;
-  /// Steps every environment in turn with its row of `actions` (count() x 4); writes each one's
-  /// reward and whether its episode ended (then it is reset, and inputs() shows the new one).
-  /// Returns the episodes that ended.
+  /// Steps every environment with its row of `actions` (count() x 4); writes each one's reward
+  /// and whether its episode ended (then it is reset, and inputs() shows the new one). Returns
+  /// the episodes that ended.
   std::vector<EpisodeEnd> step(const EnvMatrix& actions, std::vector<float>& rewards,
                                std::vector<float>& dones);
   /// Episodes started so far (the next one is first_episode + this).

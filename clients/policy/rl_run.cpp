@@ -44,7 +44,8 @@ void validate(const RlSpec& spec) {
 }
 
 void train_ppo(PpoAgent& agent, const RlSpec& spec, encode::Encoder& encoder,
-               const Embeddings& subgoals, RlProgress& progress, const RlUpdateDone& done) {
+               const Embeddings& subgoals, RlProgress& progress, const RlUpdateDone& done,
+               EnvRewards* reward_source) {
   validate(spec);
   RlEnvSpec env_spec = spec.env;
   env_spec.first_episode = progress.episodes;
@@ -53,7 +54,7 @@ void train_ppo(PpoAgent& agent, const RlSpec& spec, encode::Encoder& encoder,
   // its physics, render and encoder times are.
   const auto build_start = Clock::now();
   const double build_cpu_start = process_cpu_seconds();
-  KitchenEnvs envs(env_spec, encoder, subgoals);
+  KitchenEnvs envs(env_spec, encoder, subgoals, reward_source);
   progress.seconds += seconds_since(build_start);
   progress.cpu_seconds += process_cpu_seconds() - build_cpu_start;
   const int n = envs.count();
@@ -94,8 +95,11 @@ void train_ppo(PpoAgent& agent, const RlSpec& spec, encode::Encoder& encoder,
     ++progress.updates;
     progress.episodes = env_spec.first_episode + envs.episodes_started();
     const EnvTimes& t = envs.times();
-    progress.env_times = {times_before.physics + t.physics, times_before.render + t.render,
-                          times_before.encode + t.encode, times_before.reward + t.reward};
+    progress.env_times.physics = times_before.physics + t.physics;
+    progress.env_times.physics_wait = times_before.physics_wait + t.physics_wait;
+    progress.env_times.render = times_before.render + t.render;
+    progress.env_times.encode = times_before.encode + t.encode;
+    progress.env_times.reward = times_before.reward + t.reward;
     if (!ended.empty()) {
       CurvePoint point;
       point.env_steps = progress.env_steps;

@@ -50,10 +50,11 @@ struct RlProgress {
 using RlUpdateDone = std::function<void(const RlProgress& progress)>;
 
 /// Trains `agent` from `progress` (fresh or read from a checkpoint) until spec.env_steps, in
-/// environments of its own whose first episode is progress.episodes. Calls `done` after every
-/// update.
+/// environments of its own whose first episode is progress.episodes, rewarded by
+/// `reward_source` (null: in process). Calls `done` after every update.
 void train_ppo(PpoAgent& agent, const RlSpec& spec, encode::Encoder& encoder,
-               const Embeddings& subgoals, RlProgress& progress, const RlUpdateDone& done);
+               const Embeddings& subgoals, RlProgress& progress, const RlUpdateDone& done,
+               EnvRewards* reward_source = nullptr);
 
 /// A greedy evaluation: the mean action, every episode from its own fixed seed.
 struct RlEvaluation {
@@ -64,7 +65,7 @@ struct RlEvaluation {
 };
 
 /// Runs `episodes` greedy episodes of `env` (count and seed_stream replaced: one environment per
-/// episode, the evaluation's own seed stream, the same for every call).
+/// episode, the evaluation's own seed stream, the same for every call), rewarded in process.
 RlEvaluation evaluate_greedy(PpoAgent& agent, RlEnvSpec env, int episodes, encode::Encoder& encoder,
                              const Embeddings& subgoals);
 

@@ -20,17 +20,18 @@ TaskDemo load_task_demo(const std::string& folder, encode::Encoder& encoder,
     throw std::invalid_argument("--task-demo: " + folder + ": the episode has no frames");
   if (episode.order.empty())
     throw std::invalid_argument("--task-demo: " + folder + ": meta.json names no task order");
-  std::vector<cv::Mat> wire_frames;
-  wire_frames.reserve(episode.frames.size());
-  for (const cv::Mat& frame : episode.frames)
-    wire_frames.push_back(proto::decode(proto::wire_image(frame)));
-
   TaskDemo demo;
+  std::vector<cv::Mat> decoded;
+  decoded.reserve(episode.frames.size());
+  for (const cv::Mat& frame : episode.frames) {
+    demo.wire_frames.push_back(proto::wire_image(frame));
+    decoded.push_back(proto::decode(demo.wire_frames.back()));
+  }
   demo.folder = folder;
   demo.order = episode.order;
   demo.width = episode.frames.front().cols;
   demo.height = episode.frames.front().rows;
-  demo.embeddings = encoder.encode(wire_frames);
+  demo.embeddings = encoder.encode(decoded);
   demo.subgoals = decompose(demo.embeddings, params);
   demo.subgoal_embeddings.resize(static_cast<Eigen::Index>(demo.subgoals.size()),
                                  demo.embeddings.cols());

@@ -10,18 +10,20 @@
 #include "daemon/core/embeddings.h"
 #include "daemon/encode/encoder.h"
 #include "sim/subtask.h"
+#include "uvd/image_data_t.hpp"
 
 namespace uvd::policy {
 
 /// The demonstration and its UVD subgoals.
 struct TaskDemo {
-  std::string folder;               ///< The episode folder it was read from.
-  std::vector<sim::Subtask> order;  ///< meta.json task order (the sim's ground truth).
-  int width = 0;                    ///< Frame width of the video.
-  int height = 0;                   ///< Frame height of the video.
-  Embeddings embeddings;            ///< T x D frame embeddings.
-  std::vector<int> subgoals;        ///< UVD subgoal frames (the last frame is the last one).
-  Embeddings subgoal_embeddings;    ///< One row per subgoal, chronological.
+  std::string folder;                          ///< The episode folder it was read from.
+  std::vector<sim::Subtask> order;             ///< meta.json task order (the sim's ground truth).
+  int width = 0;                               ///< Frame width of the video.
+  int height = 0;                              ///< Frame height of the video.
+  std::vector<uvd::image_data_t> wire_frames;  ///< The frames as sent on the wire (JPEG).
+  Embeddings embeddings;                       ///< T x D embeddings of the wire frames.
+  std::vector<int> subgoals;      ///< UVD subgoal frames (the last frame is the last one).
+  Embeddings subgoal_embeddings;  ///< One row per subgoal, chronological.
 };
 
 /// Reads episode folder `folder` (sim/episode_folder.h: meta.json and frames/ or video.mp4),

@@ -139,7 +139,17 @@ options::OptionTable<PolicyConfig> build_table() {
           options::choice("reward", &C::reward, "uvd", {"uvd", "final"},
                           "Reward: uvd (Eq. 8 on the demo's UVD subgoals) or final (the same "
                           "formula with the last frame as the only goal: the GCRL baseline)"),
-          number("envs", &C::envs, 8, 1, 256, "In-process kitchen environments, stepped in turn"),
+          number("envs", &C::envs, 8, 1, 256, "In-process kitchen environments, stepped together"),
+          number("env-threads", &C::env_threads, 0, 0, 256,
+                 "Threads stepping the environments' physics while the main thread renders "
+                 "(0 = the main thread, in turn)"),
+          options::choice("reward-source", &C::reward_source, "process", {"process", "bus"},
+                          "Rewards and goals: computed in process, or uvdd's answers to each "
+                          "environment's frames, streamed live as STREAM-i following the task "
+                          "demo (recorded in uvdd first)"),
+          text("reward-trace", &C::reward_trace, "", "path",
+               "Write every training observation's reward as CSV here (env, episode, frame, "
+               "goal, next goal, reward)"),
           number("env-steps", &C::env_steps, std::int64_t{200000}, std::int64_t{1},
                  std::int64_t{1} << 40,
                  "Environment steps in all, over every environment (whole rollouts)"),
@@ -253,6 +263,7 @@ std::vector<CommandOptions> build_commands() {
         "encoder",
         "tasks",
         "envs",
+        "env-threads",
         "env-steps",
         "max-steps",
         "width",
@@ -277,6 +288,12 @@ std::vector<CommandOptions> build_commands() {
         "eval-episodes",
         "checkpoint-every",
         "resume",
+        "reward-source",
+        "reward-trace",
+        "lcm-url",
+        "prefix",
+        "stream",
+        "goal-timeout-ms",
         "threads",
         "quiet"},
        // PPO's usual continuous-control settings (CleanRL); small frames: the pixel encoder
@@ -299,6 +316,8 @@ std::vector<CommandOptions> build_commands() {
                "next subgoal follows)"),
         number("seed", &C::seed, std::uint64_t{0}, 0, kMaxSeed,
                "Seed (weights, sampling, the training episodes' initial states)"),
+        options::text("stream", &C::stream, "rl", "stream id",
+                      "--reward-source bus: environment i streams as STREAM-i"),
         // The networks are small: a second thread gains little, and on a shared machine
         // libtorch's threads wait for each other (measured: docs/rl.md#speed).
         number("threads", &C::threads, 1, 0, 256, "Torch threads (0 = libtorch's default)")}},

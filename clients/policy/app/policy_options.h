@@ -68,6 +68,9 @@ struct PolicyConfig {
   std::string task_demo;         ///< rl: the task's demonstration (an episode folder).
   std::string reward;            ///< rl: uvd | final.
   int envs = 0;                  ///< rl: in-process environments.
+  int env_threads = 0;           ///< rl: threads stepping the environments' physics.
+  std::string reward_source;     ///< rl: process | bus.
+  std::string reward_trace;      ///< rl: write every training observation's reward here (CSV).
   std::int64_t env_steps = 0;    ///< rl: environment steps in all.
   int rollout_steps = 0;         ///< rl: steps per environment between updates.
   int epochs = 0;                ///< rl: PPO epochs per update.

@@ -4,10 +4,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -15,7 +18,10 @@
 #include "clients/policy/app/policy_options.h"
 #include "clients/policy/app/rl_report.h"
 #include "clients/policy/policy.h"
+#include "clients/policy/rl_bus_rewards.h"
 #include "clients/policy/rl_checkpoint.h"
+#include "clients/policy/rl_reward_trace.h"
+#include "clients/policy/rl_rewards.h"
 #include "clients/policy/rl_run.h"
 #include "clients/policy/rl_task.h"
 #include "clients/term/progress_bar.h"
@@ -33,6 +39,7 @@ RlSpec rl_spec(const PolicyConfig& config) {
   spec.env.width = config.width;
   spec.env.height = config.height;
   spec.env.max_steps = config.max_steps;
+  spec.env.physics_threads = config.env_threads;
   spec.env.reward.epsilon = config.epsilon;
   spec.env.reward.final_goal_only = config.reward == "final";
   spec.env.seed_stream = config.seed;
@@ -86,27 +93,44 @@ std::string evaluation_text(const RlEvaluation& e) {
                      e.success, e.completion);
 }
 
-// "physics 41%, render 22%, ..." of the training wall time.
+// "physics (or waiting for it) 41%, render 22%, ..." of the training wall time (the main
+// thread's), and how busy the physics threads were.
 std::string time_shares(const RlProgress& p) {
   const double total = std::max(p.seconds, 1e-9);
   const auto share = [&](double s) { return 100.0 * s / total; };
-  const double other = p.seconds - p.env_times.physics - p.env_times.render - p.env_times.encode -
-                       p.env_times.reward - p.act_seconds - p.update_seconds;
+  const EnvTimes& t = p.env_times;
+  const double other = p.seconds - t.physics_wait - t.render - t.encode - t.reward - p.act_seconds -
+                       p.update_seconds;
   return fmt::format(
-      "physics {:.0f}%, render {:.0f}%, encoder {:.0f}%, reward {:.0f}%, network act {:.0f}%, "
-      "PPO update {:.0f}%, other {:.0f}%",
-      share(p.env_times.physics), share(p.env_times.render), share(p.env_times.encode),
-      share(p.env_times.reward), share(p.act_seconds), share(p.update_seconds), share(other));
+      "physics (or waiting for it) {:.0f}%, render {:.0f}%, encoder {:.0f}%, reward {:.0f}%, "
+      "network act {:.0f}%, PPO update {:.0f}%, other {:.0f}%; physics itself {:.0f}%",
+      share(t.physics_wait), share(t.render), share(t.encode), share(t.reward),
+      share(p.act_seconds), share(p.update_seconds), share(other), share(t.physics));
+}
+
+std::unique_ptr<EnvRewards> reward_source(const PolicyConfig& config, const RlSpec& spec,
+                                          const TaskDemo& task, const encode::Encoder& encoder) {
+  if (config.reward_source == "process")
+    return make_in_process_rewards(spec.env.count, task.subgoal_embeddings, spec.env.reward);
+  BusRewardsSpec bus;
+  bus.lcm_url = config.lcm_url;
+  bus.prefix = config.prefix;
+  bus.stream = config.stream;
+  bus.envs = spec.env.count;
+  bus.final_goal_only = spec.env.reward.final_goal_only;
+  bus.timeout = std::chrono::milliseconds(config.goal_timeout_ms);
+  return make_bus_rewards(bus, task, encoder.fingerprint());
 }
 
 void write_card(const std::string& path, const nlohmann::json& settings, const PpoAgent& agent,
                 const RlSpec& spec, const RlCheckpoint& state, const RlEvaluation& after,
-                const RewardParams& reward, int threads) {
+                const RewardParams& reward, const std::string& reward_source, int threads) {
   const RlProgress& p = state.progress;
   nlohmann::json card = settings;
   card["command"] = "uvd-policy rl";
   card["parameters"] = agent.parameter_count();
   card["ppo"] = ppo_json(spec.ppo);
+  card["reward_source"] = reward_source;
   card["reward_params"] = {{"alpha", reward.alpha},
                            {"beta", reward.final_goal_only ? 0.0 : reward.beta},
                            {"gamma", reward.gamma},
@@ -119,6 +143,7 @@ void write_card(const std::string& path, const nlohmann::json& settings, const P
   card["env_steps_per_cpu_second"] = p.cpu_seconds > 0 ? p.env_steps / p.cpu_seconds : 0.0;
   card["times"] = times_json(p);
   card["threads"] = threads;
+  card["env_threads"] = spec.env.physics_threads;
   card["evaluation_before"] = evaluation_json(state.before);
   card["evaluation_after"] = evaluation_json(after);
   card["last_update"] = {{"policy_loss", p.last_update.policy_loss},
@@ -144,6 +169,9 @@ void run(const PolicyConfig& config) {
                                 " holds a checkpoint already: --resume goes on from it, or "
                                 "choose another folder");
   const int threads = set_torch_threads(config.threads);
+  // llvmpipe rasterising on the rendering thread itself: a 64 x 64 frame is too small to hand
+  // to a thread of its own (measured: docs/rl.md#speed). The environment's value wins.
+  setenv("LP_NUM_THREADS", "0", 0);
   auto encoder = encode::make_encoder(config.encoder);
   const TaskDemo task = load_task_demo(config.task_demo, *encoder, decompose);
   spec.env.order = reported_order(config, task);
@@ -176,20 +204,31 @@ void run(const PolicyConfig& config) {
               state.before.episodes, evaluation_text(state.before).c_str());
   std::fflush(stdout);
 
+  const std::unique_ptr<EnvRewards> source = reward_source(config, spec, task, *encoder);
+  const std::unique_ptr<EnvRewards> traced =
+      config.reward_trace.empty() ? nullptr : make_traced_rewards(*source, config.reward_trace);
+  EnvRewards& rewards = traced ? *traced : *source;
+  if (config.reward_source == "bus")
+    std::printf("rl: rewards from uvdd on %s (streams %s-0..%d)\n", config.lcm_url.c_str(),
+                config.stream.c_str(), spec.env.count - 1);
+
   const bool bars = !config.quiet && term::stderr_is_terminal();
   term::ProgressBar progress("rl", bars, "steps", "steps/s");
   const auto bar_steps = [](std::int64_t steps) {
     return static_cast<int>(std::min<std::int64_t>(steps, INT32_MAX));
   };
-  train_ppo(agent, spec, *encoder, subgoals, state.progress, [&](const RlProgress& p) {
-    if (!p.curve.empty()) {
-      const CurvePoint& last = p.curve.back();
-      progress.set_detail(fmt::format("return {:.2f} success {:.2f} completion {:.2f}",
-                                      last.episode_return, last.success, last.completion));
-    }
-    progress.update(bar_steps(p.env_steps), bar_steps(spec.env_steps));
-    if (p.updates % config.checkpoint_every == 0) save_checkpoint(config.out, agent, state);
-  });
+  train_ppo(
+      agent, spec, *encoder, subgoals, state.progress,
+      [&](const RlProgress& p) {
+        if (!p.curve.empty()) {
+          const CurvePoint& last = p.curve.back();
+          progress.set_detail(fmt::format("return {:.2f} success {:.2f} completion {:.2f}",
+                                          last.episode_return, last.success, last.completion));
+        }
+        progress.update(bar_steps(p.env_steps), bar_steps(spec.env_steps));
+        if (p.updates % config.checkpoint_every == 0) save_checkpoint(config.out, agent, state);
+      },
+      &rewards);
   progress.finish();
   save_checkpoint(config.out, agent, state);
 
@@ -200,7 +239,7 @@ void run(const PolicyConfig& config) {
       fmt::format("PPO, {} reward, {} encoder", config.reward, encoder->name());
   write_rl_curves((std::filesystem::path(config.out) / "curves.png").string(), p.curve, title);
   write_card((std::filesystem::path(config.out) / "card.json").string(), settings, agent, spec,
-             state, after, spec.env.reward, threads);
+             state, after, spec.env.reward, config.reward_source, threads);
   std::printf(
       "rl: %lld env steps (%d updates) in %.1f s: %.1f env steps/s, %.1f per CPU second (%.1f "
       "CPU s; wall time: %s)\n",
