@@ -63,6 +63,14 @@ set_tests_properties(policy_bus_same_actions_as_in_process PROPERTIES
   TIMEOUT 600 RUN_SERIAL TRUE LABELS policy
   FAIL_REGULAR_EXPRESSION "error:")
 
+# PPO's rewards over the bus (uvdd's reward_t) equal the in-process ones, frame by frame.
+add_test(NAME policy_rl_bus_rewards_equal_in_process
+         COMMAND ${NETNS_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/rl_bus_rewards_test.sh
+                 ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(policy_rl_bus_rewards_equal_in_process PROPERTIES
+  TIMEOUT 600 RUN_SERIAL TRUE LABELS policy
+  FAIL_REGULAR_EXPRESSION "error:")
+
 # The replay recipe: a logged session's inputs, replayed into a fresh uvdd, give its outputs.
 add_executable(replay_check replay_check.cpp)
 target_link_libraries(replay_check PRIVATE uvd_proto uvd_lcm_types)
