@@ -48,6 +48,10 @@ add_test(NAME policy_train_drops_failed_demos
 set_tests_properties(policy_train_drops_failed_demos PROPERTIES TIMEOUT 300)
 
 # Idle steps left out of the training samples; the fixed PCA input projection.
+# The environments of `uvd-policy rl` (MuJoCo, EGL): the ordered pipeline, physics threads.
+add_executable(rl_envs_test rl_envs_test.cpp)
+target_link_libraries(rl_envs_test PRIVATE uvd_policy GTest::gtest_main)
+gtest_discover_tests(rl_envs_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 add_executable(training_set_test training_set_test.cpp)
 target_link_libraries(training_set_test PRIVATE uvd_policy GTest::gtest_main)
 gtest_discover_tests(training_set_test DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
