@@ -19,9 +19,13 @@ struct Shard {
 /// Largest number of shards.
 inline constexpr int kMaxShards = 1024;
 
-/// The 64-bit FNV-1a hash of the bytes of `text` (offset basis 14695981039346656037, prime
-/// 1099511628211): fixed by its definition, the same on every host, compiler and run.
-std::uint64_t stable_hash(std::string_view text);
+/// FNV-1a's 64-bit offset basis: stable_hash's start.
+inline constexpr std::uint64_t kStableHashBasis = 14695981039346656037ull;
+
+/// The 64-bit FNV-1a hash of the bytes of `text` (offset basis kStableHashBasis, prime
+/// 1099511628211): fixed by its definition, the same on every host, compiler and run. Pass the
+/// hash of what came before as `hash` to hash several pieces as one.
+std::uint64_t stable_hash(std::string_view text, std::uint64_t hash = kStableHashBasis);
 
 /// The shard, of `count`, that serves stream id `stream`.
 int shard_of(std::string_view stream, int count);

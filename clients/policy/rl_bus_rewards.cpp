@@ -9,24 +9,20 @@
 #include "clients/lib/uvd_client.h"
 #include "daemon/bus/bus.h"
 #include "proto_lcm/error_code.h"
+#include "proto_lcm/shard.h"
 
 namespace uvd::policy {
 namespace {
 
 constexpr std::chrono::milliseconds kDemoFramePeriod{5};
 
-// FNV-1a, 64 bits.
-std::uint64_t fnv1a(std::uint64_t hash, const void* data, std::size_t size) {
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 0x100000001B3ull;
-  return hash;
-}
-
 std::string task_id_of(const TaskDemo& task, const std::string& encoder_fingerprint) {
-  std::uint64_t hash =
-      fnv1a(0xCBF29CE484222325ull, encoder_fingerprint.data(), encoder_fingerprint.size());
-  for (const uvd::image_data_t& frame : task.wire_frames)
-    hash = fnv1a(hash, frame.data.data(), frame.data.size());
+  std::uint64_t hash = proto::stable_hash(encoder_fingerprint);
+  for (const uvd::image_data_t& frame : task.wire_frames) {
+    hash = proto::stable_hash(
+        std::string_view(reinterpret_cast<const char*>(frame.data.data()), frame.data.size()),
+        hash);
+  }
   return fmt::format("rl-{:016x}", hash);
 }
 

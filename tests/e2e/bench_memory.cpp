@@ -19,7 +19,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <string>
@@ -40,14 +39,6 @@ constexpr const char* kUrl = uvd::proto::kBuiltinLcmUrl;
 constexpr int kStage = 40;
 
 cv::Mat scene(int t) { return uvd::encode::testing::scene_frame(t, kStage, 160, 120); }
-
-// Resident memory of process `pid`, MiB (-1 once it is gone).
-double rss_mib(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return -1;
-}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return -1;
@@ -152,11 +143,11 @@ int main(int argc, char** argv) {
     }
   });
   std::atomic<bool> sampling{true};
-  std::atomic<double> peak_rss{rss_mib(daemon.pid())};
+  std::atomic<double> peak_rss{uvd::e2e::rss_mib(daemon.pid())};
   const double rss_start = peak_rss;
   std::thread sampler([&] {
     while (sampling) {
-      peak_rss = std::max(peak_rss.load(), rss_mib(daemon.pid()));
+      peak_rss = std::max(peak_rss.load(), uvd::e2e::rss_mib(daemon.pid()));
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   });

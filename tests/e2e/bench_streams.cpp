@@ -17,7 +17,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <string>
@@ -47,14 +46,6 @@ std::vector<uvd::image_data_t> jpeg_frames() {
     frames.push_back(uvd::proto::encode(uvd::encode::testing::scene_frame(t, kFrames / 3, 224, 224),
                                         uvd::image_data_t::ENCODING_JPEG));
   return frames;
-}
-
-// Resident memory of process `pid`, MiB.
-double rss_mib(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return -1;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -127,7 +118,7 @@ void BM_LiveStreams(benchmark::State& state) {
   });
   const auto total_rss_mib = [&] {
     double sum = 0;
-    for (const auto& d : daemons) sum += rss_mib(d->pid());
+    for (const auto& d : daemons) sum += uvd::e2e::rss_mib(d->pid());
     return sum;
   };
   const double rss_start_mib = total_rss_mib();

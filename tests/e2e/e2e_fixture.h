@@ -126,13 +126,7 @@ class E2e : public ::testing::Test {
   }
 
   // Resident memory of the daemon, MiB (from /proc).
-  double daemon_rss_mib() const {
-    std::ifstream status("/proc/" + std::to_string(daemon_->pid()) + "/status");
-    for (std::string line; std::getline(status, line);) {
-      if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-    }
-    return -1;
-  }
+  double daemon_rss_mib() const { return rss_mib(daemon_->pid()); }
 
   fs::path dir_;
   std::string daemon_url_ = kUrl;  // where start_daemon() puts uvdd

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,6 +60,15 @@ class Process {
  private:
   pid_t pid_ = -1;
 };
+
+/// Resident memory of process `pid`, MiB (from /proc; -1 once it is gone).
+inline double rss_mib(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  }
+  return -1;
+}
 
 /// Runs a shell command; returns its exit code and stdout.
 inline std::pair<int, std::string> run(const std::string& command) {

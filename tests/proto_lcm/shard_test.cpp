@@ -16,6 +16,7 @@ TEST(Shard, HashIsFnv1a64) {
   EXPECT_EQ(stable_hash(""), 0xcbf29ce484222325ull);
   EXPECT_EQ(stable_hash("a"), 0xaf63dc4c8601ec8cull);
   EXPECT_EQ(stable_hash("foobar"), 0x85944171f73967e8ull);
+  EXPECT_EQ(stable_hash("bar", stable_hash("foo")), 0x85944171f73967e8ull);  // in pieces
 }
 
 TEST(Shard, EveryStreamHasExactlyOneShard) {
