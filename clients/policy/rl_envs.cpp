@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -68,9 +69,7 @@ struct KitchenEnvs::Impl {
     inputs.resize(spec.count, 2 * dim + proprio);
     renderer =
         std::make_unique<sim::Renderer>(envs.front().kitchen.model(), spec.width, spec.height);
-    std::vector<int> all(static_cast<std::size_t>(spec.count));
-    for (int i = 0; i < spec.count; ++i) all[static_cast<std::size_t>(i)] = i;
-    start_episodes(all);
+    start_episodes(every_env());
   }
 
   // Runs `physics` on environments `which` (on the physics threads), rendering and sending each
@@ -127,6 +126,13 @@ struct KitchenEnvs::Impl {
     row.segment(0, dim) = embeddings.row(k);
     row.segment(dim, dim) = subgoals.row(env.goal);
     row.segment(2 * dim, row.size() - 2 * dim) = env.kitchen.proprio().transpose();
+  }
+
+  // 0, 1, ..., count - 1.
+  std::vector<int> every_env() const {
+    std::vector<int> all(static_cast<std::size_t>(spec.count));
+    std::iota(all.begin(), all.end(), 0);
+    return all;
   }
 
   // Resets environments `which` (seeds in order of index) and rewards their first observation
@@ -198,9 +204,7 @@ std::vector<EpisodeEnd> KitchenEnvs::step(const EnvMatrix& actions, std::vector<
                                 std::to_string(actions.cols()));
   rewards.assign(static_cast<std::size_t>(m.spec.count), 0.0f);
   dones.assign(static_cast<std::size_t>(m.spec.count), 0.0f);
-  std::vector<int> all(static_cast<std::size_t>(m.spec.count));
-  for (int i = 0; i < m.spec.count; ++i) all[static_cast<std::size_t>(i)] = i;
-  const std::vector<EnvReward> answers = m.advance(all, [&](Impl::Env& env) {
+  const std::vector<EnvReward> answers = m.advance(m.every_env(), [&](Impl::Env& env) {
     const Eigen::Index i = &env - m.envs.data();
     sim::Action action;
     for (int k = 0; k < 3; ++k)
